@@ -1,0 +1,61 @@
+# make          build the module, every example and the test runner
+# make run      run every figure program with its defaults (the paper's parameters) into out/
+# make test     the doctest suite, then every example once on small inputs (make check: same)
+# make plots    render out/*.csv to PNG with gnuplot (make run first)
+# make bench    the speed and work-precision study (a few minutes)
+# make sanitize the test suite built with AddressSanitizer and UBSan
+# make clean
+#
+# CXXFLAGS is yours to override (make CXXFLAGS=-O0); the language level and warnings stay on.
+CXX      ?= g++
+CXXFLAGS ?= -O2 -g
+WARN     := -std=c++17 -Wall -Wextra -pedantic
+FLAGS     = $(WARN) $(CXXFLAGS)
+
+EXAMPLES := $(patsubst %.cpp,%,$(wildcard examples/*.cpp))
+TEST_SRC := $(wildcard tests/*.cpp)
+TEST_OBJ := $(TEST_SRC:.cpp=.o)
+FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4_stress_wave fig5_heat
+
+.PHONY: all run test check plots bench sanitize clean doctest
+all: $(EXAMPLES) tests/run_tests
+
+sph.o: sph.cpp sph.hpp
+	$(CXX) $(FLAGS) -c $< -o $@
+
+examples/%: examples/%.cpp sph.o sph.hpp examples/common.hpp
+	$(CXX) $(FLAGS) -I. $< sph.o -o $@
+
+# doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
+doctest:
+	@scripts/need-doctest
+
+tests/%.o: tests/%.cpp sph.hpp | doctest
+	$(CXX) $(FLAGS) -I. -c $< -o $@
+
+tests/run_tests: $(TEST_OBJ) sph.o
+	$(CXX) $(FLAGS) $^ -o $@
+
+run: $(EXAMPLES)
+	@for f in $(FIGURES); do if [ -x examples/$$f ]; then echo "== examples/$$f"; ./examples/$$f || exit 1; fi; done
+
+test check: tests/run_tests $(EXAMPLES)
+	./tests/run_tests
+	scripts/smoke
+	@if command -v gnuplot >/dev/null 2>&1 && [ -x scripts/plots ]; then scripts/plots --check; \
+	 else echo "gnuplot not found: plot scripts not checked"; fi
+
+plots:
+	scripts/plots
+
+bench: $(EXAMPLES)
+	scripts/bench
+
+sanitize: | doctest
+	mkdir -p build-san
+	$(CXX) $(WARN) -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -I. sph.cpp $(TEST_SRC) -o build-san/run_tests
+	UBSAN_OPTIONS=halt_on_error=1 ./build-san/run_tests
+
+clean:
+	rm -f sph.o $(TEST_OBJ) tests/run_tests $(EXAMPLES)
+	rm -rf out build-san plots
