@@ -113,6 +113,7 @@ Vec jittered_layout(double a, double b, std::size_t n, double jitter, unsigned s
 
 Vec with_virtual(const Vec& x, std::size_t k) {
   const std::size_t N = x.size();
+  if (N < 2) fail("virtual points continue the end spacing: need n >= 2 points, got " + std::to_string(N));
   const double dL = x[1] - x[0], dR = x[N - 1] - x[N - 2];
   Vec e;
   e.reserve(N + 2 * k);
@@ -175,7 +176,8 @@ void need_neighbour(const Particles& P, std::size_t I, std::size_t first, std::s
   if (I + 1 < P.size()) gap = std::min(gap, P.x[I + 1] - P.x[I]);
   fail("particle " + std::to_string(I) + " at x = " + num(P.x[I]) + " has " + std::to_string(last - first - 1) +
        " neighbour(s) within 2h = " + num(2 * P.h) + " but " + eq + " needs " + std::to_string(count) +
-       "; use a larger h (2h must exceed " + (count == 1 ? "" : "twice ") + "the nearest spacing " + num(gap) + ")");
+       "; use a larger h (2h must exceed the distance to the " + (count == 1 ? "nearest particle, " : "second-nearest particle; the nearest is at ") +
+       num(gap) + ")");
 }
 
 // Eq. 10's coefficients for row I: u_x,I = Σ_J e_J u_J with

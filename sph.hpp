@@ -57,7 +57,8 @@ double mean_spacing(const Vec& x);  // Δx = (x_N − x_1)/(N − 1): h is given
 // Layouts on [a, b] with n points, both ends included.
 Vec uniform_layout(double a, double b, std::size_t n);
 // The paper's "finer spacing near the boundary": x = a + (b − a)[(1 − β)ξ + β(1 − cos πξ)/2],
-// ξ uniform in [0, 1]; the end spacing is (1 − β) times the mean, the middle (1 − β + βπ/2).
+// ξ uniform in [0, 1]; as n grows the end spacing tends to (1 − β) times the mean spacing and
+// the middle one to (1 − β + βπ/2) times it (n = 21, β = 0.5: 0.56 and 1.28).
 Vec graded_layout(double a, double b, std::size_t n, double beta = 0.5);
 // Each interior point moved by up to ±jitter·Δx (0 ≤ jitter < 0.5 keeps the order),
 // reproducibly from seed; the ends stay at a and b.

@@ -51,13 +51,14 @@ class Cli {
       return true;
     }, true, accepts);
   }
-  // A real number in [lo, hi] (or (lo, hi] when lo_open).
+  // A real number in [lo, hi]; lo_open / hi_open exclude that end.
   void real(const std::string& name, double& v, double lo, double hi, const std::string& help,
-            bool lo_open = false) {
-    const std::string accepts = "a number in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
-    add(name, "X", help, fmt(v), [&v, lo, hi, lo_open](const std::string& s) {
+            bool lo_open = false, bool hi_open = false) {
+    const std::string accepts = "a number in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
+                                (hi_open ? ")" : "]");
+    add(name, "X", help, fmt(v), [&v, lo, hi, lo_open, hi_open](const std::string& s) {
       double x;
-      if (!to_real(s, x) || x < lo || x > hi || (lo_open && x == lo)) return false;
+      if (!to_real(s, x) || x < lo || x > hi || (lo_open && x == lo) || (hi_open && x == hi)) return false;
       v = x;
       return true;
     }, true, accepts);
