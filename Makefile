@@ -23,14 +23,14 @@ all: $(EXAMPLES) tests/run_tests
 sph.o: sph.cpp sph.hpp
 	$(CXX) $(FLAGS) -c $< -o $@
 
-examples/%: examples/%.cpp sph.o sph.hpp examples/common.hpp
+examples/%: examples/%.cpp sph.o sph.hpp $(wildcard examples/*.hpp)
 	$(CXX) $(FLAGS) -I. $< sph.o -o $@
 
 # doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
 doctest:
 	@scripts/need-doctest
 
-tests/%.o: tests/%.cpp sph.hpp | doctest
+tests/%.o: tests/%.cpp sph.hpp $(wildcard examples/*.hpp) | doctest
 	$(CXX) $(FLAGS) -I. -c $< -o $@
 
 tests/run_tests: $(TEST_OBJ) sph.o

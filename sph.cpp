@@ -79,9 +79,17 @@ Particles::Particles(Vec positions, double h_) : x(std::move(positions)), h(h_) 
 }
 
 std::pair<std::size_t, std::size_t> Particles::near(double x0) const {
-  const auto first = std::upper_bound(x.begin(), x.end(), x0 - 2 * h);
-  const auto last = std::lower_bound(first, x.end(), x0 + 2 * h);
-  return {std::size_t(first - x.begin()), std::size_t(last - x.begin())};
+  // Binary search on x0 ± 2h, then the edges settled with the kernel's own test s < 2, so that
+  // rounding in x0 ± 2h can neither drop a particle the kernel sees nor admit one at s = 2,
+  // whose weight is zero (it would pass the neighbour check and then divide by zero).
+  const auto inside = [&](std::size_t J) { return std::abs(x[J] - x0) / h < 2; };
+  std::size_t first = std::size_t(std::upper_bound(x.begin(), x.end(), x0 - 2 * h) - x.begin());
+  std::size_t last = std::size_t(std::lower_bound(x.begin() + long(first), x.end(), x0 + 2 * h) - x.begin());
+  while (first > 0 && inside(first - 1)) --first;
+  while (first < last && !inside(first)) ++first;
+  while (last < x.size() && inside(last)) ++last;
+  while (last > first && !inside(last - 1)) --last;
+  return {first, last};
 }
 
 double mean_spacing(const Vec& x) { return (x.back() - x.front()) / double(x.size() - 1); }
@@ -171,13 +179,18 @@ void end_row(Operator& D) { D.start.push_back(D.col.size()); }
 void need_neighbour(const Particles& P, std::size_t I, std::size_t first, std::size_t last,
                     std::size_t count, const char* eq) {
   if (last - first >= count + 1) return;
-  double gap = 1e300;  // distance to the nearest other particle
-  if (I > 0) gap = P.x[I] - P.x[I - 1];
-  if (I + 1 < P.size()) gap = std::min(gap, P.x[I + 1] - P.x[I]);
+  Vec d;  // distances to the nearest particles on both sides: 2h must exceed the count-th
+  for (std::size_t k = 1; k <= count; ++k) {
+    if (I >= k) d.push_back(P.x[I] - P.x[I - k]);
+    if (I + k < P.size()) d.push_back(P.x[I + k] - P.x[I]);
+  }
+  std::sort(d.begin(), d.end());
+  const std::string need = d.size() >= count ? "; use a larger h: 2h must exceed " + num(d[count - 1]) +
+                                                   (count == 1 ? ", the distance to its nearest particle"
+                                                               : ", the distance to its second-nearest particle")
+                                             : "; there are too few particles for it";
   fail("particle " + std::to_string(I) + " at x = " + num(P.x[I]) + " has " + std::to_string(last - first - 1) +
-       " neighbour(s) within 2h = " + num(2 * P.h) + " but " + eq + " needs " + std::to_string(count) +
-       "; use a larger h (2h must exceed the distance to the " + (count == 1 ? "nearest particle, " : "second-nearest particle; the nearest is at ") +
-       num(gap) + ")");
+       " neighbour(s) within 2h = " + num(2 * P.h) + " but " + eq + " needs " + std::to_string(count) + need);
 }
 
 // Eq. 10's coefficients for row I: u_x,I = Σ_J e_J u_J with

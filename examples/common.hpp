@@ -27,9 +27,9 @@ struct Exit {
   int status;
 };
 
-inline std::string fmt(double v) {  // 17 significant digits: reads back to the same double
+inline std::string fmt(double v, int digits = 17) {  // 17 digits: reads back to the same double
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
 
@@ -54,9 +54,9 @@ class Cli {
   // A real number in [lo, hi]; lo_open / hi_open exclude that end.
   void real(const std::string& name, double& v, double lo, double hi, const std::string& help,
             bool lo_open = false, bool hi_open = false) {
-    const std::string accepts = "a number in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
+    const std::string accepts = "a number in " + std::string(lo_open ? "(" : "[") + fmt(lo, 6) + ", " + fmt(hi, 6) +
                                 (hi_open ? ")" : "]");
-    add(name, "X", help, fmt(v), [&v, lo, hi, lo_open, hi_open](const std::string& s) {
+    add(name, "X", help, fmt(v, 6), [&v, lo, hi, lo_open, hi_open](const std::string& s) {
       double x;
       if (!to_real(s, x) || x < lo || x > hi || (lo_open && x == lo) || (hi_open && x == hi)) return false;
       v = x;
@@ -66,9 +66,9 @@ class Cli {
   void reals(const std::string& name, std::vector<double>& v, double lo, double hi, const std::string& help,
              bool lo_open = false) {
     const std::string accepts = "a comma-separated list of numbers in " + std::string(lo_open ? "(" : "[") +
-                                fmt(lo) + ", " + fmt(hi) + "]";
+                                fmt(lo, 6) + ", " + fmt(hi, 6) + "]";
     std::string def;
-    for (double x : v) def += (def.empty() ? "" : ",") + fmt(x);
+    for (double x : v) def += (def.empty() ? "" : ",") + fmt(x, 6);
     add(name, "LIST", help, def, [&v, lo, hi, lo_open](const std::string& s) {
       std::vector<double> out;
       std::stringstream ss(s);

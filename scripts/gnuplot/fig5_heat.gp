@@ -7,7 +7,7 @@ do for [cs in "both-hot insulated"] {
   set title cs
   if (words(ts) > 0) {
     plot for [t in ts] in u 3:(strcol(1) eq cs && strcol(2) eq t ? $5 : 1/0) w l lw 1.5 lc "gray" notitle, \
-         for [t in ts] in u 3:(strcol(1) eq cs && strcol(2) eq t ? $4 : 1/0) w p pt 7 ps 0.6 t "t = ".t
+         for [t in ts] in u 3:(strcol(1) eq cs && strcol(2) eq t ? $4 : 1/0) w p pt 7 ps 0.6 t sprintf("t = %g s", real(t))
   }
 }
 unset multiplot

@@ -1,0 +1,124 @@
+// fig4_stress_wave — Fig. 4 of the paper: a 1 GPa compressive pulse, 5.561 µs long, applied at
+// the free end x = 0 of a steel bar fixed at x = L = 0.1 m; the stress history at mid-bar from
+// CSPM against the modal superposition the paper took from SAP2000 (rebuilt here in closed
+// form, 100 undamped fixed–free modes) and the exact solution by the method of images.
+// Equations: Eq. 13 (v̇ = σ_,x/ρ, σ̇ = E v_,x), Eq. 10 for both derivatives, Eq. 14–15 (data,
+// Δt = 0.3 Δx/c); the scene itself (exact solutions, the assembled system) is examples/bar.hpp.
+//
+// What to look at: at mid-bar the pulse passes as −1 GPa at t = 0.5 L/c (9.3 µs), comes back
+// from the fixed end with the SAME sign at 1.5 L/c, returns from the free end as +1 GPa
+// (tension) at 2.5 L/c, and so on, with period 4L/c (74 µs). CSPM rings behind each front
+// (dispersion of a discontinuous pulse: the ringing grows with every transit); the modal sum
+// has Gibbs wiggles at the fronts only. In --field, the stress doubles (−2 GPa) where the
+// incident and reflected waves overlap at the fixed end (t ≈ 21.3 µs) and cancels at the free
+// end while v doubles there (t ≈ 39.9 µs).
+// Try --boundary paper (the paper's one-sided ends): it grows without bound for h/dx > 1 and
+// the program stops with exit status 3; so does --integrator euler, for any Δt.
+//
+// Build and run:   make && ./examples/fig4_stress_wave
+// Sample runs:     ./examples/fig4_stress_wave --every 10 --field out/fig4_field.csv
+//                  ./examples/fig4_stress_wave --n 101 --h-ratio 1.5 --integrator symplectic --t-end 40e-6 -o -
+//                  ./examples/fig4_stress_wave --boundary paper     (stops: exit status 3)
+// Writes CSV:      t_us,sigma_cspm_GPa,sigma_modal_GPa,sigma_exact_GPa   (one row per K-th step)
+//   --field FILE:  t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact   (the whole bar at t = T/2 + k·L/(2c),
+//                  T the pulse length, k = 0, 1, …: the step nearest each; v in m/s)
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "bar.hpp"
+#include "common.hpp"
+#include "sph.hpp"
+
+int main(int argc, char** argv) {
+  return ex::run("fig4_stress_wave", [&] {
+    // 1. Parameters (the defaults are the paper's; E, ρ, L and the pulse are in bar::Config).
+    bar::Config cfg;
+    long n = long(cfg.n);                   // particles on [0, L], both ends included
+    double h_ratio = cfg.h_ratio;           // smoothing length h/Δx [-]
+    double cfl = cfg.cfl;                   // c·Δt/Δx [-]
+    double t_end = cfg.t_end;               // end of the run [s] (150 µs ≈ 8 transits L/c)
+    double probe = cfg.probe;               // where the history is taken [m]
+    long modes = cfg.modes;                 // fixed–free modes in the modal reference
+    long every = 1;                         // write every K-th step
+    std::string integrator = "leapfrog", boundary = "ghost", method = "cspm";
+    std::string field, output = "out/fig4_stress_wave.csv";
+    ex::Cli cli("fig4_stress_wave",
+                "Fig. 4: stress wave in an elastic bar (Eq. 13, Eq. 10), CSPM vs modal sum vs exact.\n"
+                "Usage: fig4_stress_wave [options]");
+    cli.integer("--n", n, 3, 1000000, "particles on [0, L], both ends included");
+    cli.real("--h-ratio", h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
+    cli.real("--cfl", cfl, 0, 100, "c * dt / dx", true);
+    cli.real("--t-end", t_end, 0, 1, "end of the run [s]", true);
+    cli.real("--probe", probe, 0, cfg.L, "where the stress history is taken [m]");
+    cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog"},
+               "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
+    cli.choice("--boundary", boundary, {"paper", "ghost"}, "ends: one-sided sums (paper) or mirror particles");
+    cli.choice("--method", method, {"cspm", "literal", "fd"},
+               "derivatives: Eq. 10 built once, Eq. 10 summed over all J each step, central differences");
+    cli.integer("--modes", modes, 0, 1000000, "fixed-free modes in the modal reference (0: none)");
+    cli.integer("--every", every, 1, 1000000000, "write every K-th step");
+    cli.text("--field", field, "FILE", "also write the whole bar at several times to FILE");
+    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
+    cli.parse(argc, argv);
+
+    cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.cfl = cfl, cfg.t_end = t_end;
+    cfg.probe = probe, cfg.modes = int(modes);
+    cfg.integrator = integrator == "euler"        ? sph::Integrator::euler
+                     : integrator == "symplectic" ? sph::Integrator::symplectic
+                                                  : sph::Integrator::leapfrog;
+    cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
+    cfg.method = method == "literal" ? bar::Method::literal : method == "fd" ? bar::Method::fd : bar::Method::cspm;
+    const double c = bar::wave_speed(cfg), transit = cfg.L / c;
+    if (!field.empty())  // t = T/2 + k·L/(2c): the pulse whole, at mid-bar or overlapping an end
+      for (double t = cfg.t_pulse / 2; t <= cfg.t_end; t += transit / 2) cfg.snapshots.push_back(t);
+
+    // 2. March Eq. 13 (the operator is built once inside bar::run).
+    const bar::Result R = bar::run(cfg);
+
+    // 3. A run that grew stops here, before any file is written.
+    if (R.blew_up) {
+      std::fprintf(stderr,
+                   "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): |sigma| above %g GPa "
+                   "or not finite.\nLikely cause: %s\n",
+                   R.blowup_step, R.blowup_time * 1e6, cfg.blowup * std::abs(cfg.p0) * 1e-9,
+                   bar::blowup_cause(cfg).c_str());
+      throw ex::Exit{3};
+    }
+
+    // 4. The history at the probe, every K-th step (the last step always).
+    ex::Output out(output);
+    out.line("t_us,sigma_cspm_GPa,sigma_modal_GPa,sigma_exact_GPa");
+    for (std::size_t k = 0; k < R.t.size(); ++k)
+      if (k % std::size_t(every) == 0 || k + 1 == R.t.size())
+        out.row({R.t[k] * 1e6, R.sigma[k] * 1e-9, cfg.modes > 0 ? R.sigma_modal[k] * 1e-9 : NAN,
+                 R.sigma_exact[k] * 1e-9});
+    std::string field_path;
+    if (!field.empty()) {
+      ex::Output f(field);
+      f.line("t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact");
+      for (const bar::Snapshot& s : R.snapshots)
+        for (std::size_t I = 0; I < R.x.size(); ++I)
+          f.row({s.t * 1e6, R.x[I], s.sigma[I] * 1e-9, s.v[I], bar::sigma_images(cfg, R.x[I], s.t) * 1e-9,
+                 bar::v_images(cfg, R.x[I], s.t)});
+      field_path = f.commit();
+    }
+    const std::string path = out.commit();
+
+    // 5. Summary: the error at the probe against the method of images, over every step.
+    std::FILE* r = out.report();
+    std::fprintf(r, "Fig. 4: stress at x = %g m; %zu particles, h = %g dx, c*dt/dx = %g (dt = %.4g ns), %s, %s ends, %s\n",
+                 cfg.probe, cfg.n, cfg.h_ratio, cfg.cfl, R.dt * 1e9, integrator.c_str(), boundary.c_str(),
+                 method.c_str());
+    std::fprintf(r, "  %zu steps to t = %.4g us (%.2f transits L/c)\n", R.steps, R.t.back() * 1e6,
+                 R.t.back() / transit);
+    std::fprintf(r, "  relative L1 error at the probe against the method of images (all steps):\n");
+    std::fprintf(r, "    %-8s %.4f\n", method.c_str(), R.l1);
+    if (cfg.modes > 0) std::fprintf(r, "    modal    %.4f  (%d modes)\n", R.l1_modal, cfg.modes);
+    std::fprintf(r, "  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
+                 "at the fixed end)\n", R.max_probe * 1e-9, std::abs(cfg.p0) * 1e-9, R.max_bar * 1e-9,
+                 2 * std::abs(cfg.p0) * 1e-9);
+    if (path != "-") std::printf("wrote %s\n", path.c_str());
+    if (!field_path.empty() && field_path != "-") std::printf("wrote %s\n", field_path.c_str());
+  });
+}
