@@ -348,7 +348,8 @@ inline Result run(const Config& cfg) {
   const double theta = (cfg.probe - S.x[i]) / S.dx;
   const Modal modal(cfg, cfg.probe, cfg.modes);
   std::vector<std::size_t> snap_steps;
-  for (double ts : cfg.snapshots) snap_steps.push_back(std::size_t(std::llround(std::max(0.0, ts) / S.dt)));
+  for (double ts : cfg.snapshots)  // the nearest level; a time past t_end is taken at the last one
+    snap_steps.push_back(std::min(steps, std::size_t(std::llround(std::max(0.0, ts) / S.dt))));
   double err = 0, err_modal = 0, norm = 0;
   const double limit = cfg.blowup * std::abs(cfg.p0);
 

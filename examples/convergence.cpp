@@ -12,14 +12,26 @@
 // keeps ½u_xx Σ r²W / Σ r W = O(h) (order 1), Eq. 12 is 0 or O(1) (order 0), SPH's truncated
 // kernel loses a fixed fraction (order 0), MSPH keeps O(h) for u_xx and O(h²) for u_x.
 //
+// The scenes of Figs. 4–5, with their default parameters and N − 1 doubling:
+//   Fig. 4 (bar, from N = 51): "probe", the relative L1 error of σ at mid-bar over the whole
+//     history (the figure's measure), and at the last time the relative L1 error of σ over
+//     the particles within 2h of an end ("near_ends") and over the rest ("interior"). The pulse
+//     is discontinuous, so no method reaches order 2 here: expect about 0.4–0.5.
+//   Fig. 5 (rod, from N = 11, both cases, ghost and paper ends): the largest |T − T_exact| at
+//     t = 2 ms near the ends (within 2h) and in the interior. Expect 2, except the paper's
+//     one-sided insulated end: order 1 (Eq. 10's O(h) slope error, times Eq. 12's O(1/h), is an
+//     O(1) error in T_xx next to an end where nothing pins T).
+//
 // Sample runs:  ./examples/convergence
 //               ./examples/convergence --h-ratio 2 --levels 7 -o out/convergence.csv
-// Writes CSV:   figure,method,region,n,h_ratio,error,ratio,order
+// Writes CSV:   figure,method,region,n,h_ratio,error,ratio,order (h_ratio 0: the scene's default)
 #include <cmath>
 #include <cstdio>
 #include <functional>
 
+#include "bar.hpp"
 #include "common.hpp"
+#include "rod.hpp"
 #include "sph.hpp"
 
 namespace {
@@ -78,6 +90,46 @@ std::vector<Estimate> estimates() {
   };
 }
 
+
+// One row of a scene's table: errors by region at one N.
+struct SceneErrors {
+  std::vector<std::pair<std::string, double>> by_region;
+};
+
+// Fig. 4: the bar with its defaults at n particles.
+SceneErrors bar_errors(std::size_t n) {
+  bar::Config cfg;
+  cfg.n = n, cfg.modes = 0, cfg.snapshots = {cfg.t_end};
+  const bar::Result R = bar::run(cfg);
+  if (R.blew_up || R.snapshots.empty()) return {{{"probe", INFINITY}}};
+  const bar::Snapshot& S = R.snapshots.back();
+  const double h = cfg.h_ratio * bar::spacing(cfg);
+  double near = 0, inner = 0, norm = 0;
+  for (std::size_t I = 0; I < n; ++I) {
+    const double exact = bar::sigma_images(cfg, R.x[I], S.t), e = std::abs(S.sigma[I] - exact);
+    norm += std::abs(exact);
+    (R.x[I] < 2 * h || cfg.L - R.x[I] < 2 * h ? near : inner) += e;
+  }
+  return {{{"probe", R.l1}, {"near_ends", near / norm}, {"interior", inner / norm}}};
+}
+
+// Fig. 5: the rod at n particles, largest error at t = 2 ms near the ends and inside.
+SceneErrors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary) {
+  rod::Config cfg;
+  cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
+  const rod::Result R = rod::run(cfg);
+  if (R.blew_up) return {{{"interior", INFINITY}}};
+  const rod::Profile& P = R.profiles.back();
+  const double h = cfg.h_ratio * rod::spacing(cfg);
+  double near = 0, inner = 0;
+  for (std::size_t I = 0; I < n; ++I) {
+    const double e = std::abs(P.T[I] - P.T_exact[I]);
+    double& m = R.x[I] < 2 * h || cfg.L - R.x[I] < 2 * h ? near : inner;
+    m = std::max(m, e);
+  }
+  return {{{"near_ends", near}, {"interior", inner}}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,6 +138,7 @@ int main(int argc, char** argv) {
     double h_ratio = 1.5;  // h / Δx, the same at every level
     long n0 = 11;          // particles at the coarsest level (N − 1 doubles per level)
     long levels = 6;       // number of refinement levels
+    long scene_levels = 5;  // at most this many for the scenes of Figs. 4–5 (their cost grows fast)
     std::string output = "out/convergence.csv";
     ex::Cli cli("convergence",
                 "Observed orders of the estimates of Figs. 2-3 under refinement (ends and interior apart).\n"
@@ -93,6 +146,7 @@ int main(int argc, char** argv) {
     cli.real("--h-ratio", h_ratio, 0, 1000, "smoothing length h as a multiple of the spacing", true);
     cli.integer("--n0", n0, 3, 100000, "particles at the coarsest level");
     cli.integer("--levels", levels, 2, 14, "refinement levels");
+    cli.integer("--scene-levels", scene_levels, 0, 8, "refinement levels for the scenes of Figs. 4-5 (0: skip)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
 
@@ -124,6 +178,38 @@ int main(int argc, char** argv) {
           std::fprintf(rep, "%-5s %-13s %-9s %8zu %14.6e %9.3f %7.2f\n", est.figure.c_str(), est.method.c_str(),
                        region, n, err[r], ratio, order);
           prev[r] = err[r];
+        }
+      }
+    }
+
+    // 3. The scenes of Figs. 4–5 with their defaults, N − 1 doubling from 50 (bar), 10 (rod).
+    struct Scene {
+      std::string figure, method;
+      std::size_t n0;
+      std::function<SceneErrors(std::size_t)> errors;
+    };
+    using rod::Boundary, rod::Case;
+    const std::vector<Scene> scenes = {
+        {"fig4", "cspm_ghost", 51, bar_errors},
+        {"fig5a", "cspm_ghost", 11, [](std::size_t n) { return rod_errors(n, Case::both_hot, Boundary::ghost); }},
+        {"fig5a", "cspm_paper", 11, [](std::size_t n) { return rod_errors(n, Case::both_hot, Boundary::paper); }},
+        {"fig5b", "cspm_ghost", 11, [](std::size_t n) { return rod_errors(n, Case::insulated, Boundary::ghost); }},
+        {"fig5b", "cspm_paper", 11, [](std::size_t n) { return rod_errors(n, Case::insulated, Boundary::paper); }},
+    };
+    for (const Scene& sc : scenes) {
+      std::vector<double> prev;
+      for (long level = 0; level < std::min(levels, scene_levels); ++level) {
+        const std::size_t n = ((sc.n0 - 1) << level) + 1;
+        const SceneErrors E = sc.errors(n);
+        prev.resize(E.by_region.size(), 0);
+        for (std::size_t r = 0; r < E.by_region.size(); ++r) {
+          const auto& [region, err] = E.by_region[r];
+          const bool first = level == 0 || prev[r] == 0 || err == 0;
+          const double ratio = first ? NAN : prev[r] / err, order = first ? NAN : std::log2(ratio);
+          out.row({double(n), 0, err, ratio, order}, sc.figure + "," + sc.method + "," + region);
+          std::fprintf(rep, "%-5s %-13s %-9s %8zu %14.6e %9.3f %7.2f\n", sc.figure.c_str(), sc.method.c_str(),
+                       region.c_str(), n, err, ratio, order);
+          prev[r] = err;
         }
       }
     }
