@@ -91,17 +91,31 @@ std::vector<Estimate> estimates() {
 }
 
 
-// One row of a scene's table: errors by region at one N.
-struct SceneErrors {
-  std::vector<std::pair<std::string, double>> by_region;
-};
+// The errors of one run, by region.
+using Errors = std::vector<std::pair<std::string, double>>;
+
+// Figs. 2–3: the largest error at the two end particles and in the interior (particles whose
+// support does not reach an end).
+Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio) {
+  const double a = 0, b = est.figure == "fig2" ? pi : 1;
+  const sph::Vec x = sph::uniform_layout(a, b, n);
+  const double h = h_ratio * sph::mean_spacing(x);
+  const sph::Vec got = est.at(x, h);
+  double ends = 0, interior = 0;
+  for (std::size_t I = 0; I < n; ++I) {
+    const double e = std::abs(got[I] - est.exact(x[I]));
+    if (I == 0 || I == n - 1) ends = std::max(ends, e);
+    else if (x[I] - a >= 2 * h && b - x[I] >= 2 * h) interior = std::max(interior, e);
+  }
+  return {{"ends", ends}, {"interior", interior}};
+}
 
 // Fig. 4: the bar with its defaults at n particles.
-SceneErrors bar_errors(std::size_t n) {
+Errors bar_errors(std::size_t n) {
   bar::Config cfg;
   cfg.n = n, cfg.modes = 0, cfg.snapshots = {cfg.t_end};
   const bar::Result R = bar::run(cfg);
-  if (R.blew_up || R.snapshots.empty()) return {{{"probe", INFINITY}}};
+  if (R.blew_up || R.snapshots.empty()) return {{"probe", INFINITY}};
   const bar::Snapshot& S = R.snapshots.back();
   const double h = cfg.h_ratio * bar::spacing(cfg);
   double near = 0, inner = 0, norm = 0;
@@ -110,15 +124,15 @@ SceneErrors bar_errors(std::size_t n) {
     norm += std::abs(exact);
     (R.x[I] < 2 * h || cfg.L - R.x[I] < 2 * h ? near : inner) += e;
   }
-  return {{{"probe", R.l1}, {"near_ends", near / norm}, {"interior", inner / norm}}};
+  return {{"probe", R.l1}, {"near_ends", near / norm}, {"interior", inner / norm}};
 }
 
 // Fig. 5: the rod at n particles, largest error at t = 2 ms near the ends and inside.
-SceneErrors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary) {
+Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary) {
   rod::Config cfg;
   cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
   const rod::Result R = rod::run(cfg);
-  if (R.blew_up) return {{{"interior", INFINITY}}};
+  if (R.blew_up) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
   const rod::Profile& P = R.profiles.back();
   const double h = cfg.h_ratio * rod::spacing(cfg);
   double near = 0, inner = 0;
@@ -127,7 +141,7 @@ SceneErrors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary) {
     double& m = R.x[I] < 2 * h || cfg.L - R.x[I] < 2 * h ? near : inner;
     m = std::max(m, e);
   }
-  return {{{"near_ends", near}, {"interior", inner}}};
+  return {{"near_ends", near}, {"interior", inner}};
 }
 
 }  // namespace
@@ -150,67 +164,55 @@ int main(int argc, char** argv) {
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
 
-    // 2. Each estimate at each level; errors at the two ends and in the interior.
+    // 2. Every study: an estimate of Figs. 2–3 or a scene of Figs. 4–5, with its errors by
+    //    region at each N. N − 1 doubles per level.
+    struct Study {
+      std::string figure, method;
+      std::size_t n0;
+      long levels;
+      double h_ratio;  // written to the CSV; 0 for a scene: its own default
+      std::function<Errors(std::size_t)> errors;
+    };
+    std::vector<Study> studies;
+    for (const Estimate& est : estimates())
+      studies.push_back({est.figure, est.method, std::size_t(n0), levels, h_ratio,
+                         [est, h_ratio](std::size_t n) { return estimate_errors(est, n, h_ratio); }});
+    using rod::Boundary, rod::Case;
+    const long sl = std::min(levels, scene_levels);
+    studies.push_back({"fig4", "cspm_ghost", 51, sl, 0, bar_errors});
+    studies.push_back({"fig5a", "cspm_ghost", 11, sl, 0, [](std::size_t n) { return rod_errors(n, Case::both_hot, Boundary::ghost); }});
+    studies.push_back({"fig5a", "cspm_paper", 11, sl, 0, [](std::size_t n) { return rod_errors(n, Case::both_hot, Boundary::paper); }});
+    studies.push_back({"fig5b", "cspm_ghost", 11, sl, 0, [](std::size_t n) { return rod_errors(n, Case::insulated, Boundary::ghost); }});
+    studies.push_back({"fig5b", "cspm_paper", 11, sl, 0, [](std::size_t n) { return rod_errors(n, Case::insulated, Boundary::paper); }});
+
+    // 3. Run them: one CSV row per (study, region, N); one printed line per (study, region)
+    //    with the errors at the coarsest and finest N and the observed order of each step.
     ex::Output out(output);
     out.line("figure,method,region,n,h_ratio,error,ratio,order");
     std::FILE* rep = out.report();
-    std::fprintf(rep, "%-5s %-13s %-9s %8s %14s %9s %7s\n", "fig", "method", "region", "N", "max |error|",
-                 "ratio", "order");
-    for (const Estimate& est : estimates()) {
-      double prev[2] = {0, 0};
-      for (long level = 0; level < levels; ++level) {
-        const std::size_t n = std::size_t((n0 - 1) << level) + 1;
-        const double a = 0, b = est.figure == "fig2" ? pi : 1;
-        const sph::Vec x = sph::uniform_layout(a, b, n);
-        const double h = h_ratio * sph::mean_spacing(x);
-        const sph::Vec got = est.at(x, h);
-        double err[2] = {0, 0};  // [0] ends, [1] interior
-        for (std::size_t I = 0; I < n; ++I) {
-          const double e = std::abs(got[I] - est.exact(x[I]));
-          if (I == 0 || I == n - 1) err[0] = std::max(err[0], e);
-          else if (x[I] - a >= 2 * h && b - x[I] >= 2 * h) err[1] = std::max(err[1], e);
-        }
-        for (int r = 0; r < 2; ++r) {
-          const char* region = r == 0 ? "ends" : "interior";
-          const bool first = level == 0 || prev[r] == 0 || err[r] == 0;
-          const double ratio = first ? NAN : prev[r] / err[r], order = first ? NAN : std::log2(ratio);
-          out.row({double(n), h_ratio, err[r], ratio, order}, est.figure + "," + est.method + "," + region);
-          std::fprintf(rep, "%-5s %-13s %-9s %8zu %14.6e %9.3f %7.2f\n", est.figure.c_str(), est.method.c_str(),
-                       region, n, err[r], ratio, order);
-          prev[r] = err[r];
+    std::fprintf(rep, "%-5s %-13s %-9s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
+                 "method", "region", "N", "error", "N", "error");
+    for (const Study& st : studies) {
+      std::vector<std::pair<std::string, std::vector<double>>> rows;  // region → error per level
+      std::size_t n = st.n0;
+      for (long level = 0; level < st.levels; ++level, n = 2 * n - 1) {
+        const Errors E = st.errors(n);
+        rows.resize(E.size());
+        for (std::size_t r = 0; r < E.size(); ++r) {
+          auto& [region, errs] = rows[r];
+          region = E[r].first;
+          const double err = E[r].second, prev = errs.empty() ? NAN : errs.back();
+          const double ratio = prev / err, order = std::log2(ratio);
+          errs.push_back(err);
+          out.row({double(n), st.h_ratio, err, ratio, order}, st.figure + "," + st.method + "," + region);
         }
       }
-    }
-
-    // 3. The scenes of Figs. 4–5 with their defaults, N − 1 doubling from 50 (bar), 10 (rod).
-    struct Scene {
-      std::string figure, method;
-      std::size_t n0;
-      std::function<SceneErrors(std::size_t)> errors;
-    };
-    using rod::Boundary, rod::Case;
-    const std::vector<Scene> scenes = {
-        {"fig4", "cspm_ghost", 51, bar_errors},
-        {"fig5a", "cspm_ghost", 11, [](std::size_t n) { return rod_errors(n, Case::both_hot, Boundary::ghost); }},
-        {"fig5a", "cspm_paper", 11, [](std::size_t n) { return rod_errors(n, Case::both_hot, Boundary::paper); }},
-        {"fig5b", "cspm_ghost", 11, [](std::size_t n) { return rod_errors(n, Case::insulated, Boundary::ghost); }},
-        {"fig5b", "cspm_paper", 11, [](std::size_t n) { return rod_errors(n, Case::insulated, Boundary::paper); }},
-    };
-    for (const Scene& sc : scenes) {
-      std::vector<double> prev;
-      for (long level = 0; level < std::min(levels, scene_levels); ++level) {
-        const std::size_t n = ((sc.n0 - 1) << level) + 1;
-        const SceneErrors E = sc.errors(n);
-        prev.resize(E.by_region.size(), 0);
-        for (std::size_t r = 0; r < E.by_region.size(); ++r) {
-          const auto& [region, err] = E.by_region[r];
-          const bool first = level == 0 || prev[r] == 0 || err == 0;
-          const double ratio = first ? NAN : prev[r] / err, order = first ? NAN : std::log2(ratio);
-          out.row({double(n), 0, err, ratio, order}, sc.figure + "," + sc.method + "," + region);
-          std::fprintf(rep, "%-5s %-13s %-9s %8zu %14.6e %9.3f %7.2f\n", sc.figure.c_str(), sc.method.c_str(),
-                       region.c_str(), n, err, ratio, order);
-          prev[r] = err;
-        }
+      const std::size_t n_last = ((st.n0 - 1) << (st.levels - 1)) + 1;
+      for (const auto& [region, errs] : rows) {
+        std::fprintf(rep, "%-5s %-13s %-9s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
+                     region.c_str(), st.n0, errs.front(), n_last, errs.back());
+        for (std::size_t k = 1; k < errs.size(); ++k) std::fprintf(rep, " %5.2f", std::log2(errs[k - 1] / errs[k]));
+        std::fprintf(rep, "\n");
       }
     }
     const std::string path = out.commit();
