@@ -2,7 +2,8 @@
 # make run      run every figure program with its defaults (the paper's parameters) into out/
 # make test     the doctest suite, then every example once on small inputs (make check: same)
 # make plots    render out/*.csv to PNG with gnuplot (make run first)
-# make bench    the speed and work-precision study (a few minutes)
+# make bench    the speed ratios (a few minutes)
+# make results  regenerates the README's Results tables into out/RESULTS.md
 # make sanitize the test suite built with AddressSanitizer and UBSan
 # make clean
 #
@@ -17,7 +18,7 @@ TEST_SRC := $(wildcard tests/*.cpp)
 TEST_OBJ := $(TEST_SRC:.cpp=.o)
 FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4_stress_wave fig5_heat
 
-.PHONY: all run test check plots bench sanitize clean doctest
+.PHONY: all run test check plots bench results sanitize clean doctest
 all: $(EXAMPLES) tests/run_tests
 
 sph.o: sph.cpp sph.hpp
@@ -50,6 +51,9 @@ plots:
 
 bench: $(EXAMPLES)
 	scripts/bench
+
+results: $(EXAMPLES)
+	scripts/results
 
 sanitize: | doctest
 	mkdir -p build-san

@@ -211,16 +211,25 @@ void cspm_dx_row(const Particles& P, std::size_t I, std::size_t first, std::size
 }  // namespace
 
 void apply(const Operator& D, const Vec& u, Vec& out, double gL, double gR) {
-  const std::size_t n = D.rows();
+  const std::size_t n = D.rows(), w = D.run_c.size();
   out.resize(n);
   for (std::size_t I = 0; I < n; ++I) {
+    if (I == D.run_first && D.run_last > D.run_first) {  // the shared stencil: no indices to read
+      for (; I < D.run_last; ++I) {
+        const double* u_I = u.data() + (long(I) + D.run_from);
+        double sum = 0;
+        for (std::size_t k = 0; k < w; ++k) sum += D.run_c[k] * u_I[k];
+        out[I] = sum;
+      }
+      if (I == n) break;
+    }
     double sum = D.bL[I] * gL + D.bR[I] * gR;
     for (std::size_t k = D.start[I]; k < D.start[I + 1]; ++k) sum += D.c[k] * u[D.col[k]];
     out[I] = sum;
   }
 }
 Vec apply(const Operator& D, const Vec& u, double gL, double gR) {
-  std::size_t cols = 0;
+  std::size_t cols = D.run_last > D.run_first ? std::size_t(long(D.run_last - 1) + D.run_from) + D.run_c.size() : 0;
   for (std::size_t J : D.col) cols = std::max(cols, J + 1);
   if (u.size() < cols) fail("operator reads " + std::to_string(cols) + " values, got " + std::to_string(u.size()));
   for (std::size_t J = 0; J < u.size(); ++J)
@@ -228,6 +237,47 @@ Vec apply(const Operator& D, const Vec& u, double gL, double gR) {
   Vec out;
   apply(D, u, out, gL, gR);
   return out;
+}
+
+Operator compress(Operator D) {
+  const std::size_t n = D.rows();
+  if (D.run_last > D.run_first || n < 3) return D;
+  // Row I as a contiguous stencil: its first column's offset J − I and the coefficients.
+  auto stencil = [&](std::size_t I, long& from, Vec& s) {
+    const std::size_t a = D.start[I], b = D.start[I + 1];
+    if (a == b || D.bL[I] != 0 || D.bR[I] != 0) return false;
+    from = long(D.col[a]) - long(I);
+    s.assign(D.col[b - 1] - D.col[a] + 1, 0);
+    for (std::size_t k = a; k < b; ++k) s[D.col[k] - D.col[a]] += D.c[k];
+    return true;
+  };
+  std::size_t best_first = 0, best_last = 0, first = 0;
+  long from0 = 0, from = 0;
+  Vec s0, s;
+  bool open = false;  // a run that starts at row `first` with stencil (from0, s0)
+  for (std::size_t I = 0; I <= n; ++I) {
+    bool same = false;
+    const bool has = I < n && stencil(I, from, s);
+    if (has && open && from == from0 && s.size() == s0.size()) {
+      double scale = 0, diff = 0;
+      for (std::size_t k = 0; k < s.size(); ++k)
+        scale = std::max(scale, std::abs(s0[k])), diff = std::max(diff, std::abs(s[k] - s0[k]));
+      same = diff <= 1e-12 * scale;
+    }
+    if (same) continue;
+    if (open && I - first > best_last - best_first) best_first = first, best_last = I, D.run_from = from0, D.run_c = s0;
+    open = has, first = I, from0 = from, s0 = s;
+  }
+  if (best_last - best_first < 3) return D;
+  D.run_first = best_first, D.run_last = best_last;
+  Operator C = D;  // the CSR part without the rows of the run
+  C.start.assign(1, 0), C.col.clear(), C.c.clear();
+  for (std::size_t I = 0; I < n; ++I) {
+    if (I < best_first || I >= best_last)
+      for (std::size_t k = D.start[I]; k < D.start[I + 1]; ++k) C.col.push_back(D.col[k]), C.c.push_back(D.c[k]);
+    C.start.push_back(C.col.size());
+  }
+  return C;
 }
 
 // Eq. 6: (∂u/∂x)_I ≈ −Σ_J u_J (∂w_IJ/∂x) Δx_J
@@ -359,6 +409,11 @@ std::pair<Operator, Operator> msph_dx_dxx(const Particles& P) {
 // ---- Ghost particles ---------------------------------------------------------------------
 std::size_t ghosts_needed(const Vec& x, double h, bool left) {
   const std::size_t N = x.size();
+  // One reflection covers at most the length of the layout: a support 2h beyond that would
+  // need mirrors of mirrors, and cutting it short breaks the scheme's energy identity.
+  if (!(2 * h <= x[N - 1] - x[0]))
+    fail("the support 2h = " + num(2 * h) + " is longer than the layout (" + num(x[N - 1] - x[0]) +
+         "): mirror particles cannot cover it; use h <= " + num((x[N - 1] - x[0]) / 2));
   std::size_t k = 0;  // mirrors closer than 2h to the end, plus one so the outermost ghost's
   while (k + 1 < N && (left ? x[k + 1] - x[0] : x[N - 1] - x[N - 2 - k]) < 2 * h) ++k;
   return std::min(k + 1, N - 1);  // half cell lies outside the support of every real particle
@@ -376,6 +431,7 @@ Vec mirrored(const Vec& x, std::size_t kL, std::size_t kR) {
 }
 
 Operator fold_ghosts(const Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflect right) {
+  if (E.run_last > E.run_first) fail("fold_ghosts needs the operator before compress()");
   const std::size_t N = E.rows() - kL - kR;
   Operator D = empty_operator(N);
   Vec row(N, 0);  // one row gathered densely: a ghost's entry lands on its mirror's column
@@ -418,7 +474,7 @@ void axpy(Vec& y, double a, const Vec& x) {
 }
 }  // namespace
 
-void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Vec& q) {
+void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Vec& q, Vec& p_rate) {
   thread_local Vec p_dot, q_dot;
   switch (method) {
     case Integrator::euler:  // both rates from the old state
@@ -433,15 +489,20 @@ void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Ve
       S.Q(t + dt, p, q_dot);
       axpy(q, dt, q_dot), S.fix_q(t + dt, q);
       break;
-    case Integrator::leapfrog:  // half kick, drift, half kick
-      S.P(t, q, p_dot);
-      axpy(p, dt / 2, p_dot), S.fix_p(t + dt / 2, p);
+    case Integrator::leapfrog:  // half kick, drift, half kick; the last P is the next step's first
+      if (p_rate.size() != p.size()) S.P(t, q, p_rate);
+      axpy(p, dt / 2, p_rate), S.fix_p(t + dt / 2, p);
       S.Q(t + dt / 2, p, q_dot);
       axpy(q, dt, q_dot), S.fix_q(t + dt, q);
-      S.P(t + dt, q, p_dot);
-      axpy(p, dt / 2, p_dot), S.fix_p(t + dt, p);
+      S.P(t + dt, q, p_rate);
+      axpy(p, dt / 2, p_rate), S.fix_p(t + dt, p);
       break;
   }
+}
+void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Vec& q) {
+  thread_local Vec p_rate;  // nothing kept between steps: leapfrog evaluates P twice
+  p_rate.clear();
+  step(method, S, t, dt, p, q, p_rate);
 }
 
 void step(Integrator method, const OneField& S, double t, double dt, Vec& u, Vec& u_prev) {

@@ -82,10 +82,20 @@ struct Operator {
   std::vector<std::size_t> col;    // J
   Vec c;                           // c_IJ
   Vec bL, bR;                      // weight of the left / right boundary datum (zeros: none)
+  // Made by compress(): rows run_first .. run_last-1 are one stencil shifted,
+  // out_I = Σ_k run_c[k] u_{I + run_from + k}, stored once (their CSR rows are empty).
+  std::size_t run_first = 0, run_last = 0;
+  long run_from = 0;
+  Vec run_c;
   std::size_t rows() const { return start.size() - 1; }
 };
-Vec apply(const Operator& D, const Vec& u, double gL = 0, double gR = 0);
-void apply(const Operator& D, const Vec& u, Vec& out, double gL = 0, double gR = 0);
+Vec apply(const Operator& D, const Vec& u, double gL = 0, double gR = 0);  // checks u
+void apply(const Operator& D, const Vec& u, Vec& out, double gL = 0, double gR = 0);  // no checks
+// For speed on a uniform layout: there every interior row is the same stencil shifted (up
+// to round-off, 1e-12 relative here), so it is kept once and applied as a fixed-stencil loop,
+// as cheap in memory traffic as finite differences. The longest such run of rows is
+// compressed; the result differs from D's by round-off. Other layouts come back unchanged.
+Operator compress(Operator D);
 
 // Which symmetric weight Eq. 12 uses (PAPER.md): |∂w/∂x| reproduces the paper's Fig. 3,
 // including its exact zeros at the two ends; w is the other choice.
@@ -116,7 +126,7 @@ std::pair<Operator, Operator> msph_dx_dxx(const Particles& P);
 //   odd  reflection about a prescribed value g: u_ghost = 2g − u_mirror (g is gL or gR),
 //   even reflection (zero slope):              u_ghost = u_mirror.
 enum class Reflect { odd, even };
-std::size_t ghosts_needed(const Vec& x, double h, bool left);  // mirrors that reach 2h
+std::size_t ghosts_needed(const Vec& x, double h, bool left);  // mirrors that reach 2h; 2h ≤ x_N − x_1
 Vec mirrored(const Vec& x, std::size_t kL, std::size_t kR);
 Operator fold_ghosts(const Operator& D_ext, std::size_t kL, std::size_t kR,
                      Reflect left, Reflect right);
@@ -129,6 +139,10 @@ Operator fold_ghosts(const Operator& D_ext, std::size_t kL, std::size_t kR,
 //   symplectic — semi-implicit Euler (p first, then q with the new p), 1st order; bounded on
 //                a wave while Δt·ω_max ≤ 2.
 //   leapfrog   — kick–drift–kick (Störmer–Verlet), 2nd order; the same limit Δt·ω_max ≤ 2.
+//                Its closing half kick needs P(t + Δt, q), which is the next step's opening
+//                P(t, q): pass p_rate to keep it between steps (first same as last), so a
+//                step costs one P and one Q like symplectic Euler. p_rate must start empty
+//                and be cleared whenever q or t changes outside step().
 enum class Integrator { euler, symplectic, leapfrog };
 struct TwoFields {
   std::function<void(double t, const Vec& q, Vec& p_dot)> P;
@@ -137,6 +151,7 @@ struct TwoFields {
   std::function<void(double t, Vec& q)> fix_q = [](double, Vec&) {};
 };
 void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Vec& q);
+void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Vec& q, Vec& p_rate);
 
 // One field, u̇ = F(t, u) (heat, Eq. 16). euler and symplectic are both forward Euler here
 // (there is no second field to update first); stable while Δt·|λ_max| ≤ 2 for real λ ≤ 0.

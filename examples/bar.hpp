@@ -170,7 +170,9 @@ class System {
     } else {
       D_sigma = D_v = D;  // one-sided sums at the ends
     }
-    A_v = scaled(D_sigma, 1 / cfg.rho), A_sigma = scaled(D_v, cfg.E);  // Eq. 13's factors, once
+    // Eq. 13's factors, once; compress() keeps the identical interior rows of this uniform
+    // layout as one stencil, so a step streams little more than the fields themselves.
+    A_v = sph::compress(scaled(D_sigma, 1 / cfg.rho)), A_sigma = sph::compress(scaled(D_v, cfg.E));
   }
   System(const System&) = delete;  // fields() refers to *this
   System& operator=(const System&) = delete;
@@ -290,6 +292,41 @@ inline double stable_cfl(const Config& cfg) {
   return 2 * wave_speed(cfg) / (omega_max * spacing(cfg));
 }
 
+// The largest real part of the eigenvalues of linear_rhs, max Re λ [1/s]: zero when every
+// eigenvalue is imaginary (Boundary::ghost), positive with the paper's one-sided ends for
+// h/Δx > 1, and then no time step is stable. By power iteration (sph::spectral_radius) on the
+// one-step map M of leapfrog, zero boundary data, at a quarter of its limit, run over `transits`
+// times L/c. Leapfrog is time-reversible: with every eigenvalue ζ of M, 1/ζ is one too, so
+// ρ(M) = 1 exactly when the eigenvalues λ are imaginary, and otherwise
+// ln ρ(M)/Δt = max |Re λ| / √(1 − (Δt ω/2)²) ≥ max Re λ (the spectrum is ±-symmetric), at most
+// 3% above it at Δt·ω_max = 1/2 (to first order in Re λ). The estimate approaches that from
+// below, as the growing mode takes time to dominate the neutral ones (N = 51, h/Δx = 1.2, against
+// numpy's 0.0168 c/Δx: 7% low over 10 transits, 2% high over 40). v enters M as ρc·v, so that
+// the Euclidean norm is the wave energy and the estimate does not swing with the energy's
+// exchange between v and σ; what is left of that swing is the noise floor, |estimate| ≤ 0.01 c/L
+// over 10 transits with mirror particles (n = 11 … 501; 0.04 c/L at n = 3), falling as 1/transits.
+// The paper's ends at h/Δx = 1.1 … 2 (n = 101): 0.7 … 16 c/L. Cost: ~4 ms at n = 101, ~90 ms at 501.
+inline double max_growth_rate(Config cfg, double transits = 10) {
+  cfg.p0 = 0, cfg.integrator = sph::Integrator::leapfrog;
+  if (cfg.method == Method::literal) cfg.method = Method::cspm;
+  cfg.cfl = 0.25 * stable_cfl(cfg);
+  const System S(cfg);
+  const sph::TwoFields F = S.fields();
+  const std::size_t N = cfg.n;
+  const double Z = cfg.rho * S.c;  // impedance: ρc·v is a stress
+  Vec v(N), sigma(N);
+  const auto M = [&](const Vec& in, Vec& out) {
+    for (std::size_t I = 0; I < N; ++I) v[I] = in[I] / Z, sigma[I] = in[N + I];
+    v.back() = 0, sigma[0] = 0;  // prescribed values carry no unknown
+    sph::step(cfg.integrator, F, 0, S.dt, v, sigma);
+    out.resize(2 * N);
+    for (std::size_t I = 0; I < N; ++I) out[I] = Z * v[I], out[N + I] = sigma[I];
+  };
+  // each iteration of sph::spectral_radius applies M twice: 2·iterations·Δt = transits·L/c
+  const int iterations = int(std::ceil(transits * cfg.L / (2 * S.dt * S.c)));
+  return std::log(sph::spectral_radius(M, 2 * N, std::max(iterations, 10))) / S.dt;
+}
+
 // The likely reason a run grew, in words a user can act on.
 inline std::string blowup_cause(const Config& cfg) {
   if (cfg.integrator == sph::Integrator::euler)
@@ -336,7 +373,7 @@ inline Result run(const Config& cfg) {
   const System S(cfg);
   const sph::TwoFields F = S.fields();
   const std::size_t N = cfg.n;
-  Vec v(N, 0), sigma(N, 0);
+  Vec v(N, 0), sigma(N, 0), v_rate;  // v_rate: leapfrog's last v̇, reused by the next step
   sigma[0] = p(cfg, 0);
 
   Result R;
@@ -376,7 +413,7 @@ inline Result run(const Config& cfg) {
     for (std::size_t k = 0; k < snap_steps.size(); ++k)
       if (snap_steps[k] == n) R.snapshots.push_back({t, sigma, v});
     if (n == steps) break;
-    sph::step(cfg.integrator, F, t, S.dt, v, sigma);
+    sph::step(cfg.integrator, F, t, S.dt, v, sigma, v_rate);
     R.steps = n + 1;
   }
   R.l1 = norm > 0 ? err / norm : 0;

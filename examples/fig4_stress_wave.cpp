@@ -13,7 +13,9 @@
 // incident and reflected waves overlap at the fixed end (t ≈ 21.3 µs) and cancels at the free
 // end while v doubles there (t ≈ 39.9 µs).
 // Try --boundary paper (the paper's one-sided ends): it grows without bound for h/dx > 1 and
-// the program stops with exit status 3; so does --integrator euler, for any Δt.
+// the program stops with exit status 3; so does --integrator euler, for any Δt. A --cfl above
+// the predicted limit bar::stable_cfl (Δt·ω_max ≤ 2, see examples/stability) and --integrator
+// euler are warned about on standard error before the run.
 //
 // Build and run:   make && ./examples/fig4_stress_wave
 // Sample runs:     ./examples/fig4_stress_wave --every 10 --field out/fig4_field.csv
@@ -73,10 +75,23 @@ int main(int argc, char** argv) {
     if (!field.empty())  // t = T/2 + k·L/(2c): the pulse whole, at mid-bar or overlapping an end
       for (double t = cfg.t_pulse / 2; t <= cfg.t_end; t += transit / 2) cfg.snapshots.push_back(t);
 
-    // 2. March Eq. 13 (the operator is built once inside bar::run).
+    // 2. Warn when the requested step exceeds the predicted limit: Δt·ω_max ≤ 2 for symplectic
+    //    Euler and leapfrog, ω_max by power iteration on the assembled operator (6–8 ms against the
+    //    run's 110–140 ms at n = 501); forward Euler has no stable step on an undamped wave.
+    if (cfg.integrator == sph::Integrator::euler) {
+      std::fprintf(stderr, "fig4_stress_wave: warning: forward Euler grows on an undamped wave for every dt (its "
+                           "stability region misses the imaginary axis), so --cfl %g will too; use --integrator "
+                           "symplectic or leapfrog\n", cfg.cfl);
+    } else if (const double limit = bar::stable_cfl(cfg); cfg.cfl > limit) {
+      std::fprintf(stderr, "fig4_stress_wave: warning: --cfl %g exceeds the predicted stability limit c*dt/dx = %.6g "
+                           "of %s at h/dx = %g (dt*omega_max <= 2, omega_max the spectral radius of the assembled "
+                           "operator); expect growth\n", cfg.cfl, limit, integrator.c_str(), cfg.h_ratio);
+    }
+
+    // 3. March Eq. 13 (the operator is built once inside bar::run).
     const bar::Result R = bar::run(cfg);
 
-    // 3. A run that grew stops here, before any file is written.
+    // 4. A run that grew stops here, before any file is written.
     if (R.blew_up) {
       std::fprintf(stderr,
                    "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): |sigma| above %g GPa "
@@ -86,7 +101,7 @@ int main(int argc, char** argv) {
       throw ex::Exit{3};
     }
 
-    // 4. The history at the probe, every K-th step (the last step always).
+    // 5. The history at the probe, every K-th step (the last step always).
     ex::Output out(output);
     out.line("t_us,sigma_cspm_GPa,sigma_modal_GPa,sigma_exact_GPa");
     for (std::size_t k = 0; k < R.t.size(); ++k)
@@ -105,7 +120,7 @@ int main(int argc, char** argv) {
     }
     const std::string path = out.commit();
 
-    // 5. Summary: the error at the probe against the method of images, over every step.
+    // 6. Summary: the error at the probe against the method of images, over every step.
     std::FILE* r = out.report();
     std::fprintf(r, "Fig. 4: stress at x = %g m; %zu particles, h = %g dx, c*dt/dx = %g (dt = %.4g ns), %s, %s ends, %s\n",
                  cfg.probe, cfg.n, cfg.h_ratio, cfg.cfl, R.dt * 1e9, integrator.c_str(), boundary.c_str(),

@@ -11,7 +11,8 @@
 // both ends hot but only at order 1 when insulated (see tests/test_dynamics.cpp).
 // Δt is --dt-factor times the largest stable forward-Euler step 2/ρ(κ·D2), ρ the spectral
 // radius of the assembled operator; --dt-factor above 1 and --integrator leapfrog (Richardson's
-// scheme, unstable for diffusion at any Δt) grow without bound and stop with exit status 3.
+// scheme, unstable for diffusion at any Δt) grow without bound and stop with exit status 3;
+// both are warned about on standard error before the run (examples/stability checks the limit).
 //
 // Build and run:   make && ./examples/fig5_heat
 // Sample runs:     ./examples/fig5_heat --case insulated --boundary paper -o out/fig5_paper.csv
@@ -69,10 +70,21 @@ int main(int argc, char** argv) {
     if (which != "both-hot") cases.push_back({"insulated", rod::Case::insulated});
 
     // 2. March Eq. 16 for each case (the operator is built once inside rod::run); a run that
-    //    grew stops the program before any file is written.
+    //    grew stops the program before any file is written. A warning comes first when the step
+    //    exceeds the predicted limit 2/ρ(κ D2) (--dt-factor > 1; ρ by power iteration on the
+    //    assembled operator) or the integrator is Richardson's leapfrog, which has no stable step.
     std::vector<rod::Result> results;
+    if (cfg.integrator == sph::Integrator::leapfrog)
+      std::fprintf(stderr, "fig5_heat: warning: leapfrog (Richardson's two-step scheme) grows on diffusion for every "
+                           "dt, so --dt-factor %g will too; use --integrator euler\n", cfg.dt_factor);
     for (const auto& [name, ends] : cases) {
       cfg.ends = ends;
+      if (cfg.dt_factor > 1) {
+        const double limit = rod::dt_stable(cfg);
+        std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g asks for dt = %.6g s, above the predicted "
+                             "stability limit of forward Euler 2/rho(kappa D2) = %.6g s; expect growth\n",
+                     name.c_str(), cfg.dt_factor, cfg.dt_factor * limit, limit);
+      }
       results.push_back(rod::run(cfg));
       const rod::Result& R = results.back();
       if (R.blew_up) {

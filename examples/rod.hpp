@@ -147,6 +147,7 @@ class System {
     for (double& c : K.c) c *= cfg.kappa;
     for (double& b : K.bL) b *= cfg.kappa;
     for (double& b : K.bR) b *= cfg.kappa;
+    K = sph::compress(K);  // the identical interior rows of the uniform layout, kept once
   }
   System(const System&) = delete;  // field() refers to *this
   System& operator=(const System&) = delete;

@@ -19,26 +19,43 @@
 //         [0, t_end], bar::Result::l1. The sweep's t_end is 40 µs (2.16 transits L/c: the pulse
 //         crosses the probe twice, at 9.3 µs and back from the fixed end at 27.8 µs), not the
 //         figure's 150 µs: at n = 6401 that window alone would be 172k steps per run.
-//   rod — max_I |T_I − T_exact| at t = 1 ms (= 0.1 L²/κ, both ends hot), rod::Profile::max_error,
-//         with the rod's Δt = 0.5 × the largest stable forward-Euler step (its default).
+//   rod — max_I |T_I − T_exact| at t = 0.5 ms (= 0.05 L²/κ, both ends hot), rod::Profile::max_error,
+//         with the rod's Δt = 0.5 × the largest stable forward-Euler step (its default). One time
+//         can flatter a scheme whose error changes sign near it: at t = 1 ms the paper's ends with
+//         h/Δx = 1 look third order (their error at mid-rod passes through zero there); at 0.5 ms
+//         every setting shows its steady second order.
 // The wall time is that of the whole bar::run / rod::run call, i.e. everything a user pays for
 // one run: building the operators, for the rod the power iteration that fixes Δt (1000 operator
-// applies, which dominates below n ≈ 100), marching, the error bookkeeping; the modal reference
-// is off (cfg.modes = 0). It is the median of --repeats runs; a run longer than --long seconds is
-// timed once (the CSV's repeats column says how often). ns_per_particle_step = wall / (n·steps).
+// applies: 80 % of a run at n = 51, 25 % at n = 201), marching, the error bookkeeping; the
+// modal reference is off (cfg.modes = 0). It is the median of --repeats runs; a run longer than
+// --long seconds is timed once (the CSV's repeats column says how often).
+// ns_per_particle_step = wall / (n·steps).
 // Integrators: the bar sweeps leapfrog, symplectic and euler; the rod sweeps euler and
 // leapfrog (symplectic Euler is forward Euler for one field, so it would repeat the euler rows).
-// Runs that blow up (forward Euler on the bar, the paper's boundary with h/Δx > 1 on the bar,
+// Runs that blow up (forward Euler on the bar, the paper's ends with h/Δx ≥ 1.5 on the bar at n ≥ 101,
 // leapfrog — Richardson's scheme — on the rod) stop at the first sign of growth and are written
 // with error = inf and blew_up = 1, steps = the steps taken; they never count as the cheapest.
+// (A run that grows but stays below the scene's blow-up threshold over the window, e.g. the bar's
+// paper ends at h/Δx = 1.2, keeps its finite, large error.)
+//
+// What to look at: at h/Δx = 1 on a uniform layout the support 2h = 2Δx holds only the two
+// neighbours, and Eq. 10 and Eq. 12 become the central differences: cspm with ghost ends and fd
+// give the same errors (the summary checks it). A larger h smooths more and costs more (5 to 9
+// entries per row): on the bar's discontinuous pulse the error grows with h, so fd — or cspm at
+// h = Δx — is the cheapest at every target, and the error falls only like n^−0.44 (0.06 at
+// n = 6401). On the rod the paper's one-sided ends at h/Δx = 1 are 3–4× more accurate than fd at
+// the same n: the half cell of the end particle makes the row next to a hot end 8/9 of the
+// 3-point Laplacian, an O(1) slip in one row whose O(Δx²) effect happens to offset the interior
+// error of forward Euler — a cancellation, not a better consistency.
 // The machine is shared: compare times within one sweep, as ratios, not across sweeps.
 //
-// Build and run:   make && ./examples/tradeoff          (the full sweep, a few minutes)
-// Sample runs:     ./examples/tradeoff --quick -o -     (a few seconds: the smoke test)
+// Build and run:   make && ./examples/tradeoff          (the full sweep, about 1.5 min on 2 cores)
+// Sample runs:     ./examples/tradeoff --quick -o -     (under a second: the smoke test)
 //                  ./examples/tradeoff --scene bar --bar-n 101,201,401 --h 1.2 -o out/bar.csv
 //                  ./examples/tradeoff --scene rod --rod-case insulated
 // Writes CSV:      scene,method,boundary,integrator,n,h_ratio,dt,steps,wall_s,ns_per_particle_step,
-//                  error,blew_up,repeats,t_end   (one row per run; dt, wall_s, t_end in s)
+//                  error,blew_up,repeats,t_end   (one row per run; dt, wall_s in s; t_end in s: the
+//                  bar's window, the rod's time of the error; scene rod-insulated for --rod-case insulated)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -121,12 +138,12 @@ int main(int argc, char** argv) {
     std::vector<double> rod_n = {11, 21, 51, 101, 201, 401, 801};           // particles [-]
     std::vector<double> hs = {1, 1.2, 1.5, 2};                      // smoothing lengths h/Δx [-]
     double bar_t_end_us = 40;                                       // bar: end of the window [µs]
-    double rod_t = 1e-3;                                            // rod: time of the error [s]
+    double rod_t = 5e-4;                                            // rod: time of the error [s]
     std::string rod_case = "both-hot";                              // rod: Fig. 5a or 5b
     long literal_max_bar = 201, literal_max_rod = 101;              // literal only up to these n
     long repeats = 3;                                               // timings per run (median)
-    double long_s = 1;                                              // runs longer than this [s]: timed once
-    std::vector<double> bar_targets = {0.3, 0.1, 0.03, 0.01};       // relative L1 errors [-]
+    double long_s = 0.5;                                            // runs longer than this [s]: timed once
+    std::vector<double> bar_targets = {0.3, 0.2, 0.1, 0.07, 0.03};  // relative L1 errors [-]
     std::vector<double> rod_targets = {1e-2, 1e-3, 1e-4, 1e-5};     // max |T − T_exact| [K]
     bool quick = false;
     std::string output = "out/tradeoff.csv";
@@ -287,8 +304,24 @@ int main(int argc, char** argv) {
             slow = std::max(slow, l.wall_s / c.wall_s);
           }
     if (pairs)
-      std::fprintf(o, "\nliteral vs cspm over %zu matching runs: largest relative difference of the error %.2g; "
-                   "literal up to %.0fx slower\n", pairs, worst, slow);
+      std::fprintf(o, "\nliteral vs cspm over %zu matching runs: largest relative difference of the error %.2g "
+                   "(round-off, grown over the steps); literal up to %.0fx slower\n", pairs, worst, slow);
+    // At h = Δx the CSPM rows are the central differences: cspm (ghost ends) reproduces fd.
+    // (The error is a difference of nearby numbers: on the rod at n = 801 it is 1e-6 of T, so a
+    // round-off of 1e-13 in T after 10⁵ steps shows as 1e-7 of it; hence the absolute figure too.)
+    double worst_abs = 0;
+    worst = 0, pairs = 0;
+    for (const Row& f : rows)
+      if (f.method == "fd" && f.boundary == "ghost" && !f.blew_up)
+        for (const Row& c : rows)
+          if (c.method == "cspm" && c.h_ratio == 1 && c.scene == f.scene && c.boundary == f.boundary &&
+              c.integrator == f.integrator && c.n == f.n && !c.blew_up) {
+            worst = std::max(worst, std::abs(c.error - f.error) / f.error), ++pairs;
+            worst_abs = std::max(worst_abs, std::abs(c.error - f.error));
+          }
+    if (pairs)
+      std::fprintf(o, "cspm at h/dx = 1 vs fd, ghost ends, over %zu matching runs: the errors differ by at most %.2g "
+                   "(%.2g of the error): the same scheme\n", pairs, worst_abs, worst);
     if (path != "-") std::printf("wrote %s\n", path.c_str());
   });
 }

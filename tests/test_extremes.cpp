@@ -99,3 +99,51 @@ TEST_CASE("a non-finite value is refused, not propagated") {
   CHECK_THROWS_WITH_AS(sph::cspm_value(P, u, 0.5), doctest::Contains("u[2] = nan at x = 0.5"),
                        std::invalid_argument);
 }
+
+TEST_CASE("compress keeps a uniform layout's interior rows as one stencil and changes no result beyond round-off") {
+  const sph::Vec x = sph::uniform_layout(0, 2, 41);
+  const sph::Particles P(x, 1.3 * sph::mean_spacing(x));  // 2h = 2.6 Δx: rows reach 2 neighbours per side
+  sph::Vec u;
+  for (double xj : x) u.push_back(std::sin(3 * xj) + xj * xj);
+  const auto [Mx, Mxx] = sph::msph_dx_dxx(P);
+  for (const sph::Operator& D : {sph::sph_dx(P), sph::cspm_dx(P), sph::sph_dxx(P), sph::cspm_dxx(P), Mx, Mxx}) {
+    const sph::Operator C = sph::compress(D);
+    // the rows whose support holds an end particle, with its half cell, stay explicit (I = 0, 1, 2
+    // and their mirror images: x_2 − x_0 = 2Δx < 2h); all the others are one stencil
+    CHECK(C.run_first == 3);
+    CHECK(C.run_last == 38);
+    CHECK(C.col.size() < D.col.size() / 5);
+    const sph::Vec a = sph::apply(D, u), b = sph::apply(C, u);
+    double worst = 0, scale = 0;
+    for (std::size_t I = 0; I < a.size(); ++I) worst = std::max(worst, std::abs(a[I] - b[I])), scale = std::max(scale, std::abs(a[I]));
+    INFO("max |compressed - explicit| = " << worst << " of max |D u| = " << scale);
+    CHECK(worst <= 1e-12 * scale);
+  }
+  // a jittered layout has no two equal rows: nothing to compress
+  const sph::Particles J(sph::jittered_layout(0, 2, 41, 0.3, 5), 1.3 * 0.05);
+  const sph::Operator D = sph::cspm_dx(J), C = sph::compress(D);
+  CHECK(C.run_last == C.run_first);
+  CHECK(C.c == D.c);
+  CHECK_THROWS_WITH_AS(sph::fold_ghosts(sph::compress(sph::cspm_dx(P)), 1, 1, sph::Reflect::odd, sph::Reflect::odd),
+                       doctest::Contains("before compress()"), std::invalid_argument);
+}
+
+TEST_CASE("leapfrog keeping its last rate between steps gives bit for bit the same march with one P per step") {
+  // ṗ = −q, q̇ = p (a harmonic oscillator per entry), counting the evaluations of P
+  int evaluations = 0;
+  sph::TwoFields S;
+  S.P = [&](double, const sph::Vec& q, sph::Vec& p_dot) {
+    ++evaluations;
+    p_dot.resize(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) p_dot[i] = -q[i];
+  };
+  S.Q = [](double, const sph::Vec& p, sph::Vec& q_dot) { q_dot = p; };
+  sph::Vec p1 = {1, 0.5}, q1 = {0, 2}, p2 = p1, q2 = q1, p_rate;
+  for (int n = 0; n < 100; ++n) sph::step(sph::Integrator::leapfrog, S, 0.1 * n, 0.1, p1, q1);
+  CHECK(evaluations == 200);
+  evaluations = 0;
+  for (int n = 0; n < 100; ++n) sph::step(sph::Integrator::leapfrog, S, 0.1 * n, 0.1, p2, q2, p_rate);
+  CHECK(evaluations == 101);
+  CHECK(p1 == p2);
+  CHECK(q1 == q2);
+}
