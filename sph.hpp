@@ -165,7 +165,10 @@ struct OneField {
 void step(Integrator method, const OneField& S, double t, double dt, Vec& u, Vec& u_prev);
 
 // Spectral radius of a linear map A (n unknowns) by power iteration, with the growth over two
-// iterations so that a complex pair of dominant eigenvalues does not stall it.
+// iterations so that a complex pair of dominant eigenvalues does not stall it. It approaches
+// ρ from below, slowly when the largest eigenvalues cluster (gap O(1/n²)): 0.03 % low for the
+// bar at n = 501, up to 0.3 % for the rod at n = 41, with the default iterations. A Δt limit
+// computed from it is therefore a slight over-estimate: keep a margin below it.
 double spectral_radius(const std::function<void(const Vec& in, Vec& out)>& A, std::size_t n,
                        int iterations = 500);
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <functional>
 #include <iostream>
 #include <sstream>
@@ -233,6 +234,44 @@ class Output {
     ::mkdir(dir.c_str(), 0777);  // exists already: fine; cannot: fopen reports it
   }
 };
+
+// Figs. 2–3: one CSV row per particle, `x,exact,<one column per estimate>`, then a table of
+// each estimate's largest |error| at the two end particles and in the interior (all others),
+// also relative to max |exact|, printed to out.report(). Returns the CSV's path.
+struct Estimate {
+  std::string column, name;   // CSV column, name in the table
+  const std::vector<double>* values;
+};
+inline std::string write_at_particles(Output& out, const std::vector<double>& x, const std::vector<double>& exact,
+                                      const std::vector<Estimate>& estimates) {
+  std::string header = "x,exact";
+  for (const auto& e : estimates) header += "," + e.column;
+  out.line(header);
+  struct Err { double ends = 0, interior = 0; };
+  std::vector<Err> err(estimates.size());
+  double scale = 0;
+  const std::size_t N = x.size();
+  for (std::size_t I = 0; I < N; ++I) {
+    scale = std::max(scale, std::abs(exact[I]));
+    std::vector<double> row = {x[I], exact[I]};
+    for (std::size_t m = 0; m < estimates.size(); ++m) {
+      const double v = (*estimates[m].values)[I];
+      row.push_back(v);
+      double& e = (I == 0 || I == N - 1) ? err[m].ends : err[m].interior;
+      e = std::max(e, std::abs(v - exact[I]));
+    }
+    out.row(row);
+  }
+  const std::string path = out.commit();
+  std::FILE* r = out.report();
+  std::fprintf(r, "(ends: the particles at x = %.6g and x = %.6g; relative: divided by max|exact| = %.6g)\n", x.front(),
+               x.back(), scale);
+  std::fprintf(r, "%-20s %12s %12s %12s %12s\n", "method", "ends", "ends rel", "interior", "interior rel");
+  for (std::size_t m = 0; m < estimates.size(); ++m)
+    std::fprintf(r, "%-20s %12.4g %12.4g %12.4g %12.4g\n", estimates[m].name.c_str(), err[m].ends, err[m].ends / scale,
+                 err[m].interior, err[m].interior / scale);
+  return path;
+}
 
 // main()'s frame: runs body, turns Exit and library errors into exit statuses.
 inline int run(const char* program, const std::function<void()>& body) {

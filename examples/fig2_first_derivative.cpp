@@ -84,40 +84,17 @@ int main(int argc, char** argv) {
       d_virtual.assign(all.begin() + std::ptrdiff_t(K), all.begin() + std::ptrdiff_t(K + N));
     }
 
-    // 5. Write one row per particle and record the largest errors at the ends and inside.
+    // 5. Write one row per particle; print how far each estimate is from 100 cos x.
+    sph::Vec exact(N);
+    for (std::size_t I = 0; I < N; ++I) exact[I] = u_x(x[I]);
+    std::vector<ex::Estimate> columns = {
+        {"sph", "SPH (Eq. 6)", &d_sph}, {"cspm", "CSPM (Eq. 10)", &d_cspm}, {"msph", "MSPH", &d_msph}};
+    if (K > 0) columns.push_back({"cspm_virtual", "CSPM, virtual K=" + std::to_string(K), &d_virtual});
     ex::Output out(output);
-    out.line(K > 0 ? "x,exact,sph,cspm,msph,cspm_virtual" : "x,exact,sph,cspm,msph");
-    const std::vector<std::string> names = {"SPH (Eq. 6)", "CSPM (Eq. 10)", "MSPH", "CSPM, virtual"};
-    const std::vector<const sph::Vec*> cols = {&d_sph, &d_cspm, &d_msph, &d_virtual};
-    const std::size_t methods = K > 0 ? 4 : 3;
-    struct Err { double ends = 0, interior = 0; };
-    std::vector<Err> err(methods);
-    double scale = 0;  // max |u_x| over the particles
-    for (std::size_t I = 0; I < N; ++I) {
-      const double exact = u_x(x[I]);
-      scale = std::max(scale, std::abs(exact));
-      std::vector<double> row = {x[I], exact};
-      for (std::size_t m = 0; m < methods; ++m) {
-        const double v = (*cols[m])[I];
-        row.push_back(v);
-        double& e = (I == 0 || I == N - 1) ? err[m].ends : err[m].interior;
-        e = std::max(e, std::abs(v - exact));
-      }
-      out.row(row);
-    }
-    const std::string path = out.commit();
-
-    // 6. Summary: how far each estimate is from 100 cos x at the two ends and inside.
-    std::FILE* r = out.report();
-    std::fprintf(r, "Fig. 2: du/dx of u = 100 sin x, N = %zu, h = %g dx", N, h_ratio);
-    if (jitter > 0) std::fprintf(r, ", jitter %g (seed %ld)", jitter, seed);
-    std::fprintf(r, "; largest |error| against 100 cos x\n");
-    std::fprintf(r, "(ends: the particles at x = 0 and x = pi; relative: divided by max|u_x| = %.6g)\n", scale);
-    std::fprintf(r, "%-20s %12s %12s %12s %12s\n", "method", "ends", "ends rel", "interior", "interior rel");
-    for (std::size_t m = 0; m < methods; ++m)
-      std::fprintf(r, "%-20s %12.4g %12.4g %12.4g %12.4g\n",
-                   (names[m] + (m == 3 ? " K=" + std::to_string(K) : "")).c_str(), err[m].ends,
-                   err[m].ends / scale, err[m].interior, err[m].interior / scale);
+    std::fprintf(out.report(), "Fig. 2: du/dx of u = 100 sin x, N = %zu, h = %g dx", N, h_ratio);
+    if (jitter > 0) std::fprintf(out.report(), ", jitter %g (seed %ld)", jitter, seed);
+    std::fprintf(out.report(), "; largest |error| against 100 cos x\n");
+    const std::string path = ex::write_at_particles(out, x, exact, columns);
     if (path != "-") std::printf("wrote %s\n", path.c_str());
   });
 }
