@@ -171,7 +171,8 @@ class Cli {
 
 // A CSV destination: "-" is standard output; any other path is written to "<path>.tmp.<pid>"
 // and renamed onto <path> by commit(). Destroyed without commit (an error, a blow-up) or
-// interrupted by SIGINT/SIGTERM, it removes the temporary file: no half-written CSV remains.
+// interrupted by a signal (SIGINT, SIGTERM, a crash), it removes the temporary file: no
+// half-written CSV remains.
 class Output {
  public:
   explicit Output(const std::string& path) : path_(path) {
@@ -184,8 +185,7 @@ class Output {
       throw Exit{2};
     }
     std::snprintf(pending(), 4096, "%s", tmp_.c_str());
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGSEGV, SIGABRT, SIGFPE, SIGBUS}) std::signal(sig, on_signal);
   }
   Output(const Output&) = delete;
   Output& operator=(const Output&) = delete;
@@ -222,9 +222,10 @@ class Output {
     static char buf[4096];
     return buf;
   }
-  static void on_signal(int sig) {
+  static void on_signal(int sig) {  // remove the temporary file, then die of the same signal
     if (pending()[0]) ::unlink(pending());
-    ::_exit(128 + sig);
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
   }
   static void make_parent(const std::string& p) {
     const auto slash = p.rfind('/');
