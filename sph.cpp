@@ -210,17 +210,40 @@ void cspm_dx_row(const Particles& P, std::size_t I, std::size_t first, std::size
 }
 }  // namespace
 
+namespace {
+// compress()'s shared stencil on its rows: out_i = Σ_k c_k u_{i+k} (both arrays already offset).
+// A width fixed at compile time lets the compiler keep the coefficients in registers; h/Δx
+// from 1 to 2 gives widths 3 to 7.
+template <std::size_t W>
+void stencil_rows(const double* c, const double* u, double* out, std::size_t rows) {
+  for (std::size_t i = 0; i < rows; ++i) {
+    double sum = 0;
+    for (std::size_t k = 0; k < W; ++k) sum += c[k] * u[i + k];
+    out[i] = sum;
+  }
+}
+void stencil_rows(std::size_t w, const double* c, const double* u, double* out, std::size_t rows) {
+  switch (w) {
+    case 3: return stencil_rows<3>(c, u, out, rows);
+    case 5: return stencil_rows<5>(c, u, out, rows);
+    case 7: return stencil_rows<7>(c, u, out, rows);
+  }
+  for (std::size_t i = 0; i < rows; ++i) {
+    double sum = 0;
+    for (std::size_t k = 0; k < w; ++k) sum += c[k] * u[i + k];
+    out[i] = sum;
+  }
+}
+}  // namespace
+
 void apply(const Operator& D, const Vec& u, Vec& out, double gL, double gR) {
-  const std::size_t n = D.rows(), w = D.run_c.size();
+  const std::size_t n = D.rows();
   out.resize(n);
   for (std::size_t I = 0; I < n; ++I) {
     if (I == D.run_first && D.run_last > D.run_first) {  // the shared stencil: no indices to read
-      for (; I < D.run_last; ++I) {
-        const double* u_I = u.data() + (long(I) + D.run_from);
-        double sum = 0;
-        for (std::size_t k = 0; k < w; ++k) sum += D.run_c[k] * u_I[k];
-        out[I] = sum;
-      }
+      stencil_rows(D.run_c.size(), D.run_c.data(), u.data() + (long(I) + D.run_from), out.data() + I,
+                   D.run_last - I);
+      I = D.run_last;
       if (I == n) break;
     }
     double sum = D.bL[I] * gL + D.bR[I] * gR;
@@ -262,7 +285,9 @@ Operator compress(Operator D) {
       double scale = 0, diff = 0;
       for (std::size_t k = 0; k < s.size(); ++k)
         scale = std::max(scale, std::abs(s0[k])), diff = std::max(diff, std::abs(s[k] - s0[k]));
-      same = diff <= 1e-12 * scale;
+      // Positions a + (b − a)i/(n − 1) carry a rounding of ε·|x| against a spacing |x|/n, so the
+      // rows of a uniform layout differ by a few ε·n: that much is still "the same stencil".
+      same = diff <= std::max(1e-12, 16 * 2.220446049250313e-16 * double(n)) * scale;
     }
     if (same) continue;
     if (open && I - first > best_last - best_first) best_first = first, best_last = I, D.run_from = from0, D.run_c = s0;
@@ -270,8 +295,8 @@ Operator compress(Operator D) {
   }
   if (best_last - best_first < 3) return D;
   D.run_first = best_first, D.run_last = best_last;
-  Operator C = D;  // the CSR part without the rows of the run
-  C.start.assign(1, 0), C.col.clear(), C.c.clear();
+  Operator C = D;  // the CSR part without the rows of the run (fresh vectors: no capacity kept)
+  C.start = {0}, C.col = std::vector<std::size_t>(), C.c = Vec();
   for (std::size_t I = 0; I < n; ++I) {
     if (I < best_first || I >= best_last)
       for (std::size_t k = D.start[I]; k < D.start[I + 1]; ++k) C.col.push_back(D.col[k]), C.c.push_back(D.c[k]);

@@ -92,7 +92,7 @@ struct Operator {
 Vec apply(const Operator& D, const Vec& u, double gL = 0, double gR = 0);  // checks u
 void apply(const Operator& D, const Vec& u, Vec& out, double gL = 0, double gR = 0);  // no checks
 // For speed on a uniform layout: there every interior row is the same stencil shifted (up
-// to round-off, 1e-12 relative here), so it is kept once and applied as a fixed-stencil loop,
+// to round-off: max(1e-12, 16εn) relative), so it is kept once and applied as a fixed-stencil loop,
 // as cheap in memory traffic as finite differences. The longest such run of rows is
 // compressed; the result differs from D's by round-off. Other layouts come back unchanged.
 Operator compress(Operator D);
