@@ -43,8 +43,8 @@ run: $(EXAMPLES)
 test check: tests/run_tests $(EXAMPLES)
 	./tests/run_tests
 	scripts/smoke
-	@if command -v gnuplot >/dev/null 2>&1 && [ -x scripts/plots ]; then scripts/plots --check; \
-	 else echo "gnuplot not found: plot scripts not checked"; fi
+	@if command -v gnuplot >/dev/null 2>&1; then scripts/plots --check; \
+	 else echo "gnuplot not found: plot scripts not checked (make plots installs it)"; fi
 
 plots:
 	scripts/plots

@@ -133,26 +133,28 @@ Vec with_virtual(const Vec& x, std::size_t k) {
 
 // ---- Eq. 3 and Eq. 5 ------------------------------------------------------------------------
 namespace {
-void check_values(const Particles& P, const Vec& u) {
+// The values a fitted value reads, u_J for J in [first, last): checked there only, so that an
+// evaluation stays O(neighbours).
+void check_values(const Particles& P, const Vec& u, std::size_t first, std::size_t last) {
   if (u.size() != P.size())
     fail("got " + std::to_string(u.size()) + " values for " + std::to_string(P.size()) + " particles");
-  for (std::size_t J = 0; J < u.size(); ++J)
+  for (std::size_t J = first; J < last; ++J)
     if (!std::isfinite(u[J]))
       fail("value u[" + std::to_string(J) + "] = " + num(u[J]) + " at x = " + num(P.x[J]) + " is not finite");
 }
 }  // namespace
 
 double sph_value(const Particles& P, const Vec& u, double x0) {
-  check_values(P, u);
   const auto [first, last] = P.near(x0);
+  check_values(P, u, first, last);
   double sum = 0;  // Eq. 3: Σ u_J w(x0 − x_J) Δx_J
   for (std::size_t J = first; J < last; ++J) sum += u[J] * w(std::abs(x0 - P.x[J]) / P.h, P.h) * P.dx[J];
   return sum;
 }
 
 double cspm_value(const Particles& P, const Vec& u, double x0) {
-  check_values(P, u);
   const auto [first, last] = P.near(x0);
+  check_values(P, u, first, last);
   double num_ = 0, den = 0;  // Eq. 5: Σ u_J w Δx_J / Σ w Δx_J, the truncated kernel's area
   for (std::size_t J = first; J < last; ++J) {
     const double wdx = w(std::abs(x0 - P.x[J]) / P.h, P.h) * P.dx[J];

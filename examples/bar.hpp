@@ -341,6 +341,9 @@ inline std::string blowup_cause(const Config& cfg) {
   if (cfg.boundary == Boundary::paper)
     return "the paper's one-sided end rows give eigenvalues with positive real part for h/dx > 1, a growth no dt "
            "removes; use --boundary ghost (or --h-ratio 1)";
+  if (cfg.cfl > 0.99 * limit)
+    return "dt at the stability limit: the predicted limit comes from power iteration, which over-estimates it "
+           "slightly (up to 0.1%); lower --cfl";
   return "growth with a stable integrator, a dt below the limit and ghost boundaries: not expected";
 }
 
@@ -362,7 +365,8 @@ struct Result {
   double max_probe = 0;          // largest |σ| at the probe [Pa] (exact: |p0|)
   double max_bar = 0;            // largest |σ| anywhere on the bar [Pa] (exact: 2|p0|, fixed end)
   bool blew_up = false;          // the run stopped at the first sign of growth
-  std::size_t blowup_step = 0;   // the step after which |σ| > blowup·|p0| or not finite
+  std::size_t blowup_step = 0;   // the step after which |σ| > blowup·|p0| or not finite (or, for
+                                 // forward Euler, the energy 1.5 times its value after the pulse)
   double blowup_time = 0;        // its time [s]
 };
 
@@ -389,6 +393,7 @@ inline Result run(const Config& cfg) {
     snap_steps.push_back(std::min(steps, std::size_t(std::llround(std::max(0.0, ts) / S.dt))));
   double err = 0, err_modal = 0, norm = 0;
   const double limit = cfg.blowup * std::abs(cfg.p0);
+  double energy_after_pulse = 0;  // forward Euler's growth test (below)
 
   // 3. March; record each level n = 0..steps.
   R.t.reserve(steps + 1), R.sigma.reserve(steps + 1), R.sigma_exact.reserve(steps + 1);
@@ -397,6 +402,17 @@ inline Result run(const Config& cfg) {
     double largest = 0;
     bool grown = false;
     for (double s : sigma) grown |= !(std::abs(s) <= limit), largest = std::max(largest, std::abs(s));  // NaN: grown
+    // Forward Euler multiplies each mode's energy by 1 + (ωΔt)² every step: at a small Δt it
+    // grows slowly and can stay under the amplitude test for the whole run. The energy
+    // ½ Σ H (ρv² + σ²/E) (H: the cells) is constant for the bar once the pulse is over, so
+    // growth past 1.5 times its value then is the first sign, and the run stops there too.
+    if (!grown && cfg.integrator == sph::Integrator::euler && t >= cfg.t_pulse) {
+      double energy = 0;
+      for (std::size_t I = 0; I < N; ++I)
+        energy += (I == 0 || I + 1 == N ? 0.5 : 1.0) * (cfg.rho * v[I] * v[I] + sigma[I] * sigma[I] / cfg.E);
+      if (energy_after_pulse == 0) energy_after_pulse = energy;
+      grown = energy > 1.5 * energy_after_pulse;
+    }
     if (grown) {
       R.blew_up = true, R.blowup_step = n, R.blowup_time = t;
       break;

@@ -15,6 +15,7 @@
 #include <functional>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -180,18 +181,16 @@ class Output {
     make_parent(path_);
     tmp_ = path_ + ".tmp." + std::to_string(::getpid());
     file_ = std::fopen(tmp_.c_str(), "w");
-    if (!file_) {
-      std::cerr << "cannot write '" << path_ << "': " << std::strerror(errno) << "\n";
-      throw Exit{2};
-    }
-    std::snprintf(pending(), 4096, "%s", tmp_.c_str());
+    if (!file_) throw std::runtime_error("cannot write the output file '" + path_ + "': " + std::strerror(errno));
+    for (slot_ = 0; slot_ < slots && pending(slot_)[0]; ++slot_) {}
+    if (slot_ < slots) std::snprintf(pending(slot_), 4096, "%s", tmp_.c_str());
     for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGSEGV, SIGABRT, SIGFPE, SIGBUS}) std::signal(sig, on_signal);
   }
   Output(const Output&) = delete;
   Output& operator=(const Output&) = delete;
   ~Output() {
     if (file_) std::fclose(file_), std::remove(tmp_.c_str());
-    if (!tmp_.empty()) pending()[0] = 0;
+    if (!tmp_.empty() && slot_ < slots) pending(slot_)[0] = 0;
   }
   void line(const std::string& s) { std::fputs((s + "\n").c_str(), file_ ? file_ : stdout); }
   void row(const std::vector<double>& values, const std::string& prefix = "") {
@@ -207,9 +206,9 @@ class Output {
     const bool ok = std::fclose(file_) == 0;
     file_ = nullptr;
     if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+      const int err = errno;
       std::remove(tmp_.c_str());
-      std::cerr << "cannot write '" << path_ << "': " << std::strerror(errno) << "\n";
-      throw Exit{2};
+      throw std::runtime_error("cannot write the output file '" + path_ + "': " + std::strerror(err));
     }
     return path_;
   }
@@ -217,13 +216,16 @@ class Output {
  private:
   std::string path_, tmp_;
   std::FILE* file_ = nullptr;
+  static constexpr std::size_t slots = 4;  // files a program may have open at once
+  std::size_t slot_ = slots;
 
-  static char* pending() {  // the temporary file a signal must remove (one per program)
-    static char buf[4096];
-    return buf;
+  static char* pending(std::size_t k) {  // the temporary files a signal must remove
+    static char buf[slots][4096];
+    return buf[k];
   }
-  static void on_signal(int sig) {  // remove the temporary file, then die of the same signal
-    if (pending()[0]) ::unlink(pending());
+  static void on_signal(int sig) {  // remove the temporary files, then die of the same signal
+    for (std::size_t k = 0; k < slots; ++k)
+      if (pending(k)[0]) ::unlink(pending(k));
     std::signal(sig, SIG_DFL);
     std::raise(sig);
   }
@@ -274,15 +276,19 @@ inline std::string write_at_particles(Output& out, const std::vector<double>& x,
   return path;
 }
 
-// main()'s frame: runs body, turns Exit and library errors into exit statuses.
-inline int run(const char* program, const std::function<void()>& body) {
+// main()'s frame: runs body, turns Exit and library errors into exit statuses. A library error
+// whose remedy is another smoothing length says which flag sets it (h_flag).
+inline int run(const char* program, const std::function<void()>& body, const std::string& h_flag = "--h-ratio") {
   try {
     body();
     return 0;
   } catch (const Exit& e) {
     return e.status;
   } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
+    std::string what = e.what();
+    if (what.find("larger h") != std::string::npos || what.find("use h <=") != std::string::npos)
+      what += " (h is set by " + h_flag + ")";
+    std::cerr << program << ": " << what << "\n";
     return 2;
   }
 }

@@ -62,5 +62,5 @@ int main(int argc, char** argv) {
       std::fprintf(out.report(), "%8g %14.6g %14.6g %14.6g %14.6g\n", hs[k], e_sph[k].end, e_sph[k].interior, e_cspm[k].end,
                   e_cspm[k].interior);
     if (path != "-") std::printf("wrote %s\n", path.c_str());
-  });
+  }, "--h");
 }

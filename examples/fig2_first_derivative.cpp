@@ -69,7 +69,15 @@ int main(int argc, char** argv) {
     // 3. The three estimates at the particles, each the library's operator applied to u.
     const sph::Vec d_sph = sph::apply(sph::sph_dx(P), ux);           // Eq. 6
     const sph::Vec d_cspm = sph::apply(sph::cspm_dx(P), ux);         // Eq. 10
-    const sph::Vec d_msph = sph::apply(sph::msph_dx_dxx(P).first, ux);  // reference [3]
+    // MSPH needs two neighbours at every particle (h/Δx > 1 on a uniform layout); below that its
+    // column is nan, and the run says so instead of failing the other estimates.
+    sph::Vec d_msph;
+    try {
+      d_msph = sph::apply(sph::msph_dx_dxx(P).first, ux);  // reference [3]
+    } catch (const std::invalid_argument& e) {
+      d_msph.assign(N, NAN);
+      std::fprintf(stderr, "fig2_first_derivative: note: column msph is nan: %s\n", e.what());
+    }
 
     // 4. The paper's virtual points: K more particles beyond each end, continuing the end
     //    spacing. Their u comes from the formula, which is possible only because u is known

@@ -102,7 +102,15 @@ int main(int argc, char** argv) {
     // 3. The three estimates at the particles, each the library's operator applied to u.
     const sph::Vec d_sph = sph::apply(sph::sph_dxx(P), ux);              // Eq. 11
     const sph::Vec d_cspm = sph::apply(sph::cspm_dxx(P, S), ux);         // Eq. 12 (with Eq. 10)
-    const sph::Vec d_msph = sph::apply(sph::msph_dx_dxx(P).second, ux);  // reference [3]
+    // MSPH needs two neighbours at every particle (h/Δx > 1 on a uniform layout); below that its
+    // column is nan, and the run says so instead of failing the other estimates.
+    sph::Vec d_msph;
+    try {
+      d_msph = sph::apply(sph::msph_dx_dxx(P).second, ux);  // reference [3]
+    } catch (const std::invalid_argument& e) {
+      d_msph.assign(N, NAN);
+      std::fprintf(stderr, "fig3_second_derivative: note: column msph is nan: %s\n", e.what());
+    }
 
     // 4. The paper's virtual points: K more particles beyond each end, continuing the end
     //    spacing. Their u comes from the formula, which is possible only because u is known

@@ -25,6 +25,7 @@
 //   --field FILE:  t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact   (the whole bar at t = T/2 + k·L/(2c),
 //                  T the pulse length, k = 0, 1, …: the step nearest each; v in m/s)
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <string>
 
@@ -63,6 +64,9 @@ int main(int argc, char** argv) {
     cli.text("--field", field, "FILE", "also write the whole bar at several times to FILE");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
+    if (!field.empty() && field == output && field != "-")
+      cli.error("--field and --output name the same file '" + field + "': give two files");
+    if (field == "-" && output == "-") cli.error("--field - and --output - would mix two CSVs on standard output");
 
     cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.cfl = cfl, cfg.t_end = t_end;
     cfg.probe = probe, cfg.modes = int(modes);
@@ -94,8 +98,8 @@ int main(int argc, char** argv) {
     // 4. A run that grew stops here, before any file is written.
     if (R.blew_up) {
       std::fprintf(stderr,
-                   "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): |sigma| above %g GPa "
-                   "or not finite.\nLikely cause: %s\n",
+                   "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): |sigma| above %g GPa, "
+                   "not finite, or (forward Euler) the energy 1.5 times its value after the pulse.\nLikely cause: %s\n",
                    R.blowup_step, R.blowup_time * 1e6, cfg.blowup * std::abs(cfg.p0) * 1e-9,
                    bar::blowup_cause(cfg).c_str());
       throw ex::Exit{3};
@@ -108,17 +112,17 @@ int main(int argc, char** argv) {
       if (k % std::size_t(every) == 0 || k + 1 == R.t.size())
         out.row({R.t[k] * 1e6, R.sigma[k] * 1e-9, cfg.modes > 0 ? R.sigma_modal[k] * 1e-9 : NAN,
                  R.sigma_exact[k] * 1e-9});
-    std::string field_path;
+    std::unique_ptr<ex::Output> f;  // the field file, committed only once the history is in place
     if (!field.empty()) {
-      ex::Output f(field);
-      f.line("t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact");
+      f = std::make_unique<ex::Output>(field);
+      f->line("t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact");
       for (const bar::Snapshot& s : R.snapshots)
         for (std::size_t I = 0; I < R.x.size(); ++I)
-          f.row({s.t * 1e6, R.x[I], s.sigma[I] * 1e-9, s.v[I], bar::sigma_images(cfg, R.x[I], s.t) * 1e-9,
-                 bar::v_images(cfg, R.x[I], s.t)});
-      field_path = f.commit();
+          f->row({s.t * 1e6, R.x[I], s.sigma[I] * 1e-9, s.v[I], bar::sigma_images(cfg, R.x[I], s.t) * 1e-9,
+                  bar::v_images(cfg, R.x[I], s.t)});
     }
     const std::string path = out.commit();
+    const std::string field_path = f ? f->commit() : "";
 
     // 6. Summary: the error at the probe against the method of images, over every step.
     std::FILE* r = out.report();

@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g asks for dt = %.6g s, above the predicted "
                              "stability limit of forward Euler 2/rho(kappa D2) = %.6g s; expect growth\n",
                      name.c_str(), cfg.dt_factor, cfg.dt_factor * limit, limit);
+      } else if (cfg.dt_factor > 0.99 && cfg.integrator != sph::Integrator::leapfrog) {
+        std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g is at the predicted limit, which power "
+                             "iteration over-estimates by up to 0.3%%: the highest modes may grow slowly; use 0.99 or less\n",
+                     name.c_str(), cfg.dt_factor);
       }
       results.push_back(rod::run(cfg));
       const rod::Result& R = results.back();

@@ -51,7 +51,7 @@
 //
 // Build and run:   make && ./examples/tradeoff          (the full sweep, about 1.5 min on 2 cores)
 // Sample runs:     ./examples/tradeoff --quick -o -     (under a second: the smoke test)
-//                  ./examples/tradeoff --scene bar --bar-n 101,201,401 --h 1.2 -o out/bar.csv
+//                  ./examples/tradeoff --scene bar --bar-n 101,201,401 --h-ratios 1.2 -o out/bar.csv
 //                  ./examples/tradeoff --scene rod --rod-case insulated
 // Writes CSV:      scene,method,boundary,integrator,n,h_ratio,dt,steps,wall_s,ns_per_particle_step,
 //                  error,blew_up,repeats,t_end   (one row per run; dt, wall_s in s; t_end in s: the
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
     std::vector<double> bar_n = {51, 101, 201, 401, 801, 1601, 3201, 6401};  // particles [-]
     std::vector<double> rod_n = {11, 21, 51, 101, 201, 401, 801};           // particles [-]
     std::vector<double> hs = {1, 1.2, 1.5, 2};                      // smoothing lengths h/Δx [-]
-    double bar_t_end_us = 40;                                       // bar: end of the window [µs]
+    double bar_t_end = 40e-6;                                       // bar: end of the window [s]
     double rod_t = 5e-4;                                            // rod: time of the error [s]
     std::string rod_case = "both-hot";                              // rod: Fig. 5a or 5b
     long literal_max_bar = 201, literal_max_rod = 101;              // literal only up to these n
@@ -155,8 +155,8 @@ int main(int argc, char** argv) {
     cli.choice("--scene", scene, {"bar", "rod", "both"}, "which scene(s) to sweep");
     cli.reals("--bar-n", bar_n, 3, 1e7, "bar: particle counts");
     cli.reals("--rod-n", rod_n, 3, 1e7, "rod: particle counts");
-    cli.reals("--h", hs, 0.5, 10, "smoothing lengths h / dx (cspm and literal)");
-    cli.real("--bar-t-end", bar_t_end_us, 0, 1e6, "bar: end of the run and of the L1 window [microseconds]", true);
+    cli.reals("--h-ratios", hs, 0.5, 10, "smoothing lengths h / dx (cspm and literal)");
+    cli.real("--bar-t-end", bar_t_end, 0, 1, "bar: end of the run and of the L1 window [s]", true);
     cli.real("--rod-t", rod_t, 0, 1e3, "rod: the time at which the largest error is taken [s]", true);
     cli.choice("--rod-case", rod_case, {"both-hot", "insulated"}, "rod: Fig. 5a (both ends hot) or 5b (x = L insulated)");
     cli.integer("--literal-max-bar", literal_max_bar, 0, 10000000, "bar: run literal only for n up to this");
@@ -165,13 +165,16 @@ int main(int argc, char** argv) {
     cli.real("--long", long_s, 0, 1e6, "a run longer than this [s] is timed once");
     cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary table", true);
     cli.reals("--rod-targets", rod_targets, 0, 1e6, "rod: target errors of the summary table", true);
-    cli.flag("--quick", quick, "a small sweep of a few seconds (n <= 101 bar, <= 41 rod; one timing each)");
+    cli.flag("--quick", quick, "a small sweep of a few seconds (n <= 101 bar, <= 41 rod; one timing each); "
+             "other flags still apply on top of it");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
+    // --quick changes the defaults, so it is read first and the other flags apply on top of it.
+    for (int i = 1; i < argc; ++i)
+      if (std::string(argv[i]) == "--quick") {
+        bar_n = {51, 101}, rod_n = {11, 21, 41}, hs = {1, 1.5};
+        literal_max_bar = 51, literal_max_rod = 21, repeats = 1;
+      }
     cli.parse(argc, argv);
-    if (quick) {
-      bar_n = {51, 101}, rod_n = {11, 21, 41}, hs = {1, 1.5};
-      literal_max_bar = 51, literal_max_rod = 21, repeats = 1;
-    }
     const std::vector<std::size_t> bar_sizes = sizes(cli, "--bar-n", bar_n), rod_sizes = sizes(cli, "--rod-n", rod_n);
     const std::string rod_scene = rod_case == "both-hot" ? "rod" : "rod-insulated";
 
@@ -200,7 +203,7 @@ int main(int argc, char** argv) {
               if (method == "literal" && long(n) > literal_max_bar) continue;
               for (double h : method == "fd" ? std::vector<double>{NAN} : hs) {
                 bar::Config cfg;
-                cfg.n = n, cfg.t_end = bar_t_end_us / 1e6, cfg.modes = 0, cfg.integrator = integrator;
+                cfg.n = n, cfg.t_end = bar_t_end, cfg.modes = 0, cfg.integrator = integrator;
                 if (method != "fd") cfg.h_ratio = h;
                 cfg.boundary = std::string(boundary) == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
                 cfg.method = method == "cspm" ? bar::Method::cspm : method == "fd" ? bar::Method::fd : bar::Method::literal;
@@ -286,7 +289,7 @@ int main(int argc, char** argv) {
       }
     };
     char bar_what[160], rod_what[160];
-    std::snprintf(bar_what, sizeof bar_what, "relative L1 error of sigma at mid-bar over [0, %g us]", bar_t_end_us);
+    std::snprintf(bar_what, sizeof bar_what, "relative L1 error of sigma at mid-bar over [0, %g us]", bar_t_end * 1e6);
     std::snprintf(rod_what, sizeof rod_what, "max |T - T_exact| at t = %g s (%s)", rod_t, rod_case.c_str());
     table("bar", bar_targets, bar_what);
     table(rod_scene, rod_targets, rod_what);

@@ -64,7 +64,8 @@ TEST_CASE("an h spanning the whole domain: every particle sees all others and co
   CHECK(P.near(0.5).second == x.size());
   const sph::Vec u_x = sph::apply(sph::cspm_dx(P), sample(x, linear));
   CHECK(max_abs_diff(u_x, sph::Vec(x.size(), -2.0)) < 1e-13);
-  const auto [Dx, Dxx] = sph::msph_dx_dxx(P);
+  const auto M = sph::msph_dx_dxx(P);  // (no structured binding: INFO captures it)
+  const sph::Operator &Dx = M.first, &Dxx = M.second;
   const sph::Vec q = sample(x, quadratic);
   sph::Vec q_x;
   for (double xj : x) q_x.push_back(1 - 8 * xj);

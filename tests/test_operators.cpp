@@ -182,7 +182,8 @@ TEST_CASE("near(x0) returns exactly the particles J with |x_J - x0| < 2h") {
   for (const sph::Particles* P : {&U, &J}) {
     for (int k = -12; k <= 48; ++k) {
       const double x0 = P == &U ? 0.125 * k - 1 : -1.3 + 0.0731 * k;  // beyond both ends too
-      const auto [first, last] = P->near(x0);
+      const auto range = P->near(x0);  // (no structured binding: CHECK_MESSAGE captures it)
+      const std::size_t first = range.first, last = range.second;
       std::size_t expected_first = P->size(), expected_last = 0;
       for (std::size_t j = 0; j < P->size(); ++j)
         if (std::abs(P->x[j] - x0) < 2 * P->h) expected_first = std::min(expected_first, j), expected_last = j + 1;

@@ -364,7 +364,8 @@ TEST_CASE("bar::max_growth_rate: zero with mirror particles, positive with the p
   const double g1 = bar::max_growth_rate(b) * per_transit;
   CHECK_MESSAGE(std::abs(g1) < 0.01, "paper, h = dx: max Re lambda = " << g1 << " c/L");
   const double numpy[][2] = {{1.2, 0.0168}, {2.0, 0.164}};
-  for (const auto& [h_ratio, expected] : numpy) {
+  for (const auto& row : numpy) {
+    const double h_ratio = row[0], expected = row[1];
     b.h_ratio = h_ratio;
     const double g = bar::max_growth_rate(b, 40) * per_dx;
     INFO("paper, h/dx = " << h_ratio << ": max Re lambda = " << g << " c/dx, numpy " << expected);
