@@ -21,6 +21,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "sph.hpp"
+
 namespace ex {
 
 // Thrown to end a program with an exit status after its message is printed; main() catches
@@ -237,6 +239,18 @@ class Output {
     ::mkdir(dir.c_str(), 0777);  // exists already: fine; cannot: fopen reports it
   }
 };
+
+// The paper's virtual points (Figs. 2–3, convergence): K more particles beyond each end,
+// continuing the end spacing, where u is known (only then is this possible); the operator op
+// is built on the extended layout and read back at the original particles x.
+template <class U, class Op>
+std::vector<double> at_virtual(const std::vector<double>& x, double h, std::size_t K, U u, Op op) {
+  const sph::Particles P(sph::with_virtual(x, K), h);
+  std::vector<double> uv;
+  for (double xj : P.x) uv.push_back(u(xj));
+  const std::vector<double> all = sph::apply(op(P), uv);
+  return std::vector<double>(all.begin() + long(K), all.begin() + long(K + x.size()));
+}
 
 // Figs. 2–3: one CSV row per particle, `x,exact,<one column per estimate>`, then a table of
 // each estimate's largest |error| at the two end particles and in the interior (all others),

@@ -45,18 +45,6 @@ struct Estimate {
 
 const double pi = 3.14159265358979323846;
 
-// Builds the operator on x extended by enough virtual points to cover 2h beyond each end,
-// where u is known, and reads it back at the original particles.
-sph::Vec on_virtual(const sph::Vec& x, double h, const std::function<double(double)>& u,
-                    const std::function<sph::Operator(const sph::Particles&)>& op) {
-  const std::size_t K = std::size_t(std::ceil(2 * h / (x[1] - x[0])));
-  const sph::Particles P(sph::with_virtual(x, K), h);
-  sph::Vec uv;
-  for (double xj : P.x) uv.push_back(u(xj));
-  const sph::Vec all = sph::apply(op(P), uv);
-  return sph::Vec(all.begin() + long(K), all.begin() + long(K + x.size()));
-}
-
 std::vector<Estimate> estimates() {
   const auto u2 = [](double x) { return 100 * std::sin(x); };
   const auto u2_x = [](double x) { return 100 * std::cos(x); };
@@ -71,7 +59,9 @@ std::vector<Estimate> estimates() {
     return [=](const sph::Vec& x, double h) { return sph::apply(op(sph::Particles(x, h)), sample(x, u)); };
   };
   auto virt = [=](std::function<double(double)> u, std::function<sph::Operator(const sph::Particles&)> op) {
-    return [=](const sph::Vec& x, double h) { return on_virtual(x, h, u, op); };
+    return [=](const sph::Vec& x, double h) {  // enough virtual points to cover 2h beyond each end
+      return ex::at_virtual(x, h, std::size_t(std::ceil(2 * h / (x[1] - x[0]))), u, op);
+    };
   };
   const auto cspm_abs = [](const sph::Particles& P) { return sph::cspm_dxx(P, sph::Weight::absgrad); };
   const auto cspm_ker = [](const sph::Particles& P) { return sph::cspm_dxx(P, sph::Weight::kernel); };

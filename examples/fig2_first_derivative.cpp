@@ -84,13 +84,7 @@ int main(int argc, char** argv) {
     //    outside [a, b]; Eq. 10 is built on the extended layout and read at the N originals.
     const std::size_t K = std::size_t(virtual_k);
     sph::Vec d_virtual;
-    if (K > 0) {
-      const sph::Particles Pv(sph::with_virtual(x, K), h);
-      sph::Vec uv(Pv.size());
-      for (std::size_t J = 0; J < Pv.size(); ++J) uv[J] = u(Pv.x[J]);
-      const sph::Vec all = sph::apply(sph::cspm_dx(Pv), uv);
-      d_virtual.assign(all.begin() + std::ptrdiff_t(K), all.begin() + std::ptrdiff_t(K + N));
-    }
+    if (K > 0) d_virtual = ex::at_virtual(x, h, K, u, [](const sph::Particles& Pv) { return sph::cspm_dx(Pv); });
 
     // 5. Write one row per particle; print how far each estimate is from 100 cos x.
     sph::Vec exact(N);

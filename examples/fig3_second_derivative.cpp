@@ -117,13 +117,7 @@ int main(int argc, char** argv) {
     //    outside [a, b]; Eq. 12 is built on the extended layout and read at the N originals.
     const std::size_t K = std::size_t(virtual_k);
     sph::Vec d_virtual;
-    if (K > 0) {
-      const sph::Particles Pv(sph::with_virtual(x, K), h);
-      sph::Vec uv(Pv.size());
-      for (std::size_t J = 0; J < Pv.size(); ++J) uv[J] = u(Pv.x[J]);
-      const sph::Vec all = sph::apply(sph::cspm_dxx(Pv, S), uv);
-      d_virtual.assign(all.begin() + std::ptrdiff_t(K), all.begin() + std::ptrdiff_t(K + N));
-    }
+    if (K > 0) d_virtual = ex::at_virtual(x, h, K, u, [S](const sph::Particles& Pv) { return sph::cspm_dxx(Pv, S); });
 
     // 5. Write one row per particle; print how far each estimate is from 12 (x − 0.5)², then
     //    the value CSPM gives at the two ends (the paper's zero with absgrad).
