@@ -8,6 +8,8 @@
 # make clean
 #
 # CXXFLAGS is yours to override (make CXXFLAGS=-O0); the language level and warnings stay on.
+# Build on every core by default (a fresh `make test` compiles a dozen programs and the suite).
+MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
 CXX      ?= g++
 CXXFLAGS ?= -O2 -g
 WARN     := -std=c++17 -Wall -Wextra -pedantic
