@@ -80,55 +80,94 @@ struct Layout {
 //   D = H⁻¹ Q,  H = diag(H_I) > 0,  Q + Qᵀ = B = diag(−1, 0, …, 0, +1),  Q·1 = 0,  D x = 1,
 // i.e. uᵀH(Dv) + (Du)ᵀHv = u_N v_N − u_1 v_1, the discrete ∫ u v_x + u_x v = [u v].
 //
-// Construction (the graph-Laplacian correction of an antisymmetric part, after S. Kwan and
+// Construction (a weighted least-squares correction of an antisymmetric part, after S. Kwan and
 // J. Chan, "A robust first order meshfree method for time-dependent nonlinear conservation
 // laws", 2024, and N. Trask, P. Bochev and M. Perego, "A conservative, consistent, and scalable
-// meshfree mimetic method", 2020; SBP in the sense of J. Glaubitz, J. Nordström and P. Öffner,
-// "Summation-by-parts operators for general function spaces", 2023), on the kernel's neighbour
-// graph (J ~ I when |x_J − x_I| < support), no mirror particles:
+// meshfree mimetic method", 2020; SBP and the moment conditions in the sense of J. Glaubitz,
+// J. Nordström and P. Öffner, "Summation-by-parts operators for general function spaces", 2023),
+// on the kernel's neighbour graph (J ~ I when |x_J − x_I| < support), no mirror particles:
 //   1. the antisymmetric SPH pair terms  S⁰_IJ = −Δx_I Δx_J ∂w_IJ/∂x  (> 0 for J > I);
-//   2. their row sums r_I = Σ_J S⁰_IJ should be t_I = (+½, 0, …, 0, −½) (so that Q·1 = 0 below);
-//      the defect is carried by S_IJ = S⁰_IJ + (λ_I − λ_J) a_IJ, a_IJ = w_IJ Δx_I Δx_J (symmetric,
-//      > 0 on every edge), with λ from the weighted graph Laplacian
-//        (Lλ)_I = Σ_J a_IJ (λ_I − λ_J) = t_I − r_I,   λ_1 = 0 pinned
-//      (L is positive semidefinite with the constants as its null space, the right side sums to
-//      zero; pinning one node leaves an SPD band matrix: banded L = G·diag(d)·Gᵀ, direct, O(N b²),
-//      b the number of neighbours on one side). S stays antisymmetric, its rows now sum to t_I;
+//   2. S = S⁰ + Δ, Δ antisymmetric on the same edges, the smallest correction in the norm
+//      Σ_{I<J} Δ_IJ²/a_IJ (a_IJ = h·w_IJ > 0: near pairs are corrected more than far ones) plus
+//      Σ_I Σ_k μ_k R_Ik², subject to R_I0 = 0, where row I's moments d = x_J − x_I are asked for
+//        R_I0 = Σ_J S_IJ − t_I,  t = (+½, 0, …, 0, −½)       exact: Q·1 = 0 below (hard);
+//        R_I1 = Σ_J S_IJ d/Δx_I − 1                          H_I = Δx_I, the cell (μ_1);
+//        R_I2 = Σ_J S_IJ d²/Δx_I²                            exact for quadratics (μ_2);
+//        R_I3 = Σ_J S_IJ d³/Δx_I³                            the cubic term (μ_3): zero makes
+//                                         a uniform interior fourth order, (−1, 8, 0, −8, 1)/12Δx.
+//      Why these three (docs/findings.md, finding 6): with the row sums alone (μ = 0), H is
+//      whatever the correction leaves, as low as 0.28 Δx_I at jitter 0.45, and such a "light"
+//      particle rattles as the pulse passes, so the error at a probe next to it doubles; the
+//      cubic term removes most of the dispersion of the wide SPH stencil (the ringing behind a
+//      front); the quadratic term is first order on a jittered layout. The three cannot all be
+//      met on a small graph (h/Δx = 1.2 has about 2N edges for up to 4N conditions), so they
+//      are weighed, not imposed: SBP and exactness for linears do not depend on them.
+//      Δ_IJ = a_IJ Σ_k (m_IJ)_k · y, with m_IJ the edge's column of the conditions (+d^k/Δx_I^k in
+//      row I and ∓d^k/Δx_J^k in row J, minus for even k) and y from the band system
+//        (Σ_edges a m mᵀ + diag(1/μ_k)) y = (target − moments of S⁰),   y_{1,0} = 0 pinned
+//      (the row sums' multipliers have the constants as their null space; the rest is positive
+//      definite: band_solve below, O(N (4b)²), b the neighbours on one side);
 //   3. what rounding leaves is cleared gap by gap: row I sums to F_I − F_{I−1}, where
 //      F_I = Σ_{K ≤ I < J} S_KJ is the flux across the gap (x_I, x_{I+1}) and must be ½; each F_I
 //      is summed locally and ½ − F_I added to S_{I,I+1} (subtracted from S_{I+1,I}), so the row
-//      sums hold to a few ε however large N (λ grows like N times the mean defect, and
-//      λ_I − λ_J loses that many digits: at N = 10⁶ step 2 alone leaves ~1e-13);
+//      sums hold to a few ε however large N (y grows like N times the mean defect, and
+//      y_I − y_J loses that many digits: at N = 10⁶ step 2 alone leaves ~1e-13);
 //   4. Q = S + B/2 (Q + Qᵀ = B because S is antisymmetric; Q·1 = S·1 + B·1/2 = 0);
 //   5. exactness for linears, D x = 1, means Q x = H·1: H_I = (Qx)_I = Σ_J Q_IJ (x_J − x_I)
-//      (Q·1 = 0); ≈ Δx_I on a uniform layout (half cells at the ends), and Σ_I H_I = x_N − x_1;
+//      (Q·1 = 0), close to the cell Δx_I (half cells at the ends), and Σ_I H_I = x_N − x_1;
 //   6. D_IJ = Q_IJ / H_I, stored in the rows of sph::neighbour_operator(P).
-// With only nearest neighbours in the support (h/Δx small) this is exactly the textbook SBP
-// operator: (u_{I+1} − u_{I−1})/(x_{I+1} − x_{I−1}) inside, one-sided at the ends, H = Δx_I.
-// Cost: O(N b²) time, O(N b) memory, b the neighbours on one side (b ≤ 10 for h/Δx ≤ 2);
-// about twice Eq. 10's build (N = 10⁶, cubic, h = 1.5Δx: 0.6–2.5 s on a loaded 2-core machine).
+// With only nearest neighbours in the support (h/Δx small) the row sums fix S alone and this is
+// exactly the textbook SBP operator: (u_{I+1} − u_{I−1})/(x_{I+1} − x_{I−1}) inside, one-sided
+// at the ends, H = Δx_I. The weights μ (Weights below) were chosen by a sweep of the bar of
+// Fig. 4 at n = 501: 3 kernels, h/Δx 1 … 3, jitter 0 … 0.45, 24 seeds (the issue's numbers are
+// in docs/findings.md, finding 6).
+// Cost: O(N (4b)²) time, O(N b) memory, b the neighbours on one side (b ≤ 10 for h/Δx ≤ 2).
 // Throws std::invalid_argument naming the particles when two consecutive ones are not
 // neighbours (the graph is cut: h too small for the largest gap) and when some H_I ≤ 0.
-// H ≤ 0 has not been met: over 11250 layouts (cubic, quintic, Wendland C2; h/Δx 0.6 … 3;
-// jitter ≤ 0.49; n = 5 … 1001; 50 seeds) the smallest H_I/Δx_I was 0.28 (cubic, h/Δx = 1.2,
-// jitter 0.49); below h/Δx ≈ 1 the graph test is what fires on a strongly jittered layout.
 // Accuracy: exact for constants and linears at every particle, ends included; on a uniform
-// layout a centred stencil inside (second order; at the ends too, measured), on a jittered one
-// first order (the quadratic term no longer cancels), as any SBP operator exact to degree one.
+// layout fourth order inside where the graph allows (h/Δx ≥ 1), about second at the ends.
 //
 // How a scene uses it (tests/test_sbp.cpp checks this): on the REAL particles only, no mirrors,
 // D_σ = D_v = D, the end values imposed strongly (σ_1 = p(t), v_N = 0 set after each update,
 // the computed rates of those two entries discarded). With zero data,
 // d/dt ½(ρ vᵀHv + σᵀHσ/E) = vᵀQσ + σᵀQv = vᵀ(Q + Qᵀ)σ = v_N σ_N − v_1 σ_1 = 0 exactly: the rows
 // kept form a matrix skew-adjoint in that energy norm, every eigenvalue imaginary.
-// (Through sph::assemble with mirrors, max Re λ came out ≤ 2e-7 c/Δx in the same sweep, but
-// without this identity: the folded rows miss it by ~1e-3 relative, so nothing guarantees it.)
 struct SBP {
   sph::Operator D;  // D = H⁻¹Q on the neighbour windows
   Vec H;            // the diagonal norm, H_I > 0 (≈ Δx_I)
 };
+// The weights μ_1, μ_2, μ_3 of step 2 (all zero: the row sums alone, the first construction).
+struct Weights {
+  double cell = 1e4, quadratic = 10, cubic = 10;
+};
 
-inline SBP sbp(const sph::Particles& P) {
+// Solves K y = r in place for a symmetric positive definite band matrix K of size M, half
+// bandwidth w, stored K(i, i − k) at band[i·(w + 1) + k] (overwritten by its factors
+// K = G·diag(d)·Gᵀ, G unit lower triangular); O(M w²). Throws when a pivot is not positive.
+inline void band_solve(Vec& band, std::size_t M, std::size_t w, Vec& r) {
+  const std::size_t W = w + 1;
+  for (std::size_t i = 0; i < M; ++i) {
+    double* Gi = &band[i * W];  // Gi[k] = G(i, i − k)
+    for (std::size_t k = std::min(w, i); k >= 1; --k) {  // G(i, j), j = i − k, left to right
+      const double* Gj = &band[(i - k) * W];
+      double s = Gi[k];
+      for (std::size_t m = k + 1; m <= std::min(w, i); ++m) s -= Gi[m] * band[(i - m) * W] * Gj[m - k];  // l = i − m: G(i,l) d_l G(j,l)
+      Gi[k] = s / Gj[0];
+    }
+    double d = Gi[0];
+    for (std::size_t k = 1; k <= std::min(w, i); ++k) d -= Gi[k] * Gi[k] * band[(i - k) * W];
+    if (!(d > 0)) throw std::invalid_argument("sbp: the correction's system is singular at unknown " + std::to_string(i));
+    Gi[0] = d;
+  }
+  for (std::size_t i = 0; i < M; ++i)  // G z = r, then y = G⁻ᵀ (z / d)
+    for (std::size_t k = 1; k <= std::min(w, i); ++k) r[i] -= band[i * W + k] * r[i - k];
+  for (std::size_t i = M; i-- > 0;) {
+    r[i] /= band[i * W];
+    for (std::size_t k = 1; k <= w && i + k < M; ++k) r[i] -= band[(i + k) * W + k] * r[i + k];
+  }
+}
+
+inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
   const std::size_t N = P.size();
   const auto where = [&](std::size_t I) { return "particle " + std::to_string(I) + " at x = " + std::to_string(P.x[I]); };
   SBP out{sph::neighbour_operator(P), Vec(N, 0)};
@@ -136,7 +175,7 @@ inline SBP sbp(const sph::Particles& P) {
   // The graph: particle I's neighbours to its right are I + 1 … last[I] − 1; consecutive
   // particles must be neighbours, or no flux can cross the gap between them.
   std::vector<std::size_t> last(N);
-  std::size_t b = 1;  // half bandwidth of L
+  std::size_t b = 1;  // neighbours on one side
   for (std::size_t I = 0; I < N; ++I) {
     last[I] = P.near(P.x[I]).second;
     if (I + 1 < N && last[I] < I + 2)
@@ -145,53 +184,52 @@ inline SBP sbp(const sph::Particles& P) {
                                   std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
     b = std::max(b, last[I] - 1 - I);
   }
-  // 1. S⁰ (upper triangle computed, lower by antisymmetry: exactly antisymmetric), row sums r;
-  //    the Laplacian's band, L(i, i − k) at band[i·(b + 1) + k] for the unknowns λ_1 … λ_{N−1}
-  //    (index i = I − 1; edges to the pinned λ_0 = 0 only add to their diagonal).
-  Vec f(N, 0), band((N - 1) * (b + 1), 0);
-  f[0] = 0.5, f[N - 1] -= 0.5;  // t_I
+  // 2. The multipliers y(I, k), k = 0 … 3, at 4I + k − 1 (y(0, 0) = 0 pinned); K's band holds
+  //    K(i, i − k) at band[i·(w + 1) + k]. An edge's column m couples the 8 conditions of its rows.
+  const double weight[4] = {0, mu.cell, mu.quadratic, mu.cubic};
+  const std::size_t M = 4 * N - 1, w = 4 * b + 3;
+  const auto at = [](std::size_t I, int k) { return 4 * I + std::size_t(k) - 1; };
+  Vec r(M, 0), band(M * (w + 1), 0);
+  struct Entry { std::size_t i; double m; };
+  const auto column = [&](std::size_t I, std::size_t J, Entry* m) {  // returns the entries used
+    const double d = P.x[J] - P.x[I];
+    std::size_t e = 0;
+    if (I > 0) m[e++] = {at(I, 0), 1.0};
+    m[e++] = {at(J, 0), -1.0};
+    double dI = 1, dJ = 1;
+    for (int k = 1; k < 4; ++k) {
+      dI *= d / P.dx[I], dJ *= d / P.dx[J];
+      if (weight[k] > 0) m[e++] = {at(I, k), dI}, m[e++] = {at(J, k), k % 2 ? dJ : -dJ};
+    }
+    return e;
+  };
+  r[at(N - 1, 0)] = -0.5;                            // t_N (t_1 = ½ belongs to the pinned row)
+  for (std::size_t I = 0; I < N; ++I) {
+    for (int k = 1; k < 4; ++k)                     // a condition with weight 0 is left out: y = 0
+      band[at(I, k) * (w + 1)] = weight[k] > 0 ? 1 / weight[k] : 1;
+    if (weight[1] > 0) r[at(I, 1)] = 1;             // the cell: H_I/Δx_I = 1
+  }
+  Entry m[8];
   for (std::size_t I = 0; I < N; ++I)
     for (std::size_t J = I + 1; J < last[I]; ++J) {
-      const double s = -P.dx[I] * P.dx[J] * P.dw_dx(I, J), a = P.w(P.x[I], J) * P.dx[I] * P.dx[J];
+      const double s = -P.dx[I] * P.dx[J] * P.dw_dx(I, J), a = P.h * P.w(P.x[I], J);
       D.at(I, J) = s, D.at(J, I) = -s;
-      f[I] -= s, f[J] += s;  // f = t − r
-      if (I > 0) band[(I - 1) * (b + 1)] += a, band[(J - 1) * (b + 1) + (J - I)] = -a;
-      band[(J - 1) * (b + 1)] += a;
+      const std::size_t e = column(I, J, m);
+      for (std::size_t p = 0; p < e; ++p) {
+        r[m[p].i] -= m[p].m * s;                    // target − moments of S⁰
+        for (std::size_t q = 0; q < e; ++q)
+          if (m[q].i <= m[p].i) band[m[p].i * (w + 1) + (m[p].i - m[q].i)] += a * m[p].m * m[q].m;
+      }
     }
-  // 2. Banded L = G·diag(d)·Gᵀ (G unit lower) in place, then G z = f, λ = G⁻ᵀ (z / d).
-  const std::size_t M = N - 1, W = b + 1;
-  for (std::size_t i = 0; i < M; ++i) {
-    double* Gi = &band[i * W];  // Gi[k] = G(i, i − k)
-    for (std::size_t k = std::min(b, i); k >= 1; --k) {  // G(i, j), j = i − k, left to right
-      const double* Gj = &band[(i - k) * W];
-      double s = Gi[k];
-      for (std::size_t m = k + 1; m <= std::min(b, i); ++m) s -= Gi[m] * band[(i - m) * W] * Gj[m - k];  // l = i − m: G(i,l) d_l G(j,l)
-      Gi[k] = s / Gj[0];
-    }
-    double d = Gi[0];
-    for (std::size_t k = 1; k <= std::min(b, i); ++k) d -= Gi[k] * Gi[k] * band[(i - k) * W];
-    if (!(d > 0)) throw std::invalid_argument("sbp: the graph Laplacian is singular at particle " + std::to_string(i + 1));
-    Gi[0] = d;
-  }
-  Vec lambda(N, 0);  // λ_0 = 0 pinned
-  for (std::size_t i = 0; i < M; ++i) {
-    double s = f[i + 1];
-    for (std::size_t k = 1; k <= std::min(b, i); ++k) s -= band[i * W + k] * lambda[i - k + 1];
-    lambda[i + 1] = s;
-  }
-  for (std::size_t i = M; i-- > 0;) {
-    double s = lambda[i + 1] / band[i * W];
-    for (std::size_t k = 1; k <= b && i + k < M; ++k) s -= band[(i + k) * W + k] * lambda[i + k + 1];
-    lambda[i + 1] = s;
-  }
-  // S = S⁰ + (λ_I − λ_J) a_IJ, and 3. the rounding left in its row sums moved along the
-  // nearest-neighbour edges.
+  band_solve(band, M, w, r);
   for (std::size_t I = 0; I < N; ++I)
     for (std::size_t J = I + 1; J < last[I]; ++J) {
-      const double s = D.at(I, J) + (lambda[I] - lambda[J]) * P.w(P.x[I], J) * P.dx[I] * P.dx[J];
+      double s = D.at(I, J);
+      const std::size_t e = column(I, J, m);
+      for (std::size_t p = 0; p < e; ++p) s += P.h * P.w(P.x[I], J) * m[p].m * r[m[p].i];
       D.at(I, J) = s, D.at(J, I) = -s;
     }
-  // Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
+  // 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
   // whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
   // pair (I, I + 1), the one pair that crosses only that gap, so nothing accumulates along N.
   for (std::size_t I = 0; I + 1 < N; ++I) {

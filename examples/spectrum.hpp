@@ -54,7 +54,8 @@ inline double safe_cfl(const System& S) {
 // boundary data, over `transits` times L/c: leapfrog is time-reversible, so ρ(M) = 1 exactly when
 // the λ are imaginary, and ln ρ(M)/Δt ≥ max Re λ otherwise (at most 3 % above it at this Δt)
 // once the iteration has converged: a slowly growing mode reads low over a short run. v enters
-// M as ρc·v, so that the Euclidean norm is the wave energy. docs/stability.md measures its noise.
+// M as ρc·v and both are weighted by the square root of the particle's cell, so that the
+// Euclidean norm is the wave energy ½ Σ Δx_I (ρv² + σ²/E) (up to a constant). docs/stability.md measures its noise.
 inline double max_growth_rate(Config cfg, double transits = 10) {
   cfg.p0 = 0, cfg.integrator = sph::Integrator::leapfrog;
   cfg.cfl = 0.25 * stable_cfl(cfg);
@@ -62,13 +63,15 @@ inline double max_growth_rate(Config cfg, double transits = 10) {
   const sph::TwoFields F = S.fields();
   const std::size_t N = cfg.n;
   const double Z = cfg.rho * S.c;  // impedance: ρc·v is a stress
-  Vec v(N), sigma(N);
+  Vec v(N), sigma(N), w(N);         // w_I = √(cell_I / mean cell): the energy's weights
+  for (std::size_t I = 0; I < N; ++I)
+    w[I] = std::sqrt((S.x[std::min(I + 1, N - 1)] - S.x[I == 0 ? 0 : I - 1]) / (2 * spacing(cfg)));
   const auto M = [&](const Vec& in, Vec& out) {
-    for (std::size_t I = 0; I < N; ++I) v[I] = in[I] / Z, sigma[I] = in[N + I];
+    for (std::size_t I = 0; I < N; ++I) v[I] = in[I] / (Z * w[I]), sigma[I] = in[N + I] / w[I];
     v.back() = 0, sigma[0] = 0;
     sph::step(cfg.integrator, F, 0, S.dt, v, sigma);
     out.resize(2 * N);
-    for (std::size_t I = 0; I < N; ++I) out[I] = Z * v[I], out[N + I] = sigma[I];
+    for (std::size_t I = 0; I < N; ++I) out[I] = Z * w[I] * v[I], out[N + I] = w[I] * sigma[I];
   };
   const int iterations = int(std::ceil(transits * cfg.L / (2 * S.dt * S.c)));  // M twice per iteration
   return std::log(sph::spectral_radius(M, 2 * N, std::max(iterations, 10))) / S.dt;

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "examples/bar.hpp"
@@ -13,11 +14,17 @@
 #include "sph.hpp"
 
 namespace {
-// max_I |a_I − b_I| / max_I |b_I|
-double rel_diff(const sph::Vec& a, const sph::Vec& b) {
-  double d = 0, s = 0;
-  for (std::size_t I = 0; I < a.size(); ++I) d = std::max(d, std::abs(a[I] - b[I])), s = std::max(s, std::abs(b[I]));
-  return d / s;
+// max_I |a_I − b_I| / T_I, T_I = |out_I| + |k|·Σ_J |D_IJ u_J| the size of the terms row I adds up
+// (the round-off scale: the two sum them in different orders, and they cancel in a derivative;
+// fast::Operator also takes rows whose coefficients agree to 1e-12 relative as one stencil).
+double rel_diff(const sph::Vec& a, const sph::Vec& b, const sph::Operator& D, const sph::Vec& u, double k) {
+  double d = 0;
+  for (std::size_t I = 0; I < a.size(); ++I) {
+    double T = std::abs(b[I]);
+    for (std::size_t j = 0; j < D.width; ++j) T += std::abs(k * D.c[I * D.width + j] * u[D.first[I] + j]);
+    d = std::max(d, std::abs(a[I] - b[I]) / T);
+  }
+  return d;
 }
 sph::Vec field(std::size_t n) {  // a smooth field with no symmetry
   sph::Vec u(n);
@@ -39,8 +46,8 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
         sph::Vec a(cfg.n, 1.0), b(cfg.n, 1.0);
         D->apply_add(u, a, -0.7, 2.5, -1.5);
         const double big = F.apply_add_max(u, b, -0.7, 2.5, -1.5);
-        INFO("layout " << layout.describe() << ", method " << method);
-        CHECK(rel_diff(b, a) < 1e-13);
+        INFO("layout " << layout.describe() << ", method " << std::string(method));
+        CHECK(rel_diff(b, a, *D, u, -0.7) < 2e-12);
         double largest = 0;
         for (double v : b) largest = std::max(largest, std::abs(v));
         CHECK(big == largest);
