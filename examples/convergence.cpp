@@ -24,10 +24,11 @@
 //     measure), and at the last time the relative L1 error of σ over the particles within the
 //     support of an end ("near_ends") and over the rest ("interior"). The pulse is
 //     discontinuous, so no method reaches order 2 here, nor order 1.
-//   Fig. 5 (rod, from N = 11, both cases, ghost and paper ends): the largest |T − T_exact| at
-//     t = 2 ms near the ends (within the support) and in the interior. Expect 2, except the
-//     paper's one-sided insulated end: order 1 (Eq. 10's O(h) slope error, times Eq. 12's
-//     O(1/h), is an O(1) error in T_xx next to an end where nothing pins T).
+//   Fig. 5 (rod, from N = 11, both cases, ghost and paper ends, and sbp applied twice,
+//     fig5_heat --method sbp): the largest |T − T_exact| at t = 2 ms near the ends (within the
+//     support) and in the interior. Expect 2, except the paper's one-sided insulated end: order
+//     1 (Eq. 10's O(h) slope error, times Eq. 12's O(1/h), is an O(1) error in T_xx next to an
+//     end where nothing pins T).
 // --kernel and the layout flags (--graded, --jitter/--seed) apply to every study: each level
 // places its N particles with that layout (a jittered layout is drawn anew at each N from the
 // same seed). On a jittered layout the odd terms no longer cancel inside either: expect order 1
@@ -148,9 +149,9 @@ Errors bar_errors(std::size_t n, const std::string& method, const Setup& setup) 
 }
 
 // Fig. 5: the rod at n particles, largest error at t = 2 ms near the ends and inside.
-Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup) {
+Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const char* method) {
   rod::Config cfg;
-  cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
+  cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3}, cfg.method = method;
   cfg.kernel = setup.kernel, cfg.layout = setup.layout;
   const rod::Result R = rod::run(cfg);
   if (R.blew_up) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
@@ -234,19 +235,21 @@ int main(int argc, char** argv) {
         cfg.n = n;
         return 2 * double(n) * (double(bar::steps_to(cfg)) + 1000);
       };
-      const auto rod_study = [&](const char* figure, const char* method, Case ends, Boundary boundary) {
-        studies.push_back({figure, method, 11, sl, 0,
-                           [ends, boundary, setup](std::size_t n) { return rod_errors(n, ends, boundary, setup); },
+      const auto rod_study = [&](const char* figure, const char* name, Case ends, Boundary boundary, const char* method) {
+        studies.push_back({figure, name, 11, sl, 0,
+                           [ends, boundary, setup, method](std::size_t n) { return rod_errors(n, ends, boundary, setup, method); },
                            rod_cost(ends, boundary)});
       };
       studies.push_back({"fig4", "cspm_ghost", 51, sl, 0,
                          [setup](std::size_t n) { return bar_errors(n, "cspm", setup); }, bar_cost});
       studies.push_back({"fig4", "sbp", 51, sl, 0, [setup](std::size_t n) { return bar_errors(n, "sbp", setup); },
                          bar_cost});
-      rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost);
-      rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper);
-      rod_study("fig5b", "cspm_ghost", Case::insulated, Boundary::ghost);
-      rod_study("fig5b", "cspm_paper", Case::insulated, Boundary::paper);
+      rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");
+      rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper, "cspm");
+      rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");  // sbp twice, its own ends
+      rod_study("fig5b", "cspm_ghost", Case::insulated, Boundary::ghost, "cspm");
+      rod_study("fig5b", "cspm_paper", Case::insulated, Boundary::paper, "cspm");
+      rod_study("fig5b", "sbp", Case::insulated, Boundary::ghost, "sbp");
     }
 
     // 3. The work, estimated before the first level: the sum of every level's cost; the CSV's

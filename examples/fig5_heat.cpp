@@ -17,11 +17,16 @@
 // (--times 1e6 with --dt-factor 1e-3, --dt-factor 1e-9) is refused with status 2, a run estimated
 // above 10 s is announced; --progress shows how far it has got. --times may repeat a time and
 // need not be sorted: each distinct time is written once, in increasing order.
+// Off the lattice (--jitter J --seed S) Eq. 12 stays stable but stops converging (its Eq. 10
+// slope error times O(1/h): docs/findings.md, finding 6); --method fd converges at order 2,
+// --method sbp (the summation-by-parts first derivative twice, energy-decreasing by
+// construction) at about order 1.
 //
 // Build and run:   make && ./examples/fig5_heat
 // Sample runs:     ./examples/fig5_heat --case insulated --boundary paper -o out/fig5_paper.csv
 //                  ./examples/fig5_heat --n 21 --times 0.001,0.01 -o -
 //                  ./examples/fig5_heat --dt-factor 1.05     (stops: exit status 3)
+//                  ./examples/fig5_heat --jitter 0.3 --seed 1 --method fd
 // Writes CSV:      case,t,x,T,T_exact   (one row per case, output time and particle)
 #include <algorithm>
 #include <cmath>
@@ -59,9 +64,11 @@ int main(int argc, char** argv) {
     cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog"},
                "forward Euler; symplectic = forward Euler for one field; leapfrog = Richardson's two-step scheme");
     cli.choice("--boundary", boundary, {"paper", "ghost"},
-               "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles");
+               "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp closes its ends itself)");
     cli.choice("--weight", weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
-    cli.choice("--method", method, {"cspm", "fd"}, "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences");
+    cli.choice("--method", method, {"cspm", "fd", "sbp"},
+               "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp = the summation-by-parts "
+               "first derivative applied twice");
     ex::EstimateFlags est;
     est.add(cli);
     bool progress = false;
@@ -185,7 +192,8 @@ int main(int argc, char** argv) {
     // 6. Summary: the largest error against the exact solution at each output time.
     std::FILE* r = out.report();
     std::fprintf(r, "Fig. 5: %zu particles (%s), h = %g dx, %s kernel, %s weight, %s ends, %s, %s\n", cfg.n,
-                 cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name, weight.c_str(), boundary.c_str(),
+                 cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name, weight.c_str(),
+                 method == "sbp" ? "summation-by-parts" : boundary.c_str(),
                  integrator.c_str(), method.c_str());
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const rod::Result& R = results[k];

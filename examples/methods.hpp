@@ -254,6 +254,31 @@ inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
 }
 inline sph::Operator sbp_dx(const sph::Particles& P) { return sbp(P).D; }
 
+// sbp applied twice, for a second derivative: D·Z·D, Z the identity but for the last entry,
+// zeroed when the right end is insulated (its slope is the datum 0: the flux (D T)_N = 0 enters
+// the outer D). With the end values imposed strongly, ½ TᵀHT then only decreases:
+// d/dt ½ TᵀHT = Tᵀ Q (Z D T) = [T (Z D T)] at the ends − (D T)ᵀ H Z (D T) ≤ 0, and the boundary
+// term vanishes (T_1 and a hot T_N held, or the insulated flux zero). Width about 2w − 1.
+inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right) {
+  const sph::Operator D = sbp_dx(P);
+  const std::size_t N = D.rows(), w = D.width;
+  std::vector<std::size_t> first(N);
+  std::size_t W = 1;  // the widest span of columns a row of D·D reaches
+  for (std::size_t I = 0; I < N; ++I) {
+    first[I] = D.first[D.first[I]];
+    W = std::max(W, D.first[D.first[I] + w - 1] + w - first[I]);
+  }
+  for (std::size_t I = 0; I < N; ++I) first[I] = std::min(first[I], N - W);
+  sph::Operator D2(first, W);
+  for (std::size_t I = 0; I < N; ++I)
+    for (std::size_t k = 0; k < w; ++k) {
+      const std::size_t K = D.first[I] + k;
+      if (insulated_right && K == N - 1) continue;  // (D T)_N = 0
+      for (std::size_t j = 0; j < w; ++j) D2.at(I, D.first[K] + j) += D.c[I * w + k] * D.c[K * w + j];
+    }
+  return D2;
+}
+
 // The first-derivative methods a scene offers by name (--method).
 inline const std::vector<std::string>& dx_names() {
   static const std::vector<std::string> names = {"cspm", "fd", "sbp"};

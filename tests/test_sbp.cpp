@@ -16,7 +16,9 @@
 //      integrator's O((cΔt/Δx)²) wobble, where Eq. 10 with mirrors grows without bound;
 //   4. accuracy on u = 100 sin x, [0, π]: second order inside and at the ends on a uniform
 //      layout, no worse than Eq. 10 there; converging on a jittered one;
-//   5. bad input (a neighbour graph cut by a gap wider than the support) gives the documented error.
+//   5. bad input (a neighbour graph cut by a gap wider than the support) gives the documented error;
+//   7. sbp applied twice (methods::sbp_dxx, the rod's --method sbp): exact zero on constants and
+//      linears, and H·(D Z D) symmetric and non-positive on the unknowns, so the rod only cools.
 //
 //   6. the issue's acceptance check, on the hardest layouts of a sweep: the bar of Fig. 4 at
 //      n = 501 stays bounded and its relative L1 at mid-bar over 150 µs is ≤ 0.35; H is within
@@ -354,4 +356,44 @@ TEST_CASE("sbp: a gap wider than the support cuts the neighbour graph: the docum
   const sph::Particles Q(sph::uniform_layout(0, 1, 11), 0.15);
   const Vec a = methods::dx_builder("sbp")(Q).apply(Q.x), b = methods::sbp_dx(Q).apply(Q.x);
   CHECK(a == b);
+}
+
+TEST_CASE("sbp applied twice (rod, Fig. 5): D·D·1 = 0 and D·D·x = 0, H·(D Z D) symmetric and non-positive on the unknowns") {
+  // The identity behind sbp_dxx: H D = Q and Q = B − Qᵀ give H·(D Z D) = B Z D − Dᵀ H Z D. Rows
+  // 1 and N of B Z D are the end rows, whose values are prescribed (or, insulated, (Z D)_N = 0),
+  // so on the unknown rows H·K = −Dᵀ H Z D: symmetric, non-positive, real eigenvalues ≤ 0.
+  for (const Layout& L : layouts(0, 1, 41))
+    for (bool insulated : {false, true}) {
+      CAPTURE(L.name);
+      CAPTURE(insulated);
+      const std::size_t n = L.x.size();
+      const sph::Particles P(L.x, 1.5 * sph::mean_spacing(L.x));
+      const methods::SBP S = methods::sbp(P);
+      const Vec K = dense(methods::sbp_dxx(P, insulated));
+      const std::size_t last = insulated ? n : n - 1;  // unknown rows 1 … last − 1 (0-based)
+      double big = 0, asym = 0;
+      for (std::size_t I = 1; I < last; ++I)
+        for (std::size_t J = 1; J < last; ++J) {
+          big = std::max(big, std::abs(S.H[I] * K[I * n + J]));
+          asym = std::max(asym, std::abs(S.H[I] * K[I * n + J] - S.H[J] * K[J * n + I]));
+        }
+      CHECK(asym <= 1e-11 * big);
+      std::mt19937 gen(3);
+      std::uniform_real_distribution<double> u(-1, 1);
+      for (int trial = 0; trial < 5; ++trial) {  // Tᵀ H K T ≤ 0 with the end values zero
+        Vec T(n);
+        for (std::size_t I = 1; I < last; ++I) T[I] = u(gen);
+        double q = 0, scale = 0;
+        for (std::size_t I = 1; I < last; ++I)
+          for (std::size_t J = 0; J < n; ++J) q += T[I] * S.H[I] * K[I * n + J] * T[J], scale += std::abs(T[I] * S.H[I] * K[I * n + J] * T[J]);
+        CHECK(q <= 1e-12 * scale);
+      }
+      if (!insulated)  // constants and linears have zero second derivative, at every row
+        for (std::size_t I = 0; I < n; ++I) {
+          double one = 0, lin = 0, terms = 0;
+          for (std::size_t J = 0; J < n; ++J) one += K[I * n + J], lin += K[I * n + J] * L.x[J], terms += std::abs(K[I * n + J]);
+          CHECK(std::abs(one) <= 1e-11 * terms);
+          CHECK(std::abs(lin) <= 1e-11 * terms);
+        }
+    }
 }
