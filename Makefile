@@ -15,7 +15,7 @@ CXXFLAGS ?= -O2 -g
 WARN     := -std=c++17 -Wall -Wextra -pedantic
 FLAGS     = $(WARN) $(CXXFLAGS)
 
-EXAMPLES := $(patsubst %.cpp,%,$(wildcard examples/*.cpp))
+EXAMPLES := $(filter-out examples/pages,$(patsubst %.cpp,%,$(wildcard examples/*.cpp)))
 TEST_SRC := $(wildcard tests/*.cpp)
 TEST_OBJ := $(TEST_SRC:.cpp=.o)
 FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4_stress_wave fig5_heat
@@ -26,8 +26,12 @@ all: $(EXAMPLES) tests/run_tests
 sph.o: sph.cpp sph.hpp
 	$(CXX) $(FLAGS) -c $< -o $@
 
-examples/%: examples/%.cpp sph.o sph.hpp $(wildcard examples/*.hpp)
-	$(CXX) $(FLAGS) -I. $< sph.o -o $@
+# Every program also links examples/pages.o: large blocks on huge pages (see that file).
+examples/pages.o: examples/pages.cpp
+	$(CXX) $(FLAGS) -c $< -o $@
+
+examples/%: examples/%.cpp sph.o examples/pages.o sph.hpp $(wildcard examples/*.hpp)
+	$(CXX) $(FLAGS) -I. $< sph.o examples/pages.o -o $@
 
 # doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
 doctest:
@@ -73,5 +77,5 @@ sanitize: | doctest
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o $(TEST_OBJ) tests/run_tests $(EXAMPLES)
+	rm -f sph.o examples/pages.o $(TEST_OBJ) tests/run_tests $(EXAMPLES)
 	rm -rf out build-san plots

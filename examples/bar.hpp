@@ -115,18 +115,23 @@ struct Modal {
 // ---------------------------------------------------------------------------------------
 // The two derivatives of Eq. 13 on the scene's particles, the chosen method with the chosen
 // ends: D_σ for σ_,x (its datum p(t) at x = 0) and D_v for v_,x (its datum 0 at x = L). With
-// mirrors, one build folded twice: σ odd about p(t) | even, v even | odd about 0. The paper's
+// mirrors they differ in the folds: σ odd about p(t) | even, v even | odd about 0. The paper's
 // one-sided rows, and sbp, which closes its ends itself (summation by parts on the real
-// particles with the end values imposed keeps the energy exactly; mirrors would not).
-inline std::pair<sph::Operator, sph::Operator> derivatives(const Config& cfg, const Vec& x) {
+// particles with the end values imposed keeps the energy exactly; mirrors would not), give one
+// operator for both.
+enum class Field { sigma, v };
+inline bool one_operator(const Config& cfg) { return cfg.boundary == Boundary::paper || cfg.method == "sbp"; }
+inline sph::Operator derivative(const Config& cfg, const Vec& x, Field f) {
   const sph::Builder D = methods::dx_builder(cfg.method);
   const double h = cfg.h_ratio * spacing(cfg);
-  if (cfg.boundary == Boundary::paper || cfg.method == "sbp") {
-    sph::Operator one_sided = D(sph::Particles(x, h, cfg.kernel));
-    return {one_sided, one_sided};
-  }
+  if (one_operator(cfg)) return D(sph::Particles(x, h, cfg.kernel));
   using sph::Reflect;
-  return sph::assemble(D, x, h, cfg.kernel, {Reflect::odd, Reflect::even}, {Reflect::even, Reflect::odd});
+  return f == Field::sigma ? sph::assemble(D, x, h, cfg.kernel, Reflect::odd, Reflect::even)
+                           : sph::assemble(D, x, h, cfg.kernel, Reflect::even, Reflect::odd);
+}
+inline std::pair<sph::Operator, sph::Operator> derivatives(const Config& cfg, const Vec& x) {
+  sph::Operator D_sigma = derivative(cfg, x, Field::sigma);
+  return {D_sigma, one_operator(cfg) ? D_sigma : derivative(cfg, x, Field::v)};
 }
 
 // The assembled semi-discrete system of Eq. 13, built once (the particles do not move).
@@ -141,9 +146,15 @@ class System {
 
   explicit System(const Config& cfg_)
       : cfg(cfg_), c(wave_speed(cfg_)), dt(time_step(cfg_)), x(cfg_.layout.on(0, cfg_.L, cfg_.n)) {
-    auto [D_sigma, D_v] = derivatives(cfg, x);
-    const double g_v = sph::gershgorin_bound(D_sigma.scale(1 / cfg.rho)), g_sigma = sph::gershgorin_bound(D_v.scale(cfg.E));
-    A_v = fast::Operator(D_sigma), A_sigma = fast::Operator(D_v);
+    // One operator at a time, each kept only in its fast form: at 10⁶ particles a full operator
+    // is 48 MB, so the peak holds one of them, not two.
+    sph::Operator D = derivative(cfg, x, Field::sigma);
+    const double g_v = sph::gershgorin_bound(D.scale(1 / cfg.rho));
+    A_v = fast::Operator(D);
+    if (!one_operator(cfg)) D = sph::Operator(), D = derivative(cfg, x, Field::v);  // the first freed before
+    D.scale(one_operator(cfg) ? cfg.rho * cfg.E : cfg.E);                          // D_v·E
+    const double g_sigma = sph::gershgorin_bound(D);
+    A_sigma = fast::Operator(D);
     omega_bound = std::sqrt(g_v * g_sigma);  // ρ(M)² = ρ(M²) ≤ ‖A_v A_σ‖∞ for M = [[0, A_v], [A_σ, 0]]
   }
   System(const System&) = delete;  // fields() refers to *this

@@ -37,7 +37,10 @@
 // moved); run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
 // 10⁷ (at 10⁷ the arrays no longer fit in any cache); and for the whole program, whether its time per particle-step at 10⁶ stays near that at
 // 10⁴ (work done once per run, such as a power iteration or building operators, shows up as a
-// ratio that grows when the steps shrink), and its bytes per particle.
+// ratio that grows when the steps shrink), and its bytes per particle. Every program links
+// examples/pages.cpp (large blocks on huge pages): without it, the first touch of the ~70 MB a
+// 10⁶-particle build writes can cost more than the build's arithmetic on a virtual machine
+// (4 kB page faults), and that shows up here as a whole-program ratio that grows with n.
 //
 // The work is estimated before any timing (examples/work.hpp: refused when it cannot fit in
 // memory, announced above ~10 s); --progress counts the timings off as they finish. The tables
