@@ -20,7 +20,8 @@
 //                     bookkeeping at every level (growth test, probe, exact solution);
 //        cspm-march — the same march without the bookkeeping (sph::march, a level that does
 //                     nothing): run minus march is what the bookkeeping costs;
-//        fd-run, fd-march — the same two with method fd (three-point differences).
+//        fd-run, fd-march — the same two with method fd (three-point differences);
+//        sbp-run    — bar::run with method sbp (the summation-by-parts operator, its own ends).
 //      fused and cspm-march must end on the same σ to round-off; the output says how close.
 //      Building bar::System is timed apart (the build column).
 //   2. The whole program a user runs: examples/fig4_stress_wave --n N (otherwise its defaults)
@@ -31,7 +32,7 @@
 //      (getrusage RUSAGE_CHILDREN ru_maxrss, the children run in increasing N). A child that
 //      takes longer than --long seconds is timed once.
 //
-// What to look at: the ratios cspm-run / fused and fd-run / fused at every n (how far the
+// What to look at: the ratios cspm-run / fused, fd-run / fused and sbp-run / fused at every n (how far the
 // program's march is from the hand-written loop; the fused loop reads two arrays and writes
 // two per step, so at large n it runs at the memory bandwidth and the ratio is about bytes
 // moved); run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
@@ -164,7 +165,7 @@ struct Fused {
 // One size of the march experiment: the fused loop and the program's systems (cspm, fd), built once.
 struct Size {
   std::size_t n, steps;
-  std::unique_ptr<bar::System> cspm, fd;
+  std::unique_ptr<bar::System> cspm, fd, sbp;
   std::unique_ptr<Fused> fused;
   double build_s = 0;  // building bar::System for cspm [s]
   Vec sigma_march;     // σ after cspm-march's steps, to compare with fused
@@ -176,6 +177,8 @@ struct Size {
     build_s = seconds_since(t0);
     c.method = "fd";
     fd = std::make_unique<bar::System>(c);
+    c.method = "sbp";
+    sbp = std::make_unique<bar::System>(c);
     c.method = "cspm";
     fused = std::make_unique<Fused>(c);
   }
@@ -320,16 +323,16 @@ int main(int argc, char** argv) {
     // The work, estimated before any timing, in particle-steps at about 3 ns each (the marches
     // measured here run at 2–3 ns; a build of bar::System costs about 170 of them per particle,
     // the whole program about 230 per particle beyond its steps). Memory: every size of the march
-    // is built before the timings and kept (about 110 B per particle: positions, the two systems'
+    // is built before the timings and kept (about 160 B per particle: positions, the three systems'
     // state, the fused arrays, the march's own v and σ); the whole-program children run first, one
     // at a time (about 120 B per particle, fig4_stress_wave's own estimate).
     ex::Work estimate;
     estimate.ns = 3;
-    constexpr double variants = 5;
+    constexpr double variants = 6;
     double march_memory = 0, child_memory = 0, timings = 0;
     for (std::size_t n : ns) {
-      estimate.particle_steps += variants * double(repeats) * double(n) * double(steps_for(n)) + 2 * 170 * double(n);
-      march_memory += 110 * double(n), timings += variants * double(repeats);
+      estimate.particle_steps += variants * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
+      march_memory += 160 * double(n), timings += variants * double(repeats);
       estimate.rows += variants;
     }
     for (const WholeRun& run : whole_runs) {
@@ -398,24 +401,25 @@ int main(int argc, char** argv) {
     // 3. The march: every size built first, then every size and variant timed in turn per repeat.
     std::vector<std::unique_ptr<Size>> S;
     for (std::size_t n : ns) S.push_back(std::make_unique<Size>(base, n, steps_for(n)));
-    const char* names[] = {"fused", "cspm-run", "cspm-march", "fd-run", "fd-march"};
-    constexpr int V = 5;
+    const char* names[] = {"fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run"};
+    constexpr int V = 6;
     std::vector<std::function<void()>> tasks;
-    std::vector<bar::Result> results(S.size() * 2);
+    std::vector<bar::Result> results(S.size() * 3);
     for (std::size_t i = 0; i < S.size(); ++i) {
       Size& s = *S[i];
       tasks.push_back([&s] { s.fused->march(s.steps); });
-      tasks.push_back([&s, &results, i] { results[2 * i] = bar::run(*s.cspm, s.steps); });
+      tasks.push_back([&s, &results, i] { results[3 * i] = bar::run(*s.cspm, s.steps); });
       tasks.push_back([&s] { s.sigma_march = Size::march(*s.cspm, s.steps); });
-      tasks.push_back([&s, &results, i] { results[2 * i + 1] = bar::run(*s.fd, s.steps); });
+      tasks.push_back([&s, &results, i] { results[3 * i + 1] = bar::run(*s.fd, s.steps); });
       tasks.push_back([&s] { Size::march(*s.fd, s.steps); });
+      tasks.push_back([&s, &results, i] { results[3 * i + 2] = bar::run(*s.sbp, s.steps); });
     }
     const std::vector<double> t = medians(tasks, int(repeats), tick);
     std::fprintf(r, "1. the march of the bar (uniform, h/dx = %g, leapfrog, ghost ends), %.3g particle-steps per size and\n"
                  "   variant (at least %ld steps), ns per particle-step (median of %ld); ratios to fused at the same n\n"
-                 "   %8s %6s | %6s %8s %10s %6s %8s | %8s %8s %8s %8s | %9s %8s\n", base.h_ratio, work, min_steps, repeats, "n",
-                 "steps", "fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "cspm-run", "fd-run", "cspm-mch",
-                 "fd-march", "|diff|", "build");
+                 "   %8s %6s | %6s %8s %10s %6s %8s %7s | %8s %8s %8s %8s %8s | %9s %8s\n", base.h_ratio, work, min_steps,
+                 repeats, "n", "steps", "fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run", "cspm-run",
+                 "fd-run", "cspm-mch", "fd-march", "sbp-run", "|diff|", "build");
     std::vector<std::array<double, V>> ns_ps(S.size());
     double worst_diff = 0;
     for (std::size_t i = 0; i < S.size(); ++i) {
@@ -425,12 +429,13 @@ int main(int argc, char** argv) {
       for (int k = 0; k < V; ++k) ns_ps[i][k] = t[V * i + k] / (double(s.n) * double(s.steps)) * 1e9;
       for (int k = 0; k < V; ++k)
         record("march", names[k], s.n, s.steps, t[V * i + k], ns_ps[i][k] / ns_ps[i][0], NAN, k == 2 ? diff : NAN);
-      if (results[2 * i].steps != s.steps || results[2 * i].blew_up)
-        throw std::runtime_error("bar::run did not take the steps asked for at n = " + std::to_string(s.n));
+      for (int m = 0; m < 3; ++m)
+        if (results[3 * i + m].steps != s.steps || results[3 * i + m].blew_up)
+          throw std::runtime_error("bar::run did not take the steps asked for at n = " + std::to_string(s.n));
       const auto& v = ns_ps[i];
-      std::fprintf(r, "   %8zu %6zu | %6.2f %8.2f %10.2f %6.2f %8.2f | %7.2fx %7.2fx %7.2fx %7.2fx | %9.2g %7.2gs\n", s.n,
-                   s.steps, v[0], v[1], v[2], v[3], v[4], v[1] / v[0], v[3] / v[0], v[2] / v[0], v[4] / v[0], diff,
-                   s.build_s);
+      std::fprintf(r, "   %8zu %6zu | %6.2f %8.2f %10.2f %6.2f %8.2f %7.2f | %7.2fx %7.2fx %7.2fx %7.2fx %7.2fx | %9.2g %7.2gs\n",
+                   s.n, s.steps, v[0], v[1], v[2], v[3], v[4], v[5], v[1] / v[0], v[3] / v[0], v[2] / v[0], v[4] / v[0],
+                   v[5] / v[0], diff, s.build_s);
     }
     std::fprintf(r, "   |diff|: largest |sigma_cspm-march - sigma_fused| / |p0| after the same steps; build: bar::System "
                  "(cspm), once.\n");
@@ -465,6 +470,8 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][1] / ns_ps[i][0]);
     std::fprintf(r, "\n  fd-run / fused:  ");
     for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][3] / ns_ps[i][0]);
+    std::fprintf(r, "\n  sbp-run / fused: ");
+    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][5] / ns_ps[i][0]);
     double lo = 1e300, hi = 0;
     for (std::size_t i = 0; i < S.size(); ++i) lo = std::min(lo, ns_ps[i][1]), hi = std::max(hi, ns_ps[i][1]);
     std::fprintf(r, "\n  cspm-run ns per particle-step from n = %zu to %zu: %.3g to %.3g (max/min %.2f)\n", S.front()->n,

@@ -3,13 +3,15 @@
 // An sph::Operator stores every row's coefficients, so a step streams them all from memory:
 // at 10⁶ particles that, not the arithmetic, is the cost. On a uniform layout the interior
 // rows are one stencil shifted (up to the rounding of the positions), so fast::Operator keeps
-// the longest such run of rows once, as a loop with a width fixed at compile time, and the
-// other rows (the ends, or every row of an irregular layout) as they were. Its result differs
-// from the sph::Operator's by round-off; tests/test_fast.cpp checks both properties.
+// the longest such run of rows once, as a loop with a width fixed at compile time (and, for an
+// antisymmetric stencil, half the multiplications), and the other rows (the ends, or every row
+// of an irregular layout) as they were, in loops of fixed width too. Its result differs from
+// the sph::Operator's by round-off; tests/test_fast.cpp checks both properties.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
 #include <vector>
 
 #include "sph.hpp"
@@ -22,34 +24,60 @@ class Operator {
  public:
   Operator() = default;
   explicit Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(D.bL), bR_(D.bR) {
-    // The longest run of rows I whose window starts at I + offset with the same coefficients.
-    const auto same = [&](std::size_t I, std::size_t J) {
-      if (long(D.first[I]) - long(I) != long(D.first[J]) - long(J)) return false;
-      double scale = 0, diff = 0;
+    // Positions a + (b − a)i/(n − 1) carry a rounding of ε·|x| against a spacing |x|/n, so the
+    // rows of a uniform layout differ by a few ε·n: that much is still "the same stencil".
+    const double tolerance = std::max(1e-12, 16 * 2.220446049250313e-16 * double(n_));
+    // Each row on the centred window I − r … I + r (r = (width − 1)/2): the neighbour search
+    // takes a particle at exactly the support's distance in or out as the rounding of its
+    // position falls, so windows start at I − r or one later, with a coefficient of ~0 at the
+    // far end (the kernel vanishes there). A row with anything but ~0 outside, or whose window
+    // leaves the particles, has no centred form.
+    const std::size_t r = width_ / 2;
+    Vec centred(width_);
+    const auto centre = [&](std::size_t I, Vec& out) {
+      if (width_ % 2 == 0 || I < r || I + r >= n_) return false;
+      double scale = 0;
+      for (std::size_t k = 0; k < width_; ++k) scale = std::max(scale, std::abs(D.c[I * width_ + k]));
+      std::fill(out.begin(), out.end(), 0.0);
       for (std::size_t k = 0; k < width_; ++k) {
-        scale = std::max(scale, std::abs(D.c[J * width_ + k]));
-        diff = std::max(diff, std::abs(D.c[I * width_ + k] - D.c[J * width_ + k]));
+        const long d = long(D.first[I] + k) - long(I);  // column − row
+        const double v = D.c[I * width_ + k];
+        if (std::labs(d) <= long(r)) out[std::size_t(d + long(r))] = v;
+        else if (std::abs(v) > tolerance * scale) return false;
       }
-      // Positions a + (b − a)i/(n − 1) carry a rounding of ε·|x| against a spacing |x|/n, so the
-      // rows of a uniform layout differ by a few ε·n: that much is still "the same stencil".
-      return diff <= std::max(1e-12, 16 * 2.220446049250313e-16 * double(n_)) * scale;
+      return true;
     };
+    // The longest run of rows whose centred forms agree (to the tolerance) with its first row's.
+    Vec ref(width_);
     for (std::size_t I = 0; I < n_;) {
       std::size_t J = I + 1;
-      while (J < n_ && same(J, I)) ++J;
+      if (centre(I, ref)) {
+        double scale = 0;
+        for (double v : ref) scale = std::max(scale, std::abs(v));
+        for (; J < n_ && centre(J, centred); ++J) {
+          double diff = 0;
+          for (std::size_t k = 0; k < width_; ++k) diff = std::max(diff, std::abs(centred[k] - ref[k]));
+          if (diff > tolerance * scale) break;
+        }
+      }
       if (J - I > run_last_ - run_first_) run_first_ = I, run_last_ = J;
       I = J;
     }
     if (run_last_ - run_first_ < 3) run_first_ = run_last_ = 0;
     if (run_last_ > run_first_) {
-      offset_ = long(D.first[run_first_]) - long(run_first_);
-      stencil_.assign(D.c.begin() + long(run_first_ * width_), D.c.begin() + long((run_first_ + 1) * width_));
-      // A first derivative on a uniform layout is antisymmetric about its centre, c_{−k} = −c_k:
-      // then Σ c_k (u_{I+k} − u_{I−k}) takes half the multiplications (what a hand-written loop does).
+      offset_ = -long(r);
+      stencil_.assign(width_, 0.0);
+      centre(run_first_, stencil_);  // nearest x = 0 of the run: its positions carry the least rounding
+      // A first derivative on a uniform layout is antisymmetric about its centre, c_{−k} = −c_k
+      // (to the same rounding): then Σ c_k (u_{I+k} − u_{I−k}) takes half the multiplications
+      // (what a hand-written loop does), with c_k the mean of the two.
       double scale = 0, asym = 0;
       for (std::size_t k = 0; k < width_; ++k)
         scale = std::max(scale, std::abs(stencil_[k])), asym = std::max(asym, std::abs(stencil_[k] + stencil_[width_ - 1 - k]));
-      odd_ = width_ % 2 == 1 && asym <= 1e-12 * scale;
+      odd_ = asym <= tolerance * scale;
+      if (odd_)
+        for (std::size_t k = 0; k < width_ / 2; ++k)
+          stencil_[width_ - 1 - k] = (stencil_[width_ - 1 - k] - stencil_[k]) / 2, stencil_[k] = -stencil_[width_ - 1 - k];
     }
     for (std::size_t I = 0; I < n_; ++I) {  // the other rows, as they are
       if (I >= run_first_ && I < run_last_) continue;
@@ -79,6 +107,7 @@ class Operator {
   Vec bL_, bR_;
 
   static double checked(double v) { return v - v == 0 ? std::abs(v) : NAN; }  // |v|, nan unless finite
+  static double join(double a, double b) { return a == a && b == b ? std::max(a, b) : NAN; }  // max, nan kept
 
   template <bool track>
   double add(const Vec& u, Vec& out, double a, double gL, double gR) const {
@@ -92,18 +121,38 @@ class Operator {
       case 14: big = run<7, false, track>(u, out, a); break;
       default: big = run<0, false, track>(u, out, a);
     }
-    for (std::size_t e = 0; e < row_.size(); ++e) {
-      double sum = 0;
-      for (std::size_t k = 0; k < width_; ++k) sum += c_[e * width_ + k] * u[first_[e] + k];
-      out[row_[e]] += a * sum;
+    double rest;
+    switch (width_) {  // the other rows, with the width fixed at compile time where it is common
+      case 3: rest = rows<3, track>(u, out, a); break;
+      case 5: rest = rows<5, track>(u, out, a); break;
+      case 7: rest = rows<7, track>(u, out, a); break;
+      default: rest = rows<0, track>(u, out, a);
     }
     for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
     for (std::size_t k = 0; k < bR_.size(); ++k) out[n_ - 1 - k] += a * bR_[k] * gR;
     if (!track) return 0;
-    for (std::size_t e = 0; e < row_.size(); ++e) big = std::max(big, checked(out[row_[e]]));
-    for (std::size_t I = 0; I < bL_.size(); ++I) big = std::max(big, checked(out[I]));
-    for (std::size_t k = 0; k < bR_.size(); ++k) big = std::max(big, checked(out[n_ - 1 - k]));
+    big = join(big, rest);  // (std::max would drop a nan in its second argument)
+    for (std::size_t I = 0; I < bL_.size(); ++I) big = join(big, checked(out[I]));
+    for (std::size_t k = 0; k < bR_.size(); ++k) big = join(big, checked(out[n_ - 1 - k]));
     return big;
+  }
+
+  // The rows kept as they are, out_I += a Σ_k c_Ik u_{first_I + k}; with track, returns max
+  // |out_I| over them (nan when one is not finite), as run() does.
+  template <std::size_t W, bool track>
+  double rows(const Vec& u, Vec& out, double a) const {
+    const std::size_t w = W ? W : width_;
+    const double* c = c_.data();
+    double big = 0, finite = 0;
+    for (std::size_t e = 0; e < row_.size(); ++e, c += w) {
+      const double* uI = u.data() + first_[e];
+      double sum = 0;
+      for (std::size_t k = 0; k < w; ++k) sum += c[k] * uI[k];
+      const double v = out[row_[e]] + a * sum;
+      out[row_[e]] = v;
+      if (track) big = std::max(big, std::abs(v)), finite += v - v;
+    }
+    return finite == 0 ? big : NAN;
   }
 
   // The shared stencil over its rows, scaled by a once; with track, returns max |out_I| there

@@ -6,6 +6,7 @@
 // Each is an sph::Builder: a function of sph::Particles returning an sph::Operator.
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <stdexcept>
@@ -102,16 +103,15 @@ struct Layout {
 //      front); the quadratic term is first order on a jittered layout. The three cannot all be
 //      met on a small graph (h/Δx = 1.2 has about 2N edges for up to 4N conditions), so they
 //      are weighed, not imposed: SBP and exactness for linears do not depend on them.
-//      Δ_IJ = a_IJ Σ_k (m_IJ)_k · y, with m_IJ the edge's column of the conditions (+d^k/Δx_I^k in
-//      row I and ∓d^k/Δx_J^k in row J, minus for even k) and y from the band system
-//        (Σ_edges a m mᵀ + diag(1/μ_k)) y = (target − moments of S⁰),   y_{1,0} = 0 pinned
-//      (the row sums' multipliers have the constants as their null space; the rest is positive
-//      definite: band_solve below, O(N (4b)²), b the neighbours on one side);
-//   3. what rounding leaves is cleared gap by gap: row I sums to F_I − F_{I−1}, where
-//      F_I = Σ_{K ≤ I < J} S_KJ is the flux across the gap (x_I, x_{I+1}) and must be ½; each F_I
-//      is summed locally and ½ − F_I added to S_{I,I+1} (subtracted from S_{I+1,I}), so the row
-//      sums hold to a few ε however large N (y grows like N times the mean defect, and
-//      y_I − y_J loses that many digits: at N = 10⁶ step 2 alone leaves ~1e-13);
+//      The row sums are met exactly by the unknowns chosen (the code's step 2: the pairs that
+//      skip a particle are free, each nearest pair carries the rest of its gap's flux ½); what
+//      is left is an unconstrained least-squares problem with a banded, well-conditioned
+//      normal matrix (band_solve below, O(N b⁴) for b neighbours on one side), so the
+//      coefficients keep their digits at any N;
+//   3. what rounding leaves in the row sums is cleared gap by gap: row I sums to F_I − F_{I−1},
+//      where F_I = Σ_{K ≤ I < J} S_KJ is the flux across the gap (x_I, x_{I+1}) and must be ½;
+//      each F_I is summed locally and ½ − F_I added to S_{I,I+1} (subtracted from S_{I+1,I}),
+//      so the row sums hold to a few ε however large N;
 //   4. Q = S + B/2 (Q + Qᵀ = B because S is antisymmetric; Q·1 = S·1 + B·1/2 = 0);
 //   5. exactness for linears, D x = 1, means Q x = H·1: H_I = (Qx)_I = Σ_J Q_IJ (x_J − x_I)
 //      (Q·1 = 0), close to the cell Δx_I (half cells at the ends), and Σ_I H_I = x_N − x_1;
@@ -121,7 +121,7 @@ struct Layout {
 // at the ends, H = Δx_I. The weights μ (Weights below) were chosen by a sweep of the bar of
 // Fig. 4 at n = 501: 3 kernels, h/Δx 1 … 3, jitter 0 … 0.45, 24 seeds (the numbers are
 // in docs/findings.md, finding 6).
-// Cost: O(N (4b)²) time, O(N b) memory, b the neighbours on one side (b ≤ 10 for h/Δx ≤ 2).
+// Cost: O(N b⁴) time, O(N b²) memory, b the neighbours on one side (2 at h/Δx = 1.2, 4 at 2).
 // Throws std::invalid_argument naming the particles when two consecutive ones are not
 // neighbours (the graph is cut: h too small for the largest gap) and when some H_I ≤ 0.
 // Accuracy: exact for constants and linears at every particle, ends included; on a uniform
@@ -184,50 +184,69 @@ inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
                                   std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
     b = std::max(b, last[I] - 1 - I);
   }
-  // 2. The multipliers y(I, k), k = 0 … 3, at 4I + k − 1 (y(0, 0) = 0 pinned); K's band holds
-  //    K(i, i − k) at band[i·(w + 1) + k]. An edge's column m couples the 8 conditions of its rows.
+  // 2. Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the
+  //    flux across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are
+  //    the values z of the pairs that skip a particle (J ≥ I + 2), and each nearest pair carries
+  //    the rest of its gap's flux, S_{I,I+1} = ½ − Σ_{pairs skipping over gap I} z. The weighed
+  //    conditions and Σ (S − S⁰)²/a are then a least-squares problem in z with no constraint
+  //    left, whose normal matrix is banded and well conditioned (no graph Laplacian: the
+  //    coefficients keep their digits at any N, so a uniform layout's interior rows come out
+  //    identical to round-off). Each term of the objective is ω (g·z − c)², g sparse.
   const double weight[4] = {0, mu.cell, mu.quadratic, mu.cubic};
-  const std::size_t M = 4 * N - 1, w = 4 * b + 3;
-  const auto at = [](std::size_t I, int k) { return 4 * I + std::size_t(k) - 1; };
-  Vec r(M, 0), band(M * (w + 1), 0);
-  struct Entry { std::size_t i; double m; };
-  const auto column = [&](std::size_t I, std::size_t J, Entry* m) {  // returns the entries used
-    const double d = P.x[J] - P.x[I];
-    std::size_t e = 0;
-    if (I > 0) m[e++] = {at(I, 0), 1.0};
-    m[e++] = {at(J, 0), -1.0};
-    double dI = 1, dJ = 1;
-    for (int k = 1; k < 4; ++k) {
-      dI *= d / P.dx[I], dJ *= d / P.dx[J];
-      if (weight[k] > 0) m[e++] = {at(I, k), dI}, m[e++] = {at(J, k), k % 2 ? dJ : -dJ};
-    }
-    return e;
+  std::vector<std::size_t> offset(N + 1, 0);  // z index of pair (K, J), J ≥ K + 2: offset[K] + J − K − 2
+  for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
+  const std::size_t Z = offset[N];
+  const auto pair_value = [&](std::size_t K, std::size_t J, std::vector<std::pair<std::size_t, double>>& g) {
+    if (J >= K + 2) { g.push_back({offset[K] + J - K - 2, 1.0}); return 0.0; }  // S_KJ = z
+    for (std::size_t L = K + 1 > b ? K + 1 - b : 0; L <= K; ++L)                  // S_{K,K+1} = ½ − Σ z
+      for (std::size_t M = std::max(K + 1, L + 2); M < last[L]; ++M) g.push_back({offset[L] + M - L - 2, -1.0});
+    return 0.5;
   };
-  r[at(N - 1, 0)] = -0.5;                            // t_N (t_1 = ½ belongs to the pinned row)
-  for (std::size_t I = 0; I < N; ++I) {
-    for (int k = 1; k < 4; ++k)                     // a condition with weight 0 is left out: y = 0
-      band[at(I, k) * (w + 1)] = weight[k] > 0 ? 1 / weight[k] : 1;
-    if (weight[1] > 0) r[at(I, 1)] = 1;             // the cell: H_I/Δx_I = 1
-  }
-  Entry m[8];
-  for (std::size_t I = 0; I < N; ++I)
-    for (std::size_t J = I + 1; J < last[I]; ++J) {
-      const double s = -P.dx[I] * P.dx[J] * P.dw_dx(I, J), a = P.h * P.w(P.x[I], J);
-      D.at(I, J) = s, D.at(J, I) = -s;
-      const std::size_t e = column(I, J, m);
-      for (std::size_t p = 0; p < e; ++p) {
-        r[m[p].i] -= m[p].m * s;                    // target − moments of S⁰
-        for (std::size_t q = 0; q < e; ++q)
-          if (m[q].i <= m[p].i) band[m[p].i * (w + 1) + (m[p].i - m[q].i)] += a * m[p].m * m[q].m;
+  std::vector<std::pair<std::size_t, double>> g;
+  // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective.
+  const auto terms = [&](const auto& term) {
+    for (std::size_t K = 0; K + 1 < N; ++K)  // Σ (S_KJ − S⁰_KJ)² / a_KJ, over every pair
+      for (std::size_t J = K + 1; J < last[K]; ++J) {
+        g.clear();
+        const double p = pair_value(K, J, g), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
+        term(g, s0 - p, 1 / (P.h * P.w(P.x[K], J)));
       }
+    for (std::size_t I = 0; I < N; ++I)  // μ_k R_Ik², R_Ik = Σ_J S_IJ (d/Δx_I)^k − target
+      for (int k = 1; k < 4; ++k) {
+        if (!(weight[k] > 0)) continue;
+        g.clear();
+        double c = k == 1 ? 1 : 0;
+        const std::size_t lo = I + 1 > b + 1 ? I - b : 0, hi = last[I];
+        for (std::size_t J = lo; J < hi; ++J) {
+          if (J == I || (J < I && last[J] <= I)) continue;  // not a neighbour
+          const double m = std::pow((P.x[J] - P.x[I]) / P.dx[I], k), sign = J > I ? 1 : -1;  // S_IJ = ±(pair)
+          const std::size_t from = g.size();
+          const double p = J > I ? pair_value(I, J, g) : pair_value(J, I, g);
+          for (std::size_t q = from; q < g.size(); ++q) g[q].second *= sign * m;
+          c -= sign * m * p;
+        }
+        term(g, c, weight[k]);
+      }
+  };
+  std::size_t w = 0;  // half bandwidth of the normal matrix
+  terms([&](const auto& gg, double, double) {
+    for (const auto& e : gg) for (const auto& f : gg) w = std::max(w, e.first > f.first ? e.first - f.first : 0);
+  });
+  Vec band(Z * (w + 1), 0), z(Z, 0);
+  terms([&](const auto& gg, double c, double omega) {
+    for (const auto& e : gg) {
+      z[e.first] += omega * c * e.second;
+      for (const auto& f : gg)
+        if (f.first <= e.first) band[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
     }
-  band_solve(band, M, w, r);
-  for (std::size_t I = 0; I < N; ++I)
-    for (std::size_t J = I + 1; J < last[I]; ++J) {
-      double s = D.at(I, J);
-      const std::size_t e = column(I, J, m);
-      for (std::size_t p = 0; p < e; ++p) s += P.h * P.w(P.x[I], J) * m[p].m * r[m[p].i];
-      D.at(I, J) = s, D.at(J, I) = -s;
+  });
+  if (Z > 0) band_solve(band, Z, w, z);
+  for (std::size_t K = 0; K + 1 < N; ++K)
+    for (std::size_t J = K + 1; J < last[K]; ++J) {
+      g.clear();
+      double s = pair_value(K, J, g);
+      for (const auto& e : g) s += e.second * z[e.first];
+      D.at(K, J) = s, D.at(J, K) = -s;
     }
   // 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
   // whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the

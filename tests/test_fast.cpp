@@ -34,10 +34,11 @@ sph::Vec field(std::size_t n) {  // a smooth field with no symmetry
 }  // namespace
 
 TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform and jittered, with boundary data") {
-  for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}}) {
-    for (const char* method : {"cspm", "fd", "sbp"}) {
+  for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}})
+    for (double h_ratio : {1.0, 1.2, 1.5, 2.0})  // 1, 1.5, 2: particles at exactly the support's distance
+      for (const char* method : {"cspm", "fd", "sbp"}) {
       bar::Config cfg;
-      cfg.n = 301, cfg.layout = layout, cfg.method = method;
+      cfg.n = 301, cfg.layout = layout, cfg.method = method, cfg.h_ratio = h_ratio;
       const sph::Vec x = layout.on(0, cfg.L, cfg.n);
       const auto [D_sigma, D_v] = bar::derivatives(cfg, x);
       for (const sph::Operator* D : {&D_sigma, &D_v}) {
@@ -46,7 +47,7 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
         sph::Vec a(cfg.n, 1.0), b(cfg.n, 1.0);
         D->apply_add(u, a, -0.7, 2.5, -1.5);
         const double big = F.apply_add_max(u, b, -0.7, 2.5, -1.5);
-        INFO("layout " << layout.describe() << ", method " << std::string(method));
+        INFO("layout " << layout.describe() << ", method " << std::string(method) << ", h/dx " << h_ratio);
         CHECK(rel_diff(b, a, *D, u, -0.7) < 2e-12);
         double largest = 0;
         for (double v : b) largest = std::max(largest, std::abs(v));
@@ -56,19 +57,30 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
         if (!layout.uniform()) CHECK(F.stored_rows() >= cfg.n - 2);
       }
     }
+  // sbp's correction at the ends fades over some 50–120 rows each (measured; it reaches the
+  // round-off of the rows by then), so at n = 2001 nearly all of its rows share one stencil too.
+  for (double h_ratio : {1.0, 1.2, 1.5, 2.0}) {
+    bar::Config cfg;
+    cfg.n = 2001, cfg.method = "sbp", cfg.h_ratio = h_ratio;
+    const sph::Operator D = bar::derivatives(cfg, cfg.layout.on(0, cfg.L, cfg.n)).first;
+    CAPTURE(h_ratio);
+    CHECK(fast::Operator(D).stored_rows() < 300);
   }
 }
 
 TEST_CASE("fast::Operator: a value that is not finite makes the reported maximum nan") {
-  bar::Config cfg;
-  cfg.n = 101;
-  const sph::Vec x = cfg.layout.on(0, cfg.L, cfg.n);
-  const fast::Operator F(bar::derivatives(cfg, x).first);
-  for (std::size_t bad : {std::size_t(0), std::size_t(50), std::size_t(100)}) {
-    sph::Vec u = field(cfg.n), out(cfg.n, 0);
-    u[bad] = INFINITY;
-    CAPTURE(bad);
-    CHECK(std::isnan(F.apply_add_max(u, out, 1)));
+  // uniform: the shared stencil and the end rows; jittered: every row kept as it is
+  for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}}) {
+    bar::Config cfg;
+    cfg.n = 101, cfg.layout = layout, cfg.method = "sbp";
+    const sph::Vec x = cfg.layout.on(0, cfg.L, cfg.n);
+    const fast::Operator F(bar::derivatives(cfg, x).first);
+    for (std::size_t bad : {std::size_t(0), std::size_t(50), std::size_t(100)}) {
+      sph::Vec u = field(cfg.n), out(cfg.n, 0);
+      u[bad] = INFINITY;
+      CAPTURE(bad);
+      CHECK(std::isnan(F.apply_add_max(u, out, 1)));
+    }
   }
   CHECK(std::isnan(fast::max_abs({1, NAN, 2})));
   CHECK(fast::max_abs({1, -3, 2}) == 3);
