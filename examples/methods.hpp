@@ -209,7 +209,8 @@ inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
       for (std::size_t J = K + 1; J < last[K]; ++J) {
         g.clear();
         const double p = pair_value(K, J, g), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
-        term(g, s0 - p, 1 / (P.h * P.w(P.x[K], J)));
+        // (a pair at the support's very edge, w → 0, is held at S⁰ ≈ 0; w = 0 would divide by zero)
+        term(g, s0 - p, 1 / std::max(P.h * P.w(P.x[K], J), 1e-300));
       }
     for (std::size_t I = 0; I < N; ++I)  // μ_k R_Ik², R_Ik = Σ_J S_IJ (d/Δx_I)^k − target
       for (int k = 1; k < 4; ++k) {
