@@ -106,11 +106,14 @@ class Operator {
   Vec c_;                                     // and coefficients
   Vec bL_, bR_;
 
-  static double checked(double v) { return v - v == 0 ? std::abs(v) : NAN; }  // |v|, nan unless finite
   static double join(double a, double b) { return a == a && b == b ? std::max(a, b) : NAN; }  // max, nan kept
 
   template <bool track>
   double add(const Vec& u, Vec& out, double a, double gL, double gR) const {
+    // The boundary data first, so that the loops below see each row's final value when they
+    // track max |out|.
+    for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
+    for (std::size_t k = 0; k < bR_.size(); ++k) out[n_ - 1 - k] += a * bR_[k] * gR;
     double big;
     switch (width_ * 2 + odd_) {  // h/Δx from 1 to 2 gives widths 3 to 7
       case 7: big = run<3, true, track>(u, out, a); break;
@@ -128,13 +131,7 @@ class Operator {
       case 7: rest = rows<7, track>(u, out, a); break;
       default: rest = rows<0, track>(u, out, a);
     }
-    for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
-    for (std::size_t k = 0; k < bR_.size(); ++k) out[n_ - 1 - k] += a * bR_[k] * gR;
-    if (!track) return 0;
-    big = join(big, rest);  // (std::max would drop a nan in its second argument)
-    for (std::size_t I = 0; I < bL_.size(); ++I) big = join(big, checked(out[I]));
-    for (std::size_t k = 0; k < bR_.size(); ++k) big = join(big, checked(out[n_ - 1 - k]));
-    return big;
+    return track ? join(big, rest) : 0;  // (std::max would drop a nan in its second argument)
   }
 
   // The rows kept as they are, out_I += a Σ_k c_Ik u_{first_I + k}; with track, returns max

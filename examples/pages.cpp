@@ -20,7 +20,7 @@
 void* operator new(std::size_t n) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::size_t huge = std::size_t(2) << 20;
-  if (n >= 2 * huge) {
+  if (n >= 2 * huge && n <= std::size_t(-1) - huge) {  // (the rounding up below must not wrap)
     const std::size_t rounded = (n + huge - 1) / huge * huge;
     if (void* p = std::aligned_alloc(huge, rounded)) {
       madvise(p, rounded, MADV_HUGEPAGE);  // a hint: its failure leaves ordinary pages

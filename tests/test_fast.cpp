@@ -68,7 +68,7 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
   }
 }
 
-TEST_CASE("fast::Operator: a value that is not finite makes the reported maximum nan") {
+TEST_CASE("fast::Operator: the reported maximum is nan for a value that is not finite, and includes the boundary data") {
   // uniform: the shared stencil and the end rows; jittered: every row kept as it is
   for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}}) {
     bar::Config cfg;
@@ -83,5 +83,17 @@ TEST_CASE("fast::Operator: a value that is not finite makes the reported maximum
     }
   }
   CHECK(std::isnan(fast::max_abs({1, NAN, 2})));
+  // The reported maximum is that of the final values, boundary data included: here the datum
+  // cancels what row 0 held, so the maximum is that of the other rows.
+  bar::Config cfg;
+  cfg.n = 101;
+  const sph::Operator D = bar::derivatives(cfg, cfg.layout.on(0, cfg.L, cfg.n)).first;
+  REQUIRE(!D.bL.empty());
+  const fast::Operator F(D);
+  sph::Vec u(cfg.n, 0), out(cfg.n, 0.25);
+  out[0] = 5;
+  const double big = F.apply_add_max(u, out, 1, -5 / D.bL[0], 0);
+  CHECK(std::abs(out[0]) < 1e-12);
+  CHECK(big == fast::max_abs(out));
   CHECK(fast::max_abs({1, -3, 2}) == 3);
 }
