@@ -97,10 +97,11 @@ struct Layout {
 //        R_I3 = Σ_J S_IJ d³/Δx_I³                            the cubic term (μ_3): zero makes
 //                                         a uniform interior fourth order, (−1, 8, 0, −8, 1)/12Δx.
 //      Why these three (docs/findings.md, finding 6): with the row sums alone (μ = 0), H is
-//      whatever the correction leaves, as low as 0.28 Δx_I at jitter 0.45, and such a "light"
-//      particle rattles as the pulse passes, so the error at a probe next to it doubles; the
-//      cubic term removes most of the dispersion of the wide SPH stencil (the ringing behind a
-//      front); the quadratic term is first order on a jittered layout. The three cannot all be
+//      whatever the correction leaves, as low as 0.28 Δx_I at jitter 0.49, and such a "light"
+//      particle rattles as the pulse passes, so a probe next to it reads a larger error (0.37–0.40
+//      against 0.30–0.33 at jitter 0.45); the cubic term removes most of the dispersion of the
+//      wide SPH stencil (the ringing behind a front); the quadratic term aims at the first-order
+//      error a jittered layout leaves (it lowers it; it cannot remove it). The three cannot all be
 //      met on a small graph (h/Δx = 1.2 has about 2N edges for up to 4N conditions), so they
 //      are weighed, not imposed: SBP and exactness for linears do not depend on them.
 //      The row sums are met exactly by the unknowns chosen (the code's step 2: the pairs that

@@ -27,8 +27,8 @@
 // Measured with this construction (examples/methods.hpp, sbp, default Weights), for the report:
 //   the bar of Fig. 4 at n = 501 over 3 kernels, h/Δx = 1 … 3, jitter 0 … 0.49, 24 seeds (2427
 //   layouts): relative L1 at mid-bar ≤ 0.323, smallest H_I/Δx_I 0.93, stable c·Δt/Δx ≥ 0.495.
-//   The row sums alone gave H_I/Δx_I down to 0.28, L1 to 0.39 (cubic, h/Δx = 1.2, jitter 0.45,
-//   seed 7): particles 227, 232, 238, 250, 258, 266 there have H/Δx 0.74–0.80 and a history
+//   The row sums alone gave H_I/Δx_I down to 0.28 (jitter 0.49), and L1 0.39 (cubic, h/Δx = 1.2,
+//   jitter 0.45, seed 7): particles 227, 232, 238, 250, 258, 266 there have H/Δx 0.74–0.80 and a history
 //   error of 0.37–0.40 against 0.30–0.33 for their neighbours (a light particle rattles).
 //   max Re λ of the bar with the strong closure is at round-off by construction (test 3).
 #include <doctest/doctest.h>
@@ -147,7 +147,7 @@ TEST_CASE("sbp: Q = diag(H)·D satisfies Q + Q^T = B (summation by parts), Q·1 
           ibp += S.H[I] * (u[I] * Dw[I] + Du[I] * w[I]), size += S.H[I] * (std::abs(u[I] * Dw[I]) + std::abs(Du[I] * w[I]));
         CHECK(std::abs(ibp - (u[N - 1] * w[N - 1] - u[0] * w[0])) <= 64 * eps * size);
         CHECK(rows <= 64 * eps * qmax);
-        CHECK(Hmin > 0.2);  // measured ≥ 0.28 over 11250 layouts (header); ≈ 1 on a uniform one
+        CHECK(Hmin > 0.85);  // the weighed cell condition: ≥ 0.93 in the sweep of the header (0.28 without it)
         CHECK(std::abs(Hsum - (P.x.back() - P.x.front())) <= 64 * eps * double(N) * P.x.back());
       }
 }
