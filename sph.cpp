@@ -412,13 +412,13 @@ Vec mirrored(const Vec& x, std::size_t kL, std::size_t kR) {
 namespace {
 // Real row I (row kL + I of E) goes to row I of D, its ghost entries added onto their mirrors'
 // columns. A mirror lies no farther from I than its ghost does, so the folded row still fits a
-// window of E's width (or of N, when the layout is narrower). D may be E itself (in place: row
-// I is written at or before where row kL + I is read).
-void fold_into(const Operator& E, Operator& D, std::size_t kL, std::size_t kR, Reflect left, Reflect right) {
+// window of E's width (or of N, when the layout is narrower). In place: row I is written at or
+// before where row kL + I is read.
+void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflect right) {
+  Operator& D = E;
   const std::size_t N = E.rows() - kL - kR, W = E.width, Wn = std::min(W, N);
   Vec row(W), bL, bR;  // boundary weights, grown only as far as ghosts reach in from each end
   std::vector<std::size_t> col(W);
-  if (&D != &E) D.first.resize(N), D.c.resize(N * Wn);
   for (std::size_t I = 0; I < N; ++I) {
     const std::size_t i = kL + I, f = E.first[i];
     std::size_t lo = N, hi = 0;
@@ -450,7 +450,7 @@ void fold_into(const Operator& E, Operator& D, std::size_t kL, std::size_t kR, R
 }  // namespace
 
 Operator fold_ghosts(Operator E, std::size_t kL, std::size_t kR, Reflect left, Reflect right) {
-  fold_into(E, E, kL, kR, left, right);
+  fold_into(E, kL, kR, left, right);
   return E;
 }
 
@@ -470,14 +470,6 @@ Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K,
   std::size_t kL, kR;
   Operator E = build(with_mirrors(x, h, K, kL, kR));
   return fold_ghosts(std::move(E), kL, kR, left, right);
-}
-std::pair<Operator, Operator> assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Ends a, Ends b) {
-  std::size_t kL, kR;
-  Operator E = build(with_mirrors(x, h, K, kL, kR));
-  Operator A;
-  fold_into(E, A, kL, kR, a.first, a.second);  // E read, A written
-  fold_into(E, E, kL, kR, b.first, b.second);  // then E folded in place
-  return {std::move(A), std::move(E)};
 }
 
 // ---- Time updates -------------------------------------------------------------------------

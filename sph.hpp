@@ -161,9 +161,6 @@ Operator fold_ghosts(Operator D_ext, std::size_t kL, std::size_t kR, Reflect lef
 // particles at both ends folded in: what a scene with ghost boundaries needs in one call.
 using Builder = std::function<Operator(const Particles&)>;
 Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Reflect left, Reflect right);
-// The same for two fields with different reflections (a wave's v and σ): built once, folded twice.
-using Ends = std::pair<Reflect, Reflect>;
-std::pair<Operator, Operator> assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Ends a, Ends b);
 
 // ---------------------------------------------------------------------------------------
 // Explicit time updates for two fields, ṗ = P(t, q), q̇ = Q(t, p) (the bar of Eq. 13: p = v,
