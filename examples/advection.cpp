@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     std::fprintf(r, "advection: a = %g m/s on [0, %g] m, pulse A sin^4(pi t/T) at x = 0 with A = %g, T = %g s; "
                  "%zu particles (%s), h = %g dx, %s kernel, method %s, %s ends, %s, a*dt/dx = %g (dt = %.4g s), %zu steps\n",
                  cfg.a, cfg.L, cfg.A, cfg.T, cfg.n, cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name,
-                 method.c_str(), method == "sbp" ? "summation-by-parts" : boundary.c_str(), integrator.c_str(), cfg.cfl,
+                 method.c_str(), methods::own_ends(method) ? "summation-by-parts" : boundary.c_str(), integrator.c_str(), cfg.cfl,
                  R.dt, R.steps);
     std::fprintf(r, "  %10s  %14s  %12s\n", "t [s]", "max|u - exact|", "max|exact|");
     for (const advection::Profile& P : R.profiles) {

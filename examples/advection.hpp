@@ -102,7 +102,7 @@ inline double u_exact(const Config& cfg, double x, double t) { return g(cfg, t -
 inline sph::Operator derivative(const Config& cfg, const Vec& x) {
   const sph::Builder D = methods::dx_builder(cfg.method);
   const double h = cfg.h_ratio * sph::mean_spacing(x);
-  if (cfg.boundary == Boundary::one_sided || cfg.method == "sbp") return D(sph::Particles(x, h, cfg.kernel));
+  if (cfg.boundary == Boundary::one_sided || methods::own_ends(cfg.method)) return D(sph::Particles(x, h, cfg.kernel));
   return sph::assemble(D, x, h, cfg.kernel, sph::Reflect::odd, sph::Reflect::odd);
 }
 
@@ -181,7 +181,7 @@ inline std::string blowup_cause(const Config& cfg) {
   if (cfg.integrator == Integrator::leapfrog)
     return "leapfrog is stable on the imaginary axis only: the damped outflow modes (Re lambda < 0) grow its "
            "parasitic mode; use --integrator rk4";
-  if (!cfg.layout.uniform() && cfg.method != "sbp")
+  if (!cfg.layout.uniform() && !methods::own_ends(cfg.method))
     return "on an irregular layout (" + cfg.layout.describe() + ") method " + cfg.method +
            " loses summation by parts: eigenvalues with positive real part; use --method sbp";
   return "growth with rk4 below its limit: eigenvalues of -a*D with positive real part";

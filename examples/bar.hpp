@@ -3,6 +3,9 @@
 //   Eq. 13  v̇ = σ_,x / ρ,   σ̇ = E v_,x        (v and σ both carried on the particles)
 //   Eq. 14  c = √(E/ρ); E = 227 GPa, ρ = 7800 kg/m³, L = 0.1 m; at rest at t = 0;
 //           σ(0, t) = p(t) = −1 GPa for 0 ≤ t < 5.561 µs (compression is negative), Δt = 0.3 Δx/c
+//           (beyond the paper, --pulse smooth: p(t) = p0 sin²(πt/T) on the same 0 ≤ t < T, a pulse
+//           whose exact solution is smooth enough to show each method's order; the square one
+//           is a step, and every method converges in L1 at order ½ or below on it)
 //   Eq. 15  fixed at x = L: v(L, t) = 0; free at x = 0 once the pulse is over: σ(0, t) = 0.
 //
 // The scene only: its parameters (Config), exact solutions (images, modal sum), the assembled
@@ -30,6 +33,11 @@ namespace bar {
 
 using sph::Vec;
 
+enum class Pulse {
+  square,  // p0 on [0, T): the paper's
+  smooth   // p0 sin²(πt/T) on [0, T): the same length and peak, continuous with its first derivative
+};
+
 enum class Boundary {
   paper,  // end particle carries the value; one-sided sums (unstable for h/Δx > 1)
   ghost   // mirror particles: odd about a prescribed value, even for a zero slope (default)
@@ -42,6 +50,7 @@ struct Config {
   double L = 0.1;             // length of the bar [m]
   double p0 = -1e9;           // stress applied at x = 0 during the pulse [Pa] (compression < 0)
   double t_pulse = 5.561e-6;  // pulse duration [s] (0.3 L/c)
+  Pulse pulse = Pulse::square;  // its shape (square: the paper's)
   // The discretisation.
   std::size_t n = 501;        // particles on [0, L], both ends included (the paper's 501 nodes)
   methods::Layout layout;     // where they sit (uniform)
@@ -62,8 +71,16 @@ struct Config {
 inline double wave_speed(const Config& cfg) { return std::sqrt(cfg.E / cfg.rho); }  // Eq. 14
 inline double spacing(const Config& cfg) { return cfg.L / double(cfg.n - 1); }        // mean Δx
 inline double time_step(const Config& cfg) { return cfg.cfl * spacing(cfg) / wave_speed(cfg); }
-// The applied stress history p(t) of Eq. 14: p0 on [0, t_pulse), zero before and after.
-inline double p(const Config& cfg, double t) { return (t >= 0 && t < cfg.t_pulse) ? cfg.p0 : 0.0; }
+const double pi = 3.14159265358979323846;
+// The applied stress history p(t) of Eq. 14: p0 on [0, t_pulse) (smooth: p0 sin²(πt/t_pulse)
+// there), zero before and after.
+inline double p(const Config& cfg, double t) {
+  if (!(t >= 0 && t < cfg.t_pulse)) return 0.0;
+  if (cfg.pulse == Pulse::square) return cfg.p0;
+  const double s = std::sin(pi * t / cfg.t_pulse);
+  return cfg.p0 * s * s;
+}
+inline const char* pulse_name(Pulse P) { return P == Pulse::square ? "square" : "smooth"; }
 
 // ---------------------------------------------------------------------------------------
 // Exact solution by the method of images (d'Alembert): the incident wave p(t − x/c), its
@@ -90,24 +107,39 @@ inline double v_images(const Config& cfg, double x, double t) {
 
 // Modal superposition (the paper's SAP2000 check, undamped), in closed form. Fixed–free modes
 // φ_n = cos(k_n x), k_n = (2n − 1)π/(2L); Eq. 13 tested with φ_n gives q̈_n + ω_n² q_n = −2p(t)/(ρL),
-// ω_n = c k_n, and Duhamel's integral for the pulse (t1 = min(t, t_pulse)) gives
-//   σ(x, t) = Σ_n (2 p0/(L k_n)) sin(k_n x) [cos ω_n(t − t1) − cos ω_n t],
-// which tends to the images as the modes grow (slowly, terms ~ 1/n, ringing near the fronts).
+// ω_n = c k_n, and Duhamel's integral gives, with t1 = min(t, t_pulse),
+//   σ(x, t) = Σ_n (2/(L k_n)) sin(k_n x) ∫_0^t1 p(τ) ω_n sin ω_n(t − τ) dτ;
+// for the square pulse the integral is p0 [cos ω_n(t − t1) − cos ω_n t], for the smooth one
+// (p = p0 (1 − cos ντ)/2, ν = 2π/t_pulse) that minus (p0 ω_n/4) Σ_± ∫_0^t1 sin(ω_n t − (ω_n ± ν)τ) dτ.
+// It tends to the images as the modes grow (square: slowly, terms ~ 1/n, ringing near the
+// fronts; smooth: terms ~ 1/n³).
 struct Modal {
   Vec a, omega;  // a_n = (2 p0/(L k_n)) sin(k_n x), ω_n = c k_n
   double t_pulse;
-  Modal(const Config& cfg, double x, int modes) : t_pulse(cfg.t_pulse) {
+  Pulse pulse;
+  Modal(const Config& cfg, double x, int modes) : t_pulse(cfg.t_pulse), pulse(cfg.pulse) {
     for (int n = 1; n <= modes; ++n) {
-      const double k = (2 * n - 1) * 3.14159265358979323846 / (2 * cfg.L);
+      const double k = (2 * n - 1) * pi / (2 * cfg.L);
       a.push_back(2 * cfg.p0 / (cfg.L * k) * std::sin(k * x));
       omega.push_back(wave_speed(cfg) * k);
     }
   }
+  // ∫_0^t1 sin(A − bτ) dτ, with its series where b·t1 is too small to divide by
+  static double sin_integral(double A, double b, double t1) {
+    if (std::abs(b * t1) < 1e-4) return std::sin(A) * t1 - std::cos(A) * b * t1 * t1 / 2;
+    return (std::cos(A - b * t1) - std::cos(A)) / b;
+  }
   double operator()(double t) const {
     if (t <= 0) return 0;
-    const double t1 = std::min(t, t_pulse);
+    const double t1 = std::min(t, t_pulse), nu = 2 * pi / t_pulse;
     double sigma = 0;
-    for (std::size_t n = 0; n < a.size(); ++n) sigma += a[n] * (std::cos(omega[n] * (t - t1)) - std::cos(omega[n] * t));
+    for (std::size_t n = 0; n < a.size(); ++n) {
+      const double w = omega[n];
+      double I = std::cos(w * (t - t1)) - std::cos(w * t);  // ∫ ω sin ω(t − τ) dτ over [0, t1]
+      if (pulse == Pulse::smooth)
+        I = I / 2 - w / 4 * (sin_integral(w * t, w - nu, t1) + sin_integral(w * t, w + nu, t1));
+      sigma += a[n] * I;
+    }
     return sigma;
   }
 };
@@ -120,7 +152,7 @@ struct Modal {
 // particles with the end values imposed keeps the energy exactly; mirrors would not), give one
 // operator for both.
 enum class Field { sigma, v };
-inline bool one_operator(const Config& cfg) { return cfg.boundary == Boundary::paper || cfg.method == "sbp"; }
+inline bool one_operator(const Config& cfg) { return cfg.boundary == Boundary::paper || methods::own_ends(cfg.method); }
 inline sph::Operator derivative(const Config& cfg, const Vec& x, Field f) {
   const sph::Builder D = methods::dx_builder(cfg.method);
   const double h = cfg.h_ratio * spacing(cfg);

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
       work.particle_steps = 16 * rows * (W + 20) + 2 * rows * b * b + (K > 0 ? 4 * Nv * (W + 20) : 0);
       work.unit = "kernel sums", work.ns = 5, work.progress_flag = "";
       work.rows = rows;
-      work.bytes = ex::Work::csv_bytes(rows, K > 0 ? 7 : 6);
+      work.bytes = ex::Work::csv_bytes(rows, K > 0 ? 8 : 7);
       work.memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
       work.check("fig2_first_derivative", output);
     }
@@ -146,12 +146,14 @@ int main(int argc, char** argv) {
       try {
         return build().apply(u);
       } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "fig2_first_derivative: note: column %s is nan: %s\n", column, e.what());
+        const std::string why = e.what(), flag = why.find("larger h") != std::string::npos ? " (h is set by --h-ratio)" : "";
+        std::fprintf(stderr, "fig2_first_derivative: note: column %s is nan: %s%s\n", column, why.c_str(), flag.c_str());
         return sph::Vec(N, NAN);
       }
     };
     const sph::Vec d_msph = or_nan("msph", [&] { return sph::msph_dx_dxx(P).first; });  // reference [3]
     const sph::Vec d_sbp = or_nan("sbp", [&] { return methods::sbp_dx(P); });            // methods.hpp
+    const sph::Vec d_sbp2 = or_nan("sbp2", [&] { return methods::sbp2_dx(P); });         // exact for quadratics
 
     // 4. The paper's virtual points: K more particles beyond each end, continuing the end
     //    spacing. Their u comes from the formula, which is possible only because u is known
@@ -165,7 +167,8 @@ int main(int argc, char** argv) {
     std::vector<ex::Estimate> columns = {{"sph", "SPH (Eq. 6)", &d_sph},
                                          {"cspm", "CSPM (Eq. 10)", &d_cspm},
                                          {"msph", "MSPH", &d_msph},
-                                         {"sbp", "SBP (methods.hpp)", &d_sbp}};
+                                         {"sbp", "SBP (methods.hpp)", &d_sbp},
+                                         {"sbp2", "SBP2 (methods.hpp)", &d_sbp2}};
     if (K > 0) columns.push_back({"cspm_virtual", "CSPM, virtual K=" + std::to_string(K), &d_virtual});
     std::fprintf(out.report(), "Fig. 2: du/dx of u = %s (--function %s), N = %zu, h = %g dx, kernel %s, %s layout", f.u_text,
                  f.name, N, h_ratio, kernel.name, layout.describe().c_str());

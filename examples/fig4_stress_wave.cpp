@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     double probe = cfg.probe;               // where the history is taken [m]
     long modes = cfg.modes;                 // fixed–free modes in the modal reference
     long every = 1;                         // write every K-th step
-    std::string integrator = "leapfrog", boundary = "ghost", method = "cspm";
+    std::string integrator = "leapfrog", boundary = "ghost", method = "cspm", pulse = "square";
     std::string field, output = "out/fig4_stress_wave.csv";
     ex::Cli cli("fig4_stress_wave",
                 "Fig. 4: stress wave in an elastic bar (Eq. 13, Eq. 10), CSPM vs modal sum vs exact.\n"
@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
     cli.real("--cfl", cfl, 0, 100, "c * dt / dx", true);
     cli.real("--t-end", t_end, 0, 1, "end of the run [s]", true);
     cli.real("--probe", probe, 0, cfg.L, "where the stress history is taken [m]");
+    cli.choice("--pulse", pulse, {"square", "smooth"},
+               "p(t) on 0 <= t < T: square = p0 (the paper's), smooth = p0 sin^2(pi t/T) (shows each method's order)");
     cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog"},
                "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
     cli.choice("--boundary", boundary, {"paper", "ghost"},
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
 
     cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.cfl = cfl, cfg.t_end = t_end;
     cfg.probe = probe, cfg.modes = int(modes);
+    cfg.pulse = pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
     cfg.integrator = integrator == "euler"        ? sph::Integrator::euler
                      : integrator == "symplectic" ? sph::Integrator::symplectic
                                                   : sph::Integrator::leapfrog;
@@ -158,10 +161,10 @@ int main(int argc, char** argv) {
     const std::string field_path = f ? f->commit() : "";
 
     // 6. Summary: the error at the probe against the method of images, over every step.
-    std::fprintf(r, "Fig. 4: stress at x = %g m; %zu particles (%s), h = %g dx, %s kernel, c*dt/dx = %g (dt = %.4g ns), "
-                 "%s, %s ends, %s\n", cfg.probe, cfg.n, cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name,
-                 cfg.cfl, R.dt * 1e9, integrator.c_str(), method == "sbp" ? "summation-by-parts" : boundary.c_str(),
-                 method.c_str());
+    std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx, %s kernel, c*dt/dx = %g "
+                 "(dt = %.4g ns), %s, %s ends, %s\n", cfg.probe, pulse.c_str(), cfg.n, cfg.layout.describe().c_str(),
+                 cfg.h_ratio, cfg.kernel.name, cfg.cfl, R.dt * 1e9, integrator.c_str(),
+                 methods::own_ends(method) ? "summation-by-parts" : boundary.c_str(), method.c_str());
     std::fprintf(r, "  %zu steps to t = %.4g us (%.2f transits L/c)\n", R.steps, R.t.back() * 1e6,
                  R.t.back() / transit);
     std::fprintf(r, "  relative L1 error at the probe against the method of images (all steps):\n");

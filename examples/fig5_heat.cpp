@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     cli.choice("--boundary", boundary, {"paper", "ghost"},
                "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp closes its ends itself)");
     cli.choice("--weight", weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
-    cli.choice("--method", method, {"cspm", "fd", "sbp"},
+    cli.choice("--method", method, {"cspm", "fd", "sbp", "sbp2"},
                "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp = the summation-by-parts "
                "first derivative applied twice");
     ex::EstimateFlags est;
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
     std::FILE* r = out.report();
     std::fprintf(r, "Fig. 5: %zu particles (%s), h = %g dx, %s kernel, %s weight, %s ends, %s, %s\n", cfg.n,
                  cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name, weight.c_str(),
-                 method == "sbp" ? "summation-by-parts" : boundary.c_str(),
+                 methods::own_ends(method) ? "summation-by-parts" : boundary.c_str(),
                  integrator.c_str(), method.c_str());
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const rod::Result& R = results[k];

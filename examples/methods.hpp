@@ -137,15 +137,56 @@ struct SBP {
   sph::Operator D;  // D = H⁻¹Q on the neighbour windows
   Vec H;            // the diagonal norm, H_I > 0 (≈ Δx_I)
 };
-// The weights μ_1, μ_2, μ_3 of step 2 (all zero: the row sums alone, the first construction).
+// The weights μ_1, μ_2, μ_3 of step 2 (all zero: the row sums alone, the first construction),
+// and μ_0 of sbp2's Σ S_IJ² (below; sbp has none).
 struct Weights {
-  double cell = 1e4, quadratic = 10, cubic = 10;
+  double cell = 1e4, quadratic = 10, cubic = 10, size = 0;
 };
 
-// Solves K y = r in place for a symmetric positive definite band matrix K of size M, half
-// bandwidth w, stored K(i, i − k) at band[i·(w + 1) + k] (overwritten by its factors
-// K = G·diag(d)·Gᵀ, G unit lower triangular); O(M w²). Throws when a pivot is not positive.
-inline void band_solve(Vec& band, std::size_t M, std::size_t w, Vec& r) {
+// ---------------------------------------------------------------------------------------
+// sbp2 — the same summation-by-parts operator, and EXACT FOR QUADRATICS in every row, ends
+// included, on any strictly increasing layout: second order where sbp is first order on a
+// jittered layout. Built by the same code (sbp_build below, degree 2) with two changes.
+//   a. Exactness for x², D x² = 2x, is a constraint, not a weight. With Q·1 = 0 and H = Qx it
+//      reads Σ_J S_IJ (x_J − x_I)² = 0 in every row, and like the row sums it has a flux form:
+//      row I's second moment is G_I − G_{I−1}, G_I = Σ_{K ≤ I < J} S_KJ (x_J − x_K)² the
+//      moment carried across the gap (x_I, x_{I+1}) (the pairs inside cancel: d² is symmetric,
+//      S antisymmetric), and G_{−1} = 0 at the left end. So: G_I = 0 for every gap, one
+//      constraint per gap on the pairs crossing it, well conditioned (no differences of rows).
+//      They are imposed by the method of multipliers (an augmented Lagrangian): the objective
+//      plus ω Σ (G_I)², the same banded factors reused, the targets moved by the multipliers
+//      until G holds to round-off (about ten back-substitutions).
+//   b. The pairs that cross a gap must include pairs that skip two particles: the nearest
+//      pair carries the flux ½ (row sums), and G_I = 0 needs a negative coefficient somewhere
+//      (½ (x_{I+1} − x_I)² > 0 on its own). A ±2 stencil has N − 2 free pairs for N − 1 gaps:
+//      over-determined. So every particle must reach its third neighbour on each side (the
+//      support κh longer than any three consecutive gaps: h/Δx > 1.5 on a uniform layout, up
+//      to 2 for jitter 0.49, with the cubic spline or Wendland C2; a third less with the quintic),
+//      or sbp2 refuses, naming the particles and the smallest h/Δx that works on the layout.
+// A consequence (Hicken, Del Rey Fernández and Zingg, 2016): H is then a positive quadrature
+// exact for cubics (vᵀ(Q + Qᵀ)w = vᵀBw for v, w ∈ {1, x, x²}), so it cannot be the cells; the
+// weight μ_1 keeps it as close to them as the constraints allow. On a uniform interior G = 0
+// also zeroes the third moment: those rows are fourth order.
+// Its weights (Weights2): μ_1 = 10⁴ (H near the cells), μ_3 = 10 (a small cubic moment: less
+// dispersion), and μ_0 = 10 on Σ_{I<J} S_IJ², which keeps the coefficients, and with them the
+// spectral radius and the stable Δt, moderate where a layout is rough: without it the
+// smallest stable c·Δt/Δx of the bar fell to 0.16 at jitter 0.45, h/Δx = 2.5. A support of
+// about five spacings (h/Δx = 2.5 with the cubic spline) leaves the freedom this needs; at the
+// smallest h the stable c·Δt/Δx drops (docs/findings.md, finding 7, has the sweep).
+struct Weights2 : Weights {
+  Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10; }
+};
+// A number as "%.3g" prints it, for messages.
+inline std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// Factors a symmetric positive definite band matrix K of size M, half bandwidth w, stored
+// K(i, i − k) at band[i·(w + 1) + k], in place: K = G·diag(d)·Gᵀ, G unit lower triangular; O(M w²).
+// Throws when a pivot is not positive. band_back then solves K y = r in place, O(M w) a time.
+inline void band_factor(Vec& band, std::size_t M, std::size_t w) {
   const std::size_t W = w + 1;
   for (std::size_t i = 0; i < M; ++i) {
     double* Gi = &band[i * W];  // Gi[k] = G(i, i − k)
@@ -160,6 +201,9 @@ inline void band_solve(Vec& band, std::size_t M, std::size_t w, Vec& r) {
     if (!(d > 0)) throw std::invalid_argument("sbp: the correction's system is singular at unknown " + std::to_string(i));
     Gi[0] = d;
   }
+}
+inline void band_back(const Vec& band, std::size_t M, std::size_t w, Vec& r) {
+  const std::size_t W = w + 1;
   for (std::size_t i = 0; i < M; ++i)  // G z = r, then y = G⁻ᵀ (z / d)
     for (std::size_t k = 1; k <= std::min(w, i); ++k) r[i] -= band[i * W + k] * r[i - k];
   for (std::size_t i = M; i-- > 0;) {
@@ -168,22 +212,39 @@ inline void band_solve(Vec& band, std::size_t M, std::size_t w, Vec& r) {
   }
 }
 
-inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
+// The common construction of sbp (degree 1) and sbp2 (degree 2, exact for quadratics: below).
+inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree) {
   const std::size_t N = P.size();
   const auto where = [&](std::size_t I) { return "particle " + std::to_string(I) + " at x = " + std::to_string(P.x[I]); };
+  const char* name = degree == 2 ? "sbp2" : "sbp";
   SBP out{sph::neighbour_operator(P), Vec(N, 0)};
   sph::Operator& D = out.D;
   // The graph: particle I's neighbours to its right are I + 1 … last[I] − 1; consecutive
-  // particles must be neighbours, or no flux can cross the gap between them.
+  // particles must be neighbours, or no flux can cross the gap between them (sbp2: every
+  // particle must reach its third neighbour on each side, see sbp2).
   std::vector<std::size_t> last(N);
   std::size_t b = 1;  // neighbours on one side
+  const std::size_t reach = degree == 2 ? 3 : 1;
+  double widest = 0;  // the widest span of `reach` consecutive gaps
   for (std::size_t I = 0; I < N; ++I) {
     last[I] = P.near(P.x[I]).second;
-    if (I + 1 < N && last[I] < I + 2)
-      throw std::invalid_argument("sbp: " + where(I) + " and particle " + std::to_string(I + 1) + " at x = " +
-                                  std::to_string(P.x[I + 1]) + " are farther apart than the support " +
-                                  std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
     b = std::max(b, last[I] - 1 - I);
+    if (I + reach < N) widest = std::max(widest, P.x[I + reach] - P.x[I]);
+  }
+  for (std::size_t I = 0; I + 1 < N; ++I) {
+    const std::size_t J = std::min(I + reach, N - 1);
+    // (sbp2 decides by the distances, not by the rounding of a particle at the support's edge)
+    if (degree == 2 ? P.x[J] - P.x[I] < P.support() * (1 - 1e-12) : last[I] > J) continue;
+    const double dx = sph::mean_spacing(P.x), need = std::floor(widest / (P.K.support * dx) * 100 + 1e-9) / 100 + 0.01;
+    if (degree == 2)
+      throw std::invalid_argument("sbp2: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
+                                  std::to_string(P.x[J]) + " are not within the support " +
+                                  std::to_string(P.support()) + " (h = " + short_number(P.h / dx) +
+                                  " dx): exactness for quadratics needs three neighbours on each side; use a larger "
+                                  "h, h/dx >= " + short_number(need) + " on this layout");
+    throw std::invalid_argument("sbp: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
+                                std::to_string(P.x[J]) + " are farther apart than the support " +
+                                std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
   }
   // 2. Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the
   //    flux across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are
@@ -193,7 +254,7 @@ inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
   //    left, whose normal matrix is banded and well conditioned (no graph Laplacian: the
   //    coefficients keep their digits at any N, so a uniform layout's interior rows come out
   //    identical to round-off). Each term of the objective is ω (g·z − c)², g sparse.
-  const double weight[4] = {0, mu.cell, mu.quadratic, mu.cubic};
+  const double weight[4] = {0, mu.cell, degree == 2 ? 0 : mu.quadratic, mu.cubic};
   std::vector<std::size_t> offset(N + 1, 0);  // z index of pair (K, J), J ≥ K + 2: offset[K] + J − K − 2
   for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
   const std::size_t Z = offset[N];
@@ -204,14 +265,19 @@ inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
     return 0.5;
   };
   std::vector<std::pair<std::size_t, double>> g;
+  const double a_min = degree == 2 ? 1e-3 * P.h * P.K.w(0, P.h) : 1e-300;
   // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective.
   const auto terms = [&](const auto& term) {
     for (std::size_t K = 0; K + 1 < N; ++K)  // Σ (S_KJ − S⁰_KJ)² / a_KJ, over every pair
       for (std::size_t J = K + 1; J < last[K]; ++J) {
         g.clear();
         const double p = pair_value(K, J, g), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
-        // (a pair at the support's very edge, w → 0, is held at S⁰ ≈ 0; w = 0 would divide by zero)
-        term(g, s0 - p, 1 / std::max(P.h * P.w(P.x[K], J), 1e-300));
+        // (a pair at the support's very edge, w → 0, is held at S⁰ ≈ 0; w = 0 would divide by
+        // zero; sbp2 needs its pairs up to the third neighbour, so it holds those at most as
+        // firmly as a pair with 10⁻³ of the kernel's central value)
+        const double a = P.h * P.w(P.x[K], J);
+        term(g, s0 - p, 1 / std::max(a, J <= K + reach ? a_min : 1e-300));
+        if (mu.size > 0) term(g, -p, mu.size);
       }
     for (std::size_t I = 0; I < N; ++I)  // μ_k R_Ik², R_Ik = Σ_J S_IJ (d/Δx_I)^k − target
       for (int k = 1; k < 4; ++k) {
@@ -230,19 +296,57 @@ inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
         term(g, c, weight[k]);
       }
   };
+  // sbp2's constraints, one per gap (x_I, x_{I+1}): G_I = Σ_{K ≤ I < J} S_KJ (x_J − x_K)² = 0,
+  // with S_{I,I+1} = ½ − Σ z: Σ_{z crossing I} z ((x_J − x_K)²/(x_{I+1} − x_I)² − 1) = −½.
+  const auto constraints = [&](const auto& row) {
+    if (degree != 2) return;
+    for (std::size_t I = 0; I + 1 < N; ++I) {
+      g.clear();
+      const double d = P.x[I + 1] - P.x[I];
+      for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
+        for (std::size_t J = std::max(I + 1, K + 2); J < last[K]; ++J) {
+          const double r = (P.x[J] - P.x[K]) / d;
+          g.push_back({offset[K] + J - K - 2, r * r - 1});
+        }
+      row(I, g, -0.5);
+    }
+  };
   std::size_t w = 0;  // half bandwidth of the normal matrix
-  terms([&](const auto& gg, double, double) {
+  const auto widen = [&](const auto& gg) {
     for (const auto& e : gg) for (const auto& f : gg) w = std::max(w, e.first > f.first ? e.first - f.first : 0);
-  });
-  Vec band(Z * (w + 1), 0), z(Z, 0);
-  terms([&](const auto& gg, double c, double omega) {
+  };
+  terms([&](const auto& gg, double, double) { widen(gg); });
+  constraints([&](std::size_t, const auto& gg, double) { widen(gg); });
+  Vec band(Z * (w + 1), 0), rhs(Z, 0), z(Z, 0);
+  const auto add = [&](const auto& gg, double c, double omega) {
     for (const auto& e : gg) {
-      z[e.first] += omega * c * e.second;
+      rhs[e.first] += omega * c * e.second;
       for (const auto& f : gg)
         if (f.first <= e.first) band[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
     }
-  });
-  if (Z > 0) band_solve(band, Z, w, z);
+  };
+  terms(add);
+  // The constraints by the method of multipliers (augmented Lagrangian): the objective plus
+  // ω Σ (G_I − target)², whose minimum misses the constraints by O(1/ω), is solved again with the
+  // targets moved by the multipliers λ_I += ω (G_I − target) until the constraints hold to
+  // round-off; the banded factors are made once and each pass is one back-substitution.
+  const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;
+  constraints([&](std::size_t, const auto& gg, double c) { add(gg, c, omega); });
+  if (Z > 0) band_factor(band, Z, w);
+  Vec lambda(degree == 2 ? N - 1 : 0, 0);
+  for (double before = INFINITY; Z > 0;) {
+    z = rhs;
+    constraints([&](std::size_t I, const auto& gg, double) { for (const auto& e : gg) z[e.first] -= lambda[I] * e.second; });
+    band_back(band, Z, w, z);
+    double miss = 0;
+    constraints([&](std::size_t I, const auto& gg, double c) {
+      double G = -c;
+      for (const auto& e : gg) G += e.second * z[e.first];
+      lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
+    });
+    if (!(miss > 1e-15 && miss < 0.5 * before)) break;  // held, or at the rounding floor (~10⁻¹³)
+    before = miss;
+  }
   for (std::size_t K = 0; K + 1 < N; ++K)
     for (std::size_t J = K + 1; J < last[K]; ++J) {
       g.clear();
@@ -265,23 +369,39 @@ inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) {
     double H = 0;
     for (std::size_t k = 0; k < D.width; ++k) H += D.c[I * D.width + k] * (P.x[D.first[I] + k] - P.x[I]);
     if (!(H > 0))
-      throw std::invalid_argument("sbp: the norm H_I = " + std::to_string(H / P.dx[I]) + " dx_I of " + where(I) +
+      throw std::invalid_argument(std::string(name) + ": the norm H_I = " + std::to_string(H / P.dx[I]) + " dx_I of " + where(I) +
                                   " is not positive: the layout is too irregular for h = " +
                                   std::to_string(P.h / sph::mean_spacing(P.x)) + " dx");
     out.H[I] = H;
     for (std::size_t k = 0; k < D.width; ++k) D.c[I * D.width + k] /= H;
   }
+  // sbp2: what the constraints promise, checked row by row (a layout with too few particles for
+  // the stencil can leave them unmet): Σ_J D_IJ (x_J − x_I)² = 0 to round-off of its terms.
+  for (std::size_t I = 0; degree == 2 && I < N; ++I) {
+    double m2 = 0, scale = 0;
+    for (std::size_t k = 0; k < D.width; ++k) {
+      const double d = P.x[D.first[I] + k] - P.x[I], t = D.c[I * D.width + k] * d * d;
+      m2 += t, scale += std::abs(t);
+    }
+    if (!(std::abs(m2) <= 1e-10 * scale))
+      throw std::invalid_argument("sbp2: cannot be exact for quadratics at " + where(I) + " with " + std::to_string(N) +
+                                  " particles (second moment " + short_number(m2 / scale) +
+                                  " of its terms); use more particles or a larger h");
+  }
   return out;
 }
+inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) { return sbp_build(P, mu, 1); }
 inline sph::Operator sbp_dx(const sph::Particles& P) { return sbp(P).D; }
+inline SBP sbp2(const sph::Particles& P, const Weights& mu = Weights2{}) { return sbp_build(P, mu, 2); }
+inline sph::Operator sbp2_dx(const sph::Particles& P) { return sbp2(P).D; }
 
 // sbp applied twice, for a second derivative: D·Z·D, Z the identity but for the last entry,
 // zeroed when the right end is insulated (its slope is the datum 0: the flux (D T)_N = 0 enters
 // the outer D). With the end values imposed strongly, ½ TᵀHT then only decreases:
 // d/dt ½ TᵀHT = Tᵀ Q (Z D T) = [T (Z D T)] at the ends − (D T)ᵀ H Z (D T) ≤ 0, and the boundary
 // term vanishes (T_1 and a hot T_N held, or the insulated flux zero). Width about 2w − 1.
-inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right) {
-  const sph::Operator D = sbp_dx(P);
+inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right, int degree = 1) {
+  const sph::Operator D = degree == 2 ? sbp2_dx(P) : sbp_dx(P);
   const std::size_t N = D.rows(), w = D.width;
   std::vector<std::size_t> first(N);
   std::size_t W = 1;  // the widest span of columns a row of D·D reaches
@@ -302,13 +422,17 @@ inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right) {
 
 // The first-derivative methods a scene offers by name (--method).
 inline const std::vector<std::string>& dx_names() {
-  static const std::vector<std::string> names = {"cspm", "fd", "sbp"};
+  static const std::vector<std::string> names = {"cspm", "fd", "sbp", "sbp2"};
   return names;
 }
+// The methods that close their own ends (summation by parts on the real particles, the end
+// values imposed strongly): a scene builds them without mirrors and ignores --boundary.
+inline bool own_ends(const std::string& name) { return name == "sbp" || name == "sbp2"; }
 inline sph::Builder dx_builder(const std::string& name) {
   if (name == "cspm") return sph::cspm_dx;  // Eq. 10
   if (name == "fd") return fd_dx;
   if (name == "sbp") return sbp_dx;  // summation by parts on any layout, no mirrors (see sbp)
+  if (name == "sbp2") return sbp2_dx;  // the same, exact for quadratics (see sbp2)
   throw std::invalid_argument("unknown derivative method '" + name + "'");
 }
 

@@ -117,10 +117,12 @@ inline double T_exact(const Config& cfg, double x, double t) {
 // T_,xx on the scene's particles with its ends closed (Eq. 12, three-point differences, or the
 // summation-by-parts first derivative twice, which closes its ends itself: methods::sbp_dxx).
 inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
-  if (cfg.method != "cspm" && cfg.method != "fd" && cfg.method != "sbp") throw std::invalid_argument("unknown method '" + cfg.method + "'");
+  if (cfg.method != "cspm" && cfg.method != "fd" && !methods::own_ends(cfg.method))
+    throw std::invalid_argument("unknown method '" + cfg.method + "'");
   const bool insulated = cfg.ends == Case::insulated;
   const double h = cfg.h_ratio * spacing(cfg);
-  if (cfg.method == "sbp") return methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), insulated);
+  if (methods::own_ends(cfg.method))
+    return methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), insulated, cfg.method == "sbp2" ? 2 : 1);
   const sph::Weight S = cfg.weight;
   const sph::Builder D2 = [&](const sph::Particles& P) {
     return cfg.method == "fd" ? methods::fd_dxx(P) : sph::cspm_dxx(P, S);

@@ -89,7 +89,7 @@ inline std::string blowup_cause(const Config& cfg) {
   if (cfg.boundary == Boundary::paper)
     return "the paper's one-sided end rows give eigenvalues with positive real part for h/dx > 1, a growth no dt "
            "removes; use --boundary ghost (or --h-ratio 1)";
-  if (!cfg.layout.uniform() && cfg.method != "sbp")
+  if (!cfg.layout.uniform() && !methods::own_ends(cfg.method))
     return "on an irregular layout (" + cfg.layout.describe() + ") method " + cfg.method +
            " loses summation by parts: the operator has eigenvalues with positive real part, a growth no dt "
            "removes; use --method sbp";

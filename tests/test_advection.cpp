@@ -48,6 +48,7 @@ TEST_CASE("advection: u_x as assembled is exact on linears, every method, both e
       for (double jitter : {0.0, 0.3}) {
         advection::Config cfg;
         cfg.n = 41, cfg.method = method, cfg.boundary = b, cfg.layout.jitter = jitter, cfg.layout.seed = 3;
+        if (method == "sbp2") cfg.h_ratio = 2.5;  // it needs three neighbours on each side
         const Vec x = cfg.layout.on(0, cfg.L, cfg.n);
         Vec u(x.size());
         for (std::size_t I = 0; I < x.size(); ++I) u[I] = 0.4 - 2.5 * x[I];
@@ -58,7 +59,7 @@ TEST_CASE("advection: u_x as assembled is exact on linears, every method, both e
       }
 }
 
-TEST_CASE("advection: every method converges at second order while the pulse is inside (rk4, one-sided ends)") {
+TEST_CASE("advection: every method converges at its order while the pulse is inside (rk4, one-sided ends): 2, sbp2 3-4") {
   // The largest error at t = 0.75 s (the pulse in the middle) at n = 101, 201, 401 (a·Δt/Δx = 0.5:
   // rk4's own error is far below the spatial one). Eq. 10 inside a uniform layout is a centred
   // difference, second order; its one-sided end rows are first order over a few particles only.
@@ -68,14 +69,19 @@ TEST_CASE("advection: every method converges at second order while the pulse is 
     for (std::size_t n : {101, 201, 401}) {
       advection::Config cfg;
       cfg.n = n, cfg.method = method, cfg.t_end = 0.75, cfg.profiles = 1;
+      if (method == "sbp2") cfg.h_ratio = 2.5;
       const advection::Result R = advection::run(cfg);
       REQUIRE_FALSE(R.blew_up);
       e.push_back(R.profiles.back().max_error);
       table += "\n  n = " + std::to_string(n) + ": max error " + std::to_string(e.back());
     }
+    // sbp2's interior rows on a uniform layout are fourth order (its constraint G = 0 zeroes
+    // their third moment too) and its end rows second: by Gustafsson's rule the global order
+    // is at least one above the ends', and the interior's 4 while the pulse is far from them.
+    const double lo = method == "sbp2" ? 3 : 1.8, hi = method == "sbp2" ? 4.4 : 2.4;
     for (std::size_t k = 1; k < e.size(); ++k) {
       const double order = std::log2(e[k - 1] / e[k]);
-      CHECK_MESSAGE((order > 1.8 && order < 2.4), method << ": observed order " << order << " outside [1.8, 2.4]" << table);
+      CHECK_MESSAGE((order > lo && order < hi), method << ": observed order " << order << " outside [" << lo << ", " << hi << "]" << table);
     }
     CHECK_MESSAGE(e.back() < 0.01, method << ": n = 401 still off by " << e.back() << table);
   }
@@ -87,6 +93,7 @@ TEST_CASE("advection: rk4 is bounded just below the predicted limit and grows ju
   for (const std::string& method : methods::dx_names()) {
     advection::Config cfg;
     cfg.method = method, cfg.t_end = 10, cfg.profiles = 1;
+    if (method == "sbp2") cfg.h_ratio = 2.5;
     const double limit = advection::stable_cfl(cfg);
     cfg.cfl = 0.95 * limit;
     const advection::Result below = advection::run(cfg);
