@@ -62,6 +62,7 @@ struct Estimate {
   // the estimate at the particles P (their layout, h and kernel)
   std::function<sph::Vec(const sph::Particles& P)> at;
   std::function<double(double)> exact;
+  bool own_h = false;  // built at its own h (sbp2: methods::sbp2_h_ratio), not the study's --h-ratio
 };
 
 const double pi = 3.14159265358979323846;
@@ -94,6 +95,7 @@ std::vector<Estimate> estimates() {
       {"fig2", "sph", plain(u2, sph::sph_dx), u2_x},
       {"fig2", "cspm", plain(u2, sph::cspm_dx), u2_x},
       {"fig2", "sbp", plain(u2, methods::sbp_dx), u2_x},
+      {"fig2", "sbp2", plain(u2, methods::sbp2_dx), u2_x, true},
       {"fig2", "msph", plain(u2, msph_x), u2_x},
       {"fig2", "cspm_virtual", virt(u2, sph::cspm_dx), u2_x},
       {"fig3", "sph", plain(u3, sph::sph_dxx), u3_xx},
@@ -120,21 +122,22 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
   const sph::Vec x = setup.layout.on(a, b, n);
   const sph::Particles P(x, h_ratio * sph::mean_spacing(x), setup.kernel);
   const sph::Vec got = est.at(P);
-  double ends = 0, interior = 0;
+  double ends = 0, interior = NAN;  // nan: no particle is that far from both ends (a wide support, small N)
   for (std::size_t I = 0; I < n; ++I) {
     const double e = std::abs(got[I] - est.exact(x[I]));
     if (I == 0 || I == n - 1) ends = std::max(ends, e);
-    else if (x[I] - a >= P.support() && b - x[I] >= P.support()) interior = std::max(interior, e);
+    else if (x[I] - a >= P.support() && b - x[I] >= P.support()) interior = std::isnan(interior) ? e : std::max(interior, e);
   }
   return {{"ends", ends}, {"interior", interior}};
 }
 
 // Fig. 4: the bar with its defaults at n particles, σ_,x and v_,x by method (mirror ends for
-// cspm; sbp closes its own).
-Errors bar_errors(std::size_t n, const std::string& method, const Setup& setup) {
+// cspm; sbp and sbp2 close their own), the paper's square pulse or the smooth one.
+Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, const Setup& setup) {
   bar::Config cfg;
-  cfg.n = n, cfg.modes = 0, cfg.snapshots = {cfg.t_end};
+  cfg.n = n, cfg.modes = 0, cfg.snapshots = {cfg.t_end}, cfg.pulse = pulse;
   cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.method = method;
+  if (method == "sbp2") cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
   const bar::Result R = bar::run(cfg);
   if (R.blew_up || R.snapshots.empty()) return {{"probe", INFINITY}, {"near_ends", INFINITY}, {"interior", INFINITY}};
   const bar::Snapshot& S = R.snapshots.back();
@@ -153,15 +156,16 @@ Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const S
   rod::Config cfg;
   cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3}, cfg.method = method;
   cfg.kernel = setup.kernel, cfg.layout = setup.layout;
+  if (cfg.method == std::string("sbp2")) cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
   const rod::Result R = rod::run(cfg);
   if (R.blew_up) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
   const rod::Profile& P = R.profiles.back();
   const double support = cfg.kernel.support * cfg.h_ratio * rod::spacing(cfg);
-  double near = 0, inner = 0;
+  double near = 0, inner = NAN;  // nan: no particle is that far from both ends
   for (std::size_t I = 0; I < n; ++I) {
     const double e = std::abs(P.T[I] - P.T_exact[I]);
     double& m = R.x[I] < support || cfg.L - R.x[I] < support ? near : inner;
-    m = std::max(m, e);
+    m = std::isnan(m) ? e : std::max(m, e);
   }
   return {{"near_ends", near}, {"interior", inner}};
 }
@@ -210,12 +214,15 @@ int main(int argc, char** argv) {
     const double W = double(ex::band_width(setup.layout, std::size_t(n0) << std::min(levels - 1, 6L), h_ratio,
                                            setup.kernel));
     std::vector<Study> studies;
-    for (const Estimate& e : estimates())
-      studies.push_back({e.figure, e.method, std::size_t(n0), levels, h_ratio,
-                         [e, h_ratio, setup](std::size_t n) { return estimate_errors(e, n, h_ratio, setup); },
-                         [W, twice = e.method == "msph" || e.method == "sbp"](std::size_t n) {
-                           return (twice ? 8 : 4) * double(n) * (W + 20);  // sbp: S⁰, the band solve, H
+    for (const Estimate& e : estimates()) {
+      const double h = e.own_h ? methods::sbp2_h_ratio(setup.kernel) : h_ratio;
+      const double We = e.own_h ? 2 * setup.kernel.support * h + 3 : W;  // its own band width
+      studies.push_back({e.figure, e.method, std::size_t(n0), levels, h,
+                         [e, h, setup](std::size_t n) { return estimate_errors(e, n, h, setup); },
+                         [We, twice = e.method == "msph" || e.method == "sbp" || e.own_h](std::size_t n) {
+                           return (twice ? 8 : 4) * double(n) * (We + 20);  // sbp: S⁰, the band solve, H
                          }});
+    }
     using rod::Boundary, rod::Case;
     const long sl = std::min(levels, scene_levels);
     if (sl > 0) {
@@ -225,7 +232,7 @@ int main(int argc, char** argv) {
         return [setup, ends, boundary](std::size_t n) {
           rod::Config cfg;
           cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
-          cfg.kernel = setup.kernel, cfg.layout = setup.layout;
+          cfg.kernel = setup.kernel, cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
           const double steps = std::ceil(cfg.times.back() / (cfg.dt_factor * rod::dt_safe(rod::System(cfg))));
           return double(n) * (steps + 500);
         };
@@ -236,20 +243,26 @@ int main(int argc, char** argv) {
         return 2 * double(n) * (double(bar::steps_to(cfg)) + 1000);
       };
       const auto rod_study = [&](const char* figure, const char* name, Case ends, Boundary boundary, const char* method) {
-        studies.push_back({figure, name, 11, sl, 0,
+        studies.push_back({figure, name, 11, sl, std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
                            [ends, boundary, setup, method](std::size_t n) { return rod_errors(n, ends, boundary, setup, method); },
                            rod_cost(ends, boundary)});
       };
-      studies.push_back({"fig4", "cspm_ghost", 51, sl, 0,
-                         [setup](std::size_t n) { return bar_errors(n, "cspm", setup); }, bar_cost});
-      studies.push_back({"fig4", "sbp", 51, sl, 0, [setup](std::size_t n) { return bar_errors(n, "sbp", setup); },
-                         bar_cost});
+      // fig4: the paper's square pulse; fig4s: the smooth one (fig4_stress_wave --pulse smooth).
+      for (bar::Pulse pulse : {bar::Pulse::square, bar::Pulse::smooth})
+        for (const char* method : {"cspm", "sbp", "sbp2"})
+          studies.push_back({pulse == bar::Pulse::square ? "fig4" : "fig4s",
+                             std::string(method) == "cspm" ? "cspm_ghost" : method, 51, sl,
+                             std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
+                             [setup, method, pulse](std::size_t n) { return bar_errors(n, method, pulse, setup); },
+                             bar_cost});
       rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");
       rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper, "cspm");
-      rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");  // sbp twice, its own ends
+      rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");    // sbp twice, its own ends
+      rod_study("fig5a", "sbp2", Case::both_hot, Boundary::ghost, "sbp2");  // sbp2 twice
       rod_study("fig5b", "cspm_ghost", Case::insulated, Boundary::ghost, "cspm");
       rod_study("fig5b", "cspm_paper", Case::insulated, Boundary::paper, "cspm");
       rod_study("fig5b", "sbp", Case::insulated, Boundary::ghost, "sbp");
+      rod_study("fig5b", "sbp2", Case::insulated, Boundary::ghost, "sbp2");
     }
 
     // 3. The work, estimated before the first level: the sum of every level's cost; the CSV's
@@ -263,7 +276,7 @@ int main(int argc, char** argv) {
       for (long level = 0; level < st.levels; ++level) {
         costs.push_back(st.cost(level_n(st.n0, level)));
         work.particle_steps += costs.back();
-        work.rows += st.figure == "fig4" ? 3 : 2;
+        work.rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
       }
     const double finest = double(level_n(std::size_t(n0), levels - 1));
     work.memory = 4 * ex::operator_bytes(finest, W) + 100 * finest;
@@ -277,8 +290,10 @@ int main(int argc, char** argv) {
     //    up to there and the N at which it grew.
     out.line("figure,method,region,n,h_ratio,error,ratio,order");
     std::FILE* rep = out.report();
-    std::fprintf(rep, "kernel %s, %s layout, h = %g dx for Figs. 2-3%s\n", setup.kernel.name,
-                 setup.layout.describe().c_str(), h_ratio, sl > 0 ? "" : " (scenes of Figs. 4-5 skipped)");
+    std::fprintf(rep, "kernel %s, %s layout, h = %g dx for Figs. 2-3 (sbp2: %g dx everywhere)%s\n", setup.kernel.name,
+                 setup.layout.describe().c_str(), h_ratio, methods::sbp2_h_ratio(setup.kernel),
+                 sl > 0 ? "; fig4 the square pulse, fig4s the smooth one" : " (scenes of Figs. 4-5 skipped)");
+    std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
     std::fprintf(rep, "%-5s %-13s %-9s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
                  "method", "region", "N", "error", "N", "error");
     ex::Progress shown(work.particle_steps, progress);
@@ -305,11 +320,11 @@ int main(int argc, char** argv) {
         std::fprintf(rep, "%-5s %-13s %-9s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
                      region.c_str(), st.n0, errs.front(), n_last, errs.back());
         std::size_t g = 0, n_grew = st.n0;  // the first level that grew, and its N
-        while (g < errs.size() && std::isfinite(errs[g])) ++g, n_grew = 2 * n_grew - 1;
+        while (g < errs.size() && !std::isinf(errs[g])) ++g, n_grew = 2 * n_grew - 1;
         for (std::size_t k = 1; k < g; ++k) std::fprintf(rep, " %5.2f", std::log2(errs[k - 1] / errs[k]));
         if (g < errs.size()) {
           // Eq. 10 off the lattice: its operator's spectrum leaves the imaginary axis (docs/findings.md).
-          const bool lost_sbp = st.figure == "fig4" && st.method != "sbp" && !setup.layout.uniform();
+          const bool lost_sbp = st.figure.compare(0, 4, "fig4") == 0 && !methods::own_ends(st.method) && !setup.layout.uniform();
           std::fprintf(rep, "%s grew from N = %zu%s", g > 1 ? " " : "", n_grew,
                        lost_sbp ? " (loss of summation by parts; see --method sbp: the fig4 sbp rows)" : "");
         }

@@ -10,7 +10,9 @@
 #include <cstddef>
 #include <cstdio>
 #include <stdexcept>
+#include <exception>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sph.hpp"
@@ -176,6 +178,9 @@ struct Weights {
 struct Weights2 : Weights {
   Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10; }
 };
+// The smoothing length the programs use for sbp2 where a study compares methods: a support of
+// five mean spacings (h/Δx = 2.5 for the cubic spline and Wendland C2, 5/3 for the quintic).
+inline double sbp2_h_ratio(const sph::Kernel& K) { return 5 / K.support; }
 // A number as "%.3g" prints it, for messages.
 inline std::string short_number(double v) {
   char buf[32];
@@ -212,8 +217,150 @@ inline void band_back(const Vec& band, std::size_t M, std::size_t w, Vec& r) {
   }
 }
 
-// The common construction of sbp (degree 1) and sbp2 (degree 2, exact for quadratics: below).
-inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree) {
+// Step 2 on the particles P alone: the pair values S_KJ (K < J < last[K], the neighbours to the
+// right), put(K, J, S_KJ) called for each. sbp_build calls it on the whole layout or on blocks.
+template <class Put>
+void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put& put) {
+  const std::size_t N = P.size(), reach = degree == 2 ? 3 : 1;
+  std::vector<std::size_t> last(N);
+  std::size_t b = 1;  // neighbours on one side
+  for (std::size_t I = 0; I < N; ++I) last[I] = P.near(P.x[I]).second, b = std::max(b, last[I] - 1 - I);
+  // 2. Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the
+  //    flux across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are
+  //    the values z of the pairs that skip a particle (J ≥ I + 2), and each nearest pair carries
+  //    the rest of its gap's flux, S_{I,I+1} = ½ − Σ_{pairs skipping over gap I} z. The weighed
+  //    conditions and Σ (S − S⁰)²/a are then a least-squares problem in z with no constraint
+  //    left, whose normal matrix is banded and well conditioned (no graph Laplacian: the
+  //    coefficients keep their digits at any N, so a uniform layout's interior rows come out
+  //    identical to round-off). Each term of the objective is ω (g·z − c)², g sparse.
+  const double weight[4] = {0, mu.cell, degree == 2 ? 0 : mu.quadratic, mu.cubic};
+  std::vector<std::size_t> offset(N + 1, 0);  // z index of pair (K, J), J ≥ K + 2: offset[K] + J − K − 2
+  for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
+  const std::size_t Z = offset[N];
+  const auto pair_value = [&](std::size_t K, std::size_t J, std::vector<std::pair<std::size_t, double>>& g) {
+    if (J >= K + 2) { g.push_back({offset[K] + J - K - 2, 1.0}); return 0.0; }  // S_KJ = z
+    for (std::size_t L = K + 1 > b ? K + 1 - b : 0; L <= K; ++L)                  // S_{K,K+1} = ½ − Σ z
+      for (std::size_t M = std::max(K + 1, L + 2); M < last[L]; ++M) g.push_back({offset[L] + M - L - 2, -1.0});
+    return 0.5;
+  };
+  std::vector<std::pair<std::size_t, double>> g;
+  // g with each unknown once (a nearest pair lists every pair skipping its gap, and neighbouring
+  // pairs share them): the outer products below cost |g|².
+  const auto compact = [](std::vector<std::pair<std::size_t, double>>& gg) {
+    std::sort(gg.begin(), gg.end(), [](const auto& e, const auto& f) { return e.first < f.first; });
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < gg.size(); ++q)
+      if (k > 0 && gg[k - 1].first == gg[q].first) gg[k - 1].second += gg[q].second;
+      else gg[k++] = gg[q];
+    gg.resize(k);
+  };
+  const double a_min = degree == 2 ? 1e-3 * P.h * P.K.w(0, P.h) : 1e-300;
+  // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective.
+  const auto terms = [&](const auto& term) {
+    for (std::size_t K = 0; K + 1 < N; ++K)  // Σ (S_KJ − S⁰_KJ)² / a_KJ, over every pair
+      for (std::size_t J = K + 1; J < last[K]; ++J) {
+        g.clear();
+        const double p = pair_value(K, J, g), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
+        // (a pair at the support's very edge, w → 0, is held at S⁰ ≈ 0; w = 0 would divide by
+        // zero; sbp2 needs its pairs up to the third neighbour, so it holds those at most as
+        // firmly as a pair with 10⁻³ of the kernel's central value)
+        const double a = P.h * P.w(P.x[K], J);
+        compact(g);
+        term(g, s0 - p, 1 / std::max(a, J <= K + reach ? a_min : 1e-300));
+        if (mu.size > 0) term(g, -p, mu.size);
+      }
+    for (std::size_t I = 0; I < N; ++I)  // μ_k R_Ik², R_Ik = Σ_J S_IJ (d/Δx_I)^k − target
+      for (int k = 1; k < 4; ++k) {
+        if (!(weight[k] > 0)) continue;
+        g.clear();
+        double c = k == 1 ? 1 : 0;
+        const std::size_t lo = I + 1 > b + 1 ? I - b : 0, hi = last[I];
+        for (std::size_t J = lo; J < hi; ++J) {
+          if (J == I || (J < I && last[J] <= I)) continue;  // not a neighbour
+          const double r = (P.x[J] - P.x[I]) / P.dx[I], m = k == 1 ? r : k == 2 ? r * r : r * r * r;
+          const double sign = J > I ? 1 : -1;  // S_IJ = ±(pair)
+          const std::size_t from = g.size();
+          const double p = J > I ? pair_value(I, J, g) : pair_value(J, I, g);
+          for (std::size_t q = from; q < g.size(); ++q) g[q].second *= sign * m;
+          c -= sign * m * p;
+        }
+        compact(g);
+        term(g, c, weight[k]);
+      }
+  };
+  // sbp2's constraints, one per gap (x_I, x_{I+1}): G_I = Σ_{K ≤ I < J} S_KJ (x_J − x_K)² = 0,
+  // with S_{I,I+1} = ½ − Σ z: Σ_{z crossing I} z ((x_J − x_K)² − d²) = −½ d², d = x_{I+1} − x_I.
+  const double dx_mean = sph::mean_spacing(P.x);
+  const auto constraints = [&](const auto& row) {
+    if (degree != 2) return;
+    for (std::size_t I = 0; I + 1 < N; ++I) {
+      g.clear();
+      const double d = (P.x[I + 1] - P.x[I]) / dx_mean;  // in mean spacings: every row of the same scale
+      for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
+        for (std::size_t J = std::max(I + 1, K + 2); J < last[K]; ++J) {
+          const double r = (P.x[J] - P.x[K]) / dx_mean;
+          g.push_back({offset[K] + J - K - 2, r * r - d * d});
+        }
+      row(I, g, -0.5 * d * d);
+    }
+  };
+  std::size_t w = 0;  // half bandwidth of the normal matrix
+  const auto widen = [&](const auto& gg) {
+    std::size_t lo = Z, hi = 0;
+    for (const auto& e : gg) lo = std::min(lo, e.first), hi = std::max(hi, e.first);
+    if (hi > lo) w = std::max(w, hi - lo);
+  };
+  terms([&](const auto& gg, double, double) { widen(gg); });
+  constraints([&](std::size_t, const auto& gg, double) { widen(gg); });
+  Vec band(Z * (w + 1), 0), rhs(Z, 0), z(Z, 0);
+  const auto add = [&](const auto& gg, double c, double omega) {
+    for (const auto& e : gg) {
+      rhs[e.first] += omega * c * e.second;
+      for (const auto& f : gg)
+        if (f.first <= e.first) band[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
+    }
+  };
+  terms(add);
+  // The constraints by the method of multipliers (augmented Lagrangian): the objective plus
+  // ω Σ (G_I − target)², whose minimum misses the constraints by O(1/ω), is solved again with the
+  // targets moved by the multipliers λ_I += ω (G_I − target) until the constraints hold to
+  // round-off; the banded factors are made once and each pass is one back-substitution.
+  const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;
+  constraints([&](std::size_t, const auto& gg, double c) { add(gg, c, omega); });
+  if (Z > 0) band_factor(band, Z, w);
+  std::vector<std::size_t> row_start = {0}, col;  // the constraints, kept as rows (index, coefficient)
+  Vec coef, target;
+  constraints([&](std::size_t, const auto& gg, double c) {
+    for (const auto& e : gg) col.push_back(e.first), coef.push_back(e.second);
+    row_start.push_back(col.size()), target.push_back(c);
+  });
+  Vec lambda(target.size(), 0);
+  for (double before = INFINITY; Z > 0;) {
+    z = rhs;
+    for (std::size_t I = 0; I < target.size(); ++I)
+      for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) z[col[q]] -= lambda[I] * coef[q];
+    band_back(band, Z, w, z);
+    double miss = 0;
+    for (std::size_t I = 0; I < target.size(); ++I) {
+      double G = -target[I];
+      for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) G += coef[q] * z[col[q]];
+      lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
+    }
+    if (!(miss > 1e-15 && miss < 0.9 * before)) break;  // held, or at the rounding floor (~10⁻¹⁴)
+    before = miss;
+  }
+  for (std::size_t K = 0; K + 1 < N; ++K)
+    for (std::size_t J = K + 1; J < last[K]; ++J) {
+      g.clear();
+      double s = pair_value(K, J, g);
+      for (const auto& e : g) s += e.second * z[e.first];
+      put(K, J, s);
+    }
+}
+
+// The common construction of sbp (degree 1) and sbp2 (degree 2, exact for quadratics: below);
+// core: the block length of step 2 (a layout up to about twice that is solved in one piece).
+inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core = 4096) {
   const std::size_t N = P.size();
   const auto where = [&](std::size_t I) { return "particle " + std::to_string(I) + " at x = " + std::to_string(P.x[I]); };
   const char* name = degree == 2 ? "sbp2" : "sbp";
@@ -241,119 +388,44 @@ inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree) {
                                   std::to_string(P.x[J]) + " are not within the support " +
                                   std::to_string(P.support()) + " (h = " + short_number(P.h / dx) +
                                   " dx): exactness for quadratics needs three neighbours on each side; use a larger "
-                                  "h, h/dx >= " + short_number(need) + " on this layout");
+                                  "h, h/dx >= " + short_number(need) + " on this layout (" +
+                                  short_number(sbp2_h_ratio(P.K)) + " keeps the bar stable at c*dt/dx = 0.3 on any jitter)");
     throw std::invalid_argument("sbp: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
                                 std::to_string(P.x[J]) + " are farther apart than the support " +
                                 std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
   }
-  // 2. Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the
-  //    flux across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are
-  //    the values z of the pairs that skip a particle (J ≥ I + 2), and each nearest pair carries
-  //    the rest of its gap's flux, S_{I,I+1} = ½ − Σ_{pairs skipping over gap I} z. The weighed
-  //    conditions and Σ (S − S⁰)²/a are then a least-squares problem in z with no constraint
-  //    left, whose normal matrix is banded and well conditioned (no graph Laplacian: the
-  //    coefficients keep their digits at any N, so a uniform layout's interior rows come out
-  //    identical to round-off). Each term of the objective is ω (g·z − c)², g sparse.
-  const double weight[4] = {0, mu.cell, degree == 2 ? 0 : mu.quadratic, mu.cubic};
-  std::vector<std::size_t> offset(N + 1, 0);  // z index of pair (K, J), J ≥ K + 2: offset[K] + J − K − 2
-  for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
-  const std::size_t Z = offset[N];
-  const auto pair_value = [&](std::size_t K, std::size_t J, std::vector<std::pair<std::size_t, double>>& g) {
-    if (J >= K + 2) { g.push_back({offset[K] + J - K - 2, 1.0}); return 0.0; }  // S_KJ = z
-    for (std::size_t L = K + 1 > b ? K + 1 - b : 0; L <= K; ++L)                  // S_{K,K+1} = ½ − Σ z
-      for (std::size_t M = std::max(K + 1, L + 2); M < last[L]; ++M) g.push_back({offset[L] + M - L - 2, -1.0});
-    return 0.5;
-  };
-  std::vector<std::pair<std::size_t, double>> g;
-  const double a_min = degree == 2 ? 1e-3 * P.h * P.K.w(0, P.h) : 1e-300;
-  // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective.
-  const auto terms = [&](const auto& term) {
-    for (std::size_t K = 0; K + 1 < N; ++K)  // Σ (S_KJ − S⁰_KJ)² / a_KJ, over every pair
-      for (std::size_t J = K + 1; J < last[K]; ++J) {
-        g.clear();
-        const double p = pair_value(K, J, g), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
-        // (a pair at the support's very edge, w → 0, is held at S⁰ ≈ 0; w = 0 would divide by
-        // zero; sbp2 needs its pairs up to the third neighbour, so it holds those at most as
-        // firmly as a pair with 10⁻³ of the kernel's central value)
-        const double a = P.h * P.w(P.x[K], J);
-        term(g, s0 - p, 1 / std::max(a, J <= K + reach ? a_min : 1e-300));
-        if (mu.size > 0) term(g, -p, mu.size);
-      }
-    for (std::size_t I = 0; I < N; ++I)  // μ_k R_Ik², R_Ik = Σ_J S_IJ (d/Δx_I)^k − target
-      for (int k = 1; k < 4; ++k) {
-        if (!(weight[k] > 0)) continue;
-        g.clear();
-        double c = k == 1 ? 1 : 0;
-        const std::size_t lo = I + 1 > b + 1 ? I - b : 0, hi = last[I];
-        for (std::size_t J = lo; J < hi; ++J) {
-          if (J == I || (J < I && last[J] <= I)) continue;  // not a neighbour
-          const double m = std::pow((P.x[J] - P.x[I]) / P.dx[I], k), sign = J > I ? 1 : -1;  // S_IJ = ±(pair)
-          const std::size_t from = g.size();
-          const double p = J > I ? pair_value(I, J, g) : pair_value(J, I, g);
-          for (std::size_t q = from; q < g.size(); ++q) g[q].second *= sign * m;
-          c -= sign * m * p;
+  // 2. The pairs (sbp_pairs). The correction's influence decays fast along the layout (about
+  //    10⁻² every ten particles, measured), so a long layout is solved in overlapping blocks,
+  //    each as if it were the whole layout, keeping the pairs that start in the block's core: the
+  //    result equals the one-piece solve to round-off (tested), and the band matrix is a block's,
+  //    not the layout's (memory O(block), not O(N b²)).
+  const std::size_t margin = std::max<std::size_t>(256, 64 * b);
+  const auto put = [&](std::size_t K, std::size_t J, double s) { D.at(K, J) = s, D.at(J, K) = -s; };
+  if (N / 2 <= core + margin) {
+    sbp_pairs(P, mu, degree, put);
+  } else {  // the blocks on every core: each writes the pairs of its own core, no two the same
+    const std::size_t threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 16u));
+    std::vector<std::exception_ptr> failed(threads);
+    const auto blocks = [&](std::size_t t) {
+      try {
+        for (std::size_t c0 = t * core; c0 < N; c0 += threads * core) {
+          const std::size_t c1 = std::min(N, c0 + core), e0 = c0 > margin ? c0 - margin : 0, e1 = std::min(N, c1 + margin);
+          const sph::Particles block(Vec(P.x.begin() + long(e0), P.x.begin() + long(e1)), P.h, P.K);
+          sbp_pairs(block, mu, degree, [&](std::size_t K, std::size_t J, double s) {
+            if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
+          });
         }
-        term(g, c, weight[k]);
+      } catch (...) {
+        failed[t] = std::current_exception();
       }
-  };
-  // sbp2's constraints, one per gap (x_I, x_{I+1}): G_I = Σ_{K ≤ I < J} S_KJ (x_J − x_K)² = 0,
-  // with S_{I,I+1} = ½ − Σ z: Σ_{z crossing I} z ((x_J − x_K)²/(x_{I+1} − x_I)² − 1) = −½.
-  const auto constraints = [&](const auto& row) {
-    if (degree != 2) return;
-    for (std::size_t I = 0; I + 1 < N; ++I) {
-      g.clear();
-      const double d = P.x[I + 1] - P.x[I];
-      for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
-        for (std::size_t J = std::max(I + 1, K + 2); J < last[K]; ++J) {
-          const double r = (P.x[J] - P.x[K]) / d;
-          g.push_back({offset[K] + J - K - 2, r * r - 1});
-        }
-      row(I, g, -0.5);
-    }
-  };
-  std::size_t w = 0;  // half bandwidth of the normal matrix
-  const auto widen = [&](const auto& gg) {
-    for (const auto& e : gg) for (const auto& f : gg) w = std::max(w, e.first > f.first ? e.first - f.first : 0);
-  };
-  terms([&](const auto& gg, double, double) { widen(gg); });
-  constraints([&](std::size_t, const auto& gg, double) { widen(gg); });
-  Vec band(Z * (w + 1), 0), rhs(Z, 0), z(Z, 0);
-  const auto add = [&](const auto& gg, double c, double omega) {
-    for (const auto& e : gg) {
-      rhs[e.first] += omega * c * e.second;
-      for (const auto& f : gg)
-        if (f.first <= e.first) band[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
-    }
-  };
-  terms(add);
-  // The constraints by the method of multipliers (augmented Lagrangian): the objective plus
-  // ω Σ (G_I − target)², whose minimum misses the constraints by O(1/ω), is solved again with the
-  // targets moved by the multipliers λ_I += ω (G_I − target) until the constraints hold to
-  // round-off; the banded factors are made once and each pass is one back-substitution.
-  const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;
-  constraints([&](std::size_t, const auto& gg, double c) { add(gg, c, omega); });
-  if (Z > 0) band_factor(band, Z, w);
-  Vec lambda(degree == 2 ? N - 1 : 0, 0);
-  for (double before = INFINITY; Z > 0;) {
-    z = rhs;
-    constraints([&](std::size_t I, const auto& gg, double) { for (const auto& e : gg) z[e.first] -= lambda[I] * e.second; });
-    band_back(band, Z, w, z);
-    double miss = 0;
-    constraints([&](std::size_t I, const auto& gg, double c) {
-      double G = -c;
-      for (const auto& e : gg) G += e.second * z[e.first];
-      lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
-    });
-    if (!(miss > 1e-15 && miss < 0.5 * before)) break;  // held, or at the rounding floor (~10⁻¹³)
-    before = miss;
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(blocks, t);
+    blocks(0);
+    for (std::thread& th : pool) th.join();
+    for (const std::exception_ptr& e : failed)
+      if (e) std::rethrow_exception(e);
   }
-  for (std::size_t K = 0; K + 1 < N; ++K)
-    for (std::size_t J = K + 1; J < last[K]; ++J) {
-      g.clear();
-      double s = pair_value(K, J, g);
-      for (const auto& e : g) s += e.second * z[e.first];
-      D.at(K, J) = s, D.at(J, K) = -s;
-    }
   // 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
   // whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
   // pair (I, I + 1), the one pair that crosses only that gap, so nothing accumulates along N.

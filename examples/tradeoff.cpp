@@ -392,8 +392,9 @@ int main(int argc, char** argv) {
     long literal_max_bar = 201, literal_max_rod = 101;                 // literal only up to these n
     long repeats = 3;                                                  // timings per run (median)
     double long_s = 0.3;                                               // runs longer than this [s]: timed once
-    std::vector<double> bar_targets = {0.3, 0.15};                     // relative L1 errors [-]
-    std::vector<double> rod_targets = {1e-3, 1e-4};                    // max |T − T_exact| [K]
+    std::vector<double> bar_targets;                                   // relative L1 errors [-]; default by pulse
+    std::vector<double> rod_targets = {1e-4, 1e-5};                    // max |T − T_exact| [K]
+    std::string pulse = "square";                                      // bar: p(t), the paper's or smooth
     bool quick = false;
     std::string output = "out/tradeoff.csv";
     ex::Cli cli("tradeoff",
@@ -410,6 +411,8 @@ int main(int argc, char** argv) {
     cli.reals("--h-ratios", hs, 0.5, 10, "smoothing lengths h / dx (every method but fd)");
     cli.real("--bar-t-end", bar_t_end, 0, 1, "bar: end of the run and of the L1 window [s]", true);
     cli.real("--rod-t", rod_t, 0, 1e3, "rod: the time at which the largest error is taken [s]", true);
+    cli.choice("--pulse", pulse, {"square", "smooth"},
+               "bar: p(t) = p0 (the paper's) or p0 sin^2(pi t/T) on 0 <= t < T (the targets default to 0.3,0.15 or 1e-2,1e-3)");
     cli.choice("--rod-case", rod_case, {"both-hot", "insulated"}, "rod: Fig. 5a (both ends hot) or 5b (x = L insulated)");
     cli.text("--boundaries", boundary_list, "LIST", "ends: comma-separated ghost (mirror particles), paper (one-sided)");
     cli.text("--bar-integrators", bar_integrator_list, "LIST", "bar: comma-separated euler, symplectic, leapfrog");
@@ -418,7 +421,7 @@ int main(int argc, char** argv) {
     cli.integer("--literal-max-rod", literal_max_rod, 0, 10000000, "rod: run literal only for n up to this");
     cli.integer("--repeats", repeats, 1, 1000, "timings per run; the median is kept");
     cli.real("--long", long_s, 0, 1e6, "a run longer than this [s] is timed once");
-    cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary", true);
+    cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary (default 0.3,0.15; smooth pulse: 0.01,0.001)", true);
     cli.reals("--rod-targets", rod_targets, 0, 1e6, "rod: target errors of the summary", true);
     cli.flag("--quick", quick, "a small sweep of a few seconds (n <= 101 bar, <= 41 rod; one timing each); "
              "other flags still apply on top of it");
@@ -432,6 +435,7 @@ int main(int argc, char** argv) {
         literal_max_bar = 51, literal_max_rod = 21, repeats = 1;
       }
     cli.parse(argc, argv);
+    if (bar_targets.empty()) bar_targets = pulse == "smooth" ? std::vector<double>{1e-2, 1e-3} : std::vector<double>{0.3, 0.15};
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
     const std::vector<std::size_t> bar_sizes = sizes(cli, "--bar-n", bar_n), rod_sizes = sizes(cli, "--rod-n", rod_n);
     const std::vector<NamedLayout> all_layouts = layouts(cli, layout_list, unsigned(seed));
@@ -444,9 +448,18 @@ int main(int argc, char** argv) {
     const sph::Kernel& kernel = est.K();
     const std::string rod_scene = rod_case == "both-hot" ? "rod" : "rod-insulated";
     // The methods of each scene: the scene's own, then literal (the paper's sums, timed).
-    std::vector<std::string> bar_methods = methods::dx_names(), rod_methods = {"cspm", "fd"};
+    std::vector<std::string> bar_methods = methods::dx_names(), rod_methods = {"cspm", "fd", "sbp", "sbp2"};
     bar_methods.push_back("literal"), rod_methods.push_back("literal");
-    auto h_list = [&](const std::string& method) { return method == "fd" ? std::vector<double>{NAN} : hs; };
+    // fd has no h; sbp2 needs three neighbours a side: its own h (methods::sbp2_h_ratio), and
+    // those of --h-ratios above it.
+    auto h_list = [&](const std::string& method) {
+      if (method == "fd") return std::vector<double>{NAN};
+      if (method != "sbp2") return hs;
+      std::vector<double> own = {methods::sbp2_h_ratio(kernel)};
+      for (double h : hs)
+        if (h > own[0]) own.push_back(h);
+      return own;
+    };
 
     // 2. The grid: every scene × layout × n × boundary × integrator × method × h/Δx (fd: no h),
     //    planned before any run so that its work can be estimated and checked first.
@@ -469,6 +482,7 @@ int main(int argc, char** argv) {
                   Job j;
                   bar::Config& cfg = j.bar_cfg;
                   cfg.n = n, cfg.t_end = bar_t_end, cfg.modes = 0, cfg.integrator = integrator;
+                  cfg.pulse = pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
                   cfg.layout = L.layout, cfg.kernel = kernel;
                   if (method != "fd") cfg.h_ratio = h;
                   cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
@@ -632,7 +646,7 @@ int main(int argc, char** argv) {
     };
     char bar_what[200], rod_what[160];
     std::snprintf(bar_what, sizeof bar_what, "relative L1 error of sigma at mid-bar over [0, %g us] (this sweep's window, "
-                  "not Fig. 4's 150 us), %s", bar_t_end * 1e6, bar_integrator_list.c_str());
+                  "not Fig. 4's 150 us), %s pulse, %s", bar_t_end * 1e6, pulse.c_str(), bar_integrator_list.c_str());
     std::snprintf(rod_what, sizeof rod_what, "max |T - T_exact| at t = %g s (%s), %s", rod_t, rod_case.c_str(),
                   rod_integrator_list.c_str());
     table("bar", bar_methods, bar_targets, bar_what);
