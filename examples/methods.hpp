@@ -389,7 +389,7 @@ inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std
                                   std::to_string(P.support()) + " (h = " + short_number(P.h / dx) +
                                   " dx): exactness for quadratics needs three neighbours on each side; use a larger "
                                   "h, h/dx >= " + short_number(need) + " on this layout (" +
-                                  short_number(sbp2_h_ratio(P.K)) + " keeps the bar stable at c*dt/dx = 0.3 on any jitter)");
+                                  short_number(sbp2_h_ratio(P.K)) + ", a support of five spacings, is what the studies use)");
     throw std::invalid_argument("sbp: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
                                 std::to_string(P.x[J]) + " are farther apart than the support " +
                                 std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");

@@ -367,37 +367,6 @@ struct MapRow {
   bool floor_row() const { return method == "cspm" && boundary == bar::Boundary::ghost && layout.uniform(); }
 };
 
-// Runs job(i) for i in [0, count) on every core (the rows are independent); rethrows the
-// first error (in the order of the threads) after all threads have stopped. done(k), when
-// given, is called on the calling thread only (a progress display need not be thread-safe),
-// after each of its jobs, with k the jobs finished by all threads so far.
-std::size_t worker_threads() { return std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)); }
-void parallel_for(std::size_t count, const std::function<void(std::size_t)>& job,
-                  const std::function<void(std::size_t)>& done = {}) {
-  const std::size_t threads = worker_threads();
-  std::atomic<std::size_t> next{0}, finished{0};
-  std::atomic<bool> failed{false};
-  std::vector<std::exception_ptr> errors(threads);
-  auto work = [&](std::size_t t) {
-    for (std::size_t i; !failed && (i = next++) < count;) {
-      try {
-        job(i);
-      } catch (...) {
-        errors[t] = std::current_exception();
-        failed = true;
-      }
-      const std::size_t k = ++finished;
-      if (t == 0 && done) done(k);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& th : pool) th.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
 struct MapOptions {
   std::vector<double> h_ratios, jitters;
   std::vector<unsigned> seeds;
@@ -460,9 +429,9 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
     }
     work.rows = double(rows.size());
     work.bytes = ex::Work::csv_bytes(work.rows, 9);
-    work.memory = double(worker_threads()) * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N);  // a row per thread
-    work.ns = 10 / double(worker_threads());
-    work.note = "on " + std::to_string(worker_threads()) + " threads; rows re-measured over 4 x --transits come on top";
+    work.memory = double(ex::worker_threads()) * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N);  // a row per thread
+    work.ns = 10 / double(ex::worker_threads());
+    work.note = "on " + std::to_string(ex::worker_threads()) + " threads; rows re-measured over 4 x --transits come on top";
     work.check("stability", o.output);
   }
   ex::Progress shown(double(rows.size()), progress);
@@ -473,13 +442,17 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
     cfg.method = r.method, cfg.boundary = r.boundary, cfg.h_ratio = r.h_ratio, cfg.layout = r.layout;
     try {
       return bar::max_growth_rate(cfg, transits) * transit;
+    } catch (const std::invalid_argument& e) {  // sbp2 below three neighbours a side: n/a, not a failure
+      if (r.method == "sbp2" && std::string(e.what()).find("three neighbours") != std::string::npos) return double(NAN);
+      throw std::runtime_error(std::string(e.what()) + " [method " + r.method + ", boundary " + name(r.boundary) +
+                               ", " + r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
     } catch (const std::exception& e) {  // which row: the message keeps its remedy (run() adds the flag)
       throw std::runtime_error(std::string(e.what()) + " [method " + r.method + ", boundary " + name(r.boundary) +
                                ", " + r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
     }
   };
-  parallel_for(rows.size(), [&](std::size_t i) { rows[i].rate = growth(rows[i], o.transits); },
-               [&](std::size_t k) { shown.tick(double(k)); });
+  ex::parallel_for(rows.size(), [&](std::size_t i) { rows[i].rate = growth(rows[i], o.transits); },
+                   [&](std::size_t k) { shown.tick(double(k)); });
   shown.tick(double(rows.size()));
 
   // 3. The noise floor: mirrors on a uniform layout conserve energy, so their max Re λ is zero and
@@ -492,7 +465,7 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   std::vector<std::size_t> recheck;
   for (std::size_t i = 0; i < rows.size(); ++i)
     if (rows[i].rate > threshold && rows[i].rate * o.transits / 2 <= decisive) recheck.push_back(i);
-  parallel_for(recheck.size(), [&](std::size_t k) {
+  ex::parallel_for(recheck.size(), [&](std::size_t k) {
     MapRow& r = rows[recheck[k]];
     r.rate4 = growth(r, confirm * o.transits);
   });
@@ -542,9 +515,9 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   }
   head += "    graded";
   std::fprintf(f, "%s\n", head.c_str());
-  std::size_t counts[3] = {0, 0, 0};  // written rows: within the floor, '+', '?'
+  std::size_t counts[4] = {0, 0, 0, 0};  // written rows: within the floor, '+', '?', n/a
   for (const MapRow& r : rows)
-    if (r.written) ++counts[verdict(r) == '+' ? 1 : verdict(r) == '?' ? 2 : 0];
+    if (r.written) ++counts[std::isnan(r.rate) ? 3 : verdict(r) == '+' ? 1 : verdict(r) == '?' ? 2 : 0];
   for (const std::string& method : methods::dx_names())
     for (bar::Boundary boundary : {bar::Boundary::paper, bar::Boundary::ghost})
       for (double h_ratio : o.h_ratios) {
@@ -553,11 +526,15 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
         line = cell;
         auto largest = [&](double jitter, bool graded) {
           const MapRow* best = nullptr;
+          bool refused = false;  // sbp2 on a layout where h is too small for it
           for (const MapRow& r : rows)
             if (r.written && r.method == method && r.boundary == boundary && r.h_ratio == h_ratio &&
-                r.layout.graded == graded && r.layout.jitter == jitter && (!best || r.rate > best->rate))
-              best = &r;
-          if (best) std::snprintf(cell, sizeof cell, " %9.2e%c", best->rate, verdict(*best));
+                r.layout.graded == graded && r.layout.jitter == jitter) {
+              refused = refused || std::isnan(r.rate);
+              if (!best || r.rate > best->rate) best = &r;
+            }
+          if (refused) std::snprintf(cell, sizeof cell, " %9s ", "n/a");
+          else if (best) std::snprintf(cell, sizeof cell, " %9.2e%c", best->rate, verdict(*best));
           else std::snprintf(cell, sizeof cell, " %9s ", "-");
           line += cell;
         };
@@ -565,8 +542,10 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
         largest(0, true);
         std::fprintf(f, "%s\n", line.c_str());
       }
-  std::fprintf(f, "%zu rows: %zu within %g x floor, %zu growth ('+'), %zu not confirmed ('?')\n",
-               counts[0] + counts[1] + counts[2], counts[0], marked, counts[1], counts[2]);
+  std::fprintf(f, "%zu rows: %zu within %g x floor, %zu growth ('+'), %zu not confirmed ('?')",
+               counts[0] + counts[1] + counts[2] + counts[3], counts[0], marked, counts[1], counts[2]);
+  if (counts[3] > 0) std::fprintf(f, ", %zu n/a (sbp2 needs three neighbours on each side: a larger h/dx)", counts[3]);
+  std::fprintf(f, "\n");
   if (path != "-") std::printf("wrote %s\n", path.c_str());
 }
 

@@ -1,0 +1,277 @@
+// sbp_sweep — the two summation-by-parts first derivatives of examples/methods.hpp, sbp (degree
+// one) and sbp2 (exact for quadratics), on the bar of Fig. 4 (Eq. 13, examples/bar.hpp, no mirrors:
+// both close their own ends) for every kernel on the uniform layout, each jitter with seeds
+// 1..--seeds, and the graded layout. Why: summation by parts keeps the energy ½ Σ H_I (ρv² + σ²/E)
+// on ANY layout, so no eigenvalue leaves the imaginary axis; what a rough layout can still spoil
+// is the norm H (a "light" particle, H_I ≪ Δx_I, rattles as the pulse passes: docs/findings.md,
+// finding 6), the largest frequency ω_max (the stable Δt) and the accuracy. Per layout:
+//   H_I/Δx_I, smallest and largest (Δx_I the cell);
+//   max_I |Σ_J D_IJ (x_J − x_I)²| / Σ_J |D_IJ (x_J − x_I)²|, the miss of D x² = 2x relative to its
+//     terms: round-off for sbp2, whose constraint it is; sbp only weighs it (how far it stays);
+//   the stable c·Δt/Δx of leapfrog, 2c/(ω_max Δx) (bar::stable_cfl, power iteration);
+//   the relative L1 error of σ at mid-bar over the paper's 150 µs at c·Δt/Δx = 0.3, for the paper's
+//     square pulse (a step: order ½ at best) and the smooth sin² one (where the order shows);
+//   bounded: the square-pulse run over 20 transits L/c keeps |σ| ≤ 10|p0| (bar::run's test).
+// A layout on which the operator refuses (std::invalid_argument: sbp2 without three neighbours on
+// each side, a cut neighbour graph, some H_I ≤ 0) is a row marked refused, its numbers nan; the
+// summary quotes the first message of each method.
+// What to look at: the smallest stable c·Δt/Δx against the 0.3 the runs use (below it they grow:
+// "grew", "unbnd"), how far H/dx falls at the largest jitter, and whether sbp2's smooth-pulse error
+// stays low where sbp's rises with the jitter. The uniform and graded layouts do not depend on the
+// seed: computed once (seed empty). The rows run on every core; the numbers do not depend on how many.
+//
+// Build and run:   make examples/sbp_sweep && ./examples/sbp_sweep      (minutes on 2 cores)
+// Sample runs:     ./examples/sbp_sweep --quick                          (n = 101: about a second)
+//                  ./examples/sbp_sweep --method sbp2 --kernel quintic --jitter 0.45,0.49 --seeds 8 -o -
+//                  ./examples/sbp_sweep --quick --method sbp2 --h-ratio 1.6   (refused: h too small)
+// Writes CSV:      out/sbp_sweep.csv: method,kernel,layout,jitter,seed,h_ratio,n,h_min,h_max,
+//                  quad_residual,stable_cfl,l1_square,l1_smooth,bounded_20,refused (one row per
+//                  method, kernel and layout uniform|jittered|graded; h_min, h_max: H_I/dx_I; l1 inf:
+//                  the run grew; bounded_20, refused: 1 or 0; a refused row's numbers are nan)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bar.hpp"
+#include "common.hpp"
+#include "methods.hpp"
+#include "spectrum.hpp"
+#include "sph.hpp"
+#include "work.hpp"
+
+namespace {
+
+const double transits = 20;  // the long run, in transits L/c
+
+// One method, kernel and layout, and what was measured on it (nan: not measured).
+struct Row {
+  Row(std::string m, const sph::Kernel* k, double h, methods::Layout l) : method(std::move(m)), K(k), h_ratio(h), layout(l) {}
+  std::string method;
+  const sph::Kernel* K;
+  double h_ratio;
+  methods::Layout layout;
+  double h_min = NAN, h_max = NAN, quad = NAN, cfl = NAN, l1_square = NAN, l1_smooth = NAN;
+  bool bounded = false, refused = false;
+  std::string why;  // the refusal's message
+  const char* kind() const { return layout.graded ? "graded" : layout.jitter > 0 ? "jittered" : "uniform"; }
+};
+
+// 1. The operator on the row's layout, as bar::System builds it (no mirrors: sbp closes its ends).
+void measure_operator(Row& r, const bar::Config& cfg) {
+  const sph::Vec x = cfg.layout.on(0, cfg.L, cfg.n);
+  const sph::Particles P(x, cfg.h_ratio * bar::spacing(cfg), cfg.kernel);
+  const methods::SBP S = r.method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);  // may refuse
+  const sph::Operator& D = S.D;
+  r.h_min = INFINITY, r.h_max = 0, r.quad = 0;
+  for (std::size_t I = 0; I < P.size(); ++I) {
+    r.h_min = std::min(r.h_min, S.H[I] / P.dx[I]), r.h_max = std::max(r.h_max, S.H[I] / P.dx[I]);
+    double m2 = 0, scale = 0;  // with D·1 = 0 and D x = 1, Σ_J D_IJ (x_J − x_I)² = (D x²)_I − 2x_I
+    for (std::size_t k = 0; k < D.width; ++k) {
+      const double d = x[D.first[I] + k] - x[I], t = D.c[I * D.width + k] * d * d;
+      m2 += t, scale += std::abs(t);
+    }
+    if (scale > 0) r.quad = std::max(r.quad, std::abs(m2) / scale);
+  }
+}
+
+// 2–4. The bar: one System per pulse (the operator does not depend on it), the square one also
+// for the stable step and the long run (bar::run(S, steps) marches the given steps).
+void measure_bar(Row& r, bar::Config cfg, std::size_t steps, std::size_t long_steps) {
+  cfg.pulse = bar::Pulse::square;
+  const bar::System square(cfg);
+  r.cfl = bar::stable_cfl(square);
+  const bar::Result Rs = bar::run(square, steps);
+  r.l1_square = Rs.blew_up ? INFINITY : Rs.l1;
+  r.bounded = !bar::run(square, long_steps).blew_up;
+  cfg.pulse = bar::Pulse::smooth;
+  const bar::Result Rm = bar::run(bar::System(cfg), steps);
+  r.l1_smooth = Rm.blew_up ? INFINITY : Rm.l1;
+}
+
+// The worst of a set of rows (refused rows are counted, not measured).
+struct Worst {
+  std::size_t rows = 0, refused = 0, unbounded = 0, grew = 0, slow = 0;  // slow: stable c*dt/dx < 0.3
+  double h_min = INFINITY, h_max = -INFINITY, quad = -INFINITY, cfl = INFINITY, l1_square = -INFINITY,
+         l1_smooth = -INFINITY;
+  double h_ratio = NAN;
+  std::string why;  // the first refusal's message
+  void add(const Row& r, double cfl_run) {
+    ++rows, h_ratio = r.h_ratio;
+    if (r.refused) {
+      if (refused++ == 0) why = r.why;
+      return;
+    }
+    h_min = std::min(h_min, r.h_min), h_max = std::max(h_max, r.h_max), quad = std::max(quad, r.quad);
+    cfl = std::min(cfl, r.cfl), l1_square = std::max(l1_square, r.l1_square), l1_smooth = std::max(l1_smooth, r.l1_smooth);
+    unbounded += !r.bounded, grew += std::isinf(r.l1_square) || std::isinf(r.l1_smooth), slow += r.cfl < cfl_run;
+  }
+  bool measured() const { return rows > refused; }
+};
+
+// Whether argv names the flag (as `--flag value` or `--flag=value`): --quick yields to it.
+bool given(int argc, char** argv, const std::string& flag) {
+  for (int i = 1; i < argc; ++i)
+    if (argv[i] == flag || std::strncmp(argv[i], (flag + "=").c_str(), flag.size() + 1) == 0) return true;
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return ex::run("sbp_sweep", [&] {
+    // 1. Parameters.
+    std::string method = "both", kernel = "all";
+    long n = 501;                 // particles on [0, L], both ends included (the paper's 501)
+    std::vector<double> jitters = {0, 0.1, 0.2, 0.3, 0.45, 0.49};  // [mean spacings]; 0: uniform
+    long seeds = 24;              // seeds 1..seeds of each jitter > 0
+    double h_ratio = 0;           // h/Δx; 0: sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio
+    bool no_graded = false, quick = false, progress = false;
+    std::string output = "out/sbp_sweep.csv";
+    std::vector<std::string> kernels;
+    for (const sph::Kernel* K : sph::kernels()) kernels.push_back(K->name);
+    kernels.push_back("all");
+    ex::Cli cli("sbp_sweep",
+                "The summation-by-parts derivatives sbp and sbp2 on the bar of Fig. 4 over many layouts: the norm\n"
+                "H/dx, exactness for quadratics, the stable c*dt/dx, the mid-bar L1 error (square and smooth\n"
+                "pulse) and boundedness over 20 transits (out/sbp_sweep.csv).\n"
+                "Usage: sbp_sweep [options]");
+    cli.choice("--method", method, {"sbp", "sbp2", "both"}, "the operator: degree one, exact for quadratics, or both");
+    cli.choice("--kernel", kernel, kernels, "smoothing kernel, or every kernel of sph::kernels()");
+    cli.integer("--n", n, 11, 100001, "particles on [0, L], both ends included");
+    cli.reals("--jitter", jitters, 0, 0.5,
+              "jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, once");
+    cli.integer("--seeds", seeds, 1, 10000, "seeds 1..N of each jitter > 0");
+    cli.flag("--no-graded", no_graded, "leave out the graded layout (finer near both ends; once per method and kernel)");
+    cli.real("--h-ratio", h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 5/support (five spacings)");
+    cli.flag("--quick", quick, "a small sweep of a few seconds: n = 101, seeds 2, jitter 0,0.3,0.45 (flags given win)");
+    cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
+    cli.parse(argc, argv);
+    for (double j : jitters)
+      if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
+    if (h_ratio != 0 && h_ratio < 0.5)
+      cli.error("--h-ratio expects 0 (each method's own) or a number in [0.5, 10], got '" + ex::fmt(h_ratio, 6) + "'");
+    if (quick) {
+      if (!given(argc, argv, "--n")) n = 101;
+      if (!given(argc, argv, "--seeds")) seeds = 2;
+      if (!given(argc, argv, "--jitter")) jitters = {0, 0.3, 0.45};
+    }
+    std::vector<double> levels;  // the jitters, each once, in the order given
+    for (double j : jitters)
+      if (std::find(levels.begin(), levels.end(), j) == levels.end()) levels.push_back(j);
+    ex::Output out(output);  // opened now: a path that cannot be written fails before the work
+
+    // 2. The rows: per method and kernel the uniform layout once, each jitter with each seed, graded.
+    std::vector<Row> rows;
+    for (const std::string m : {"sbp", "sbp2"})
+      for (const sph::Kernel* K : sph::kernels()) {
+        if ((method != "both" && method != m) || (kernel != "all" && kernel != K->name)) continue;
+        Row r(m, K, h_ratio > 0 ? h_ratio : m == "sbp2" ? methods::sbp2_h_ratio(*K) : 1.2, methods::Layout{});
+        for (double j : levels)
+          for (long s = 1; s <= (j > 0 ? seeds : 1); ++s)
+            r.layout.jitter = j, r.layout.seed = unsigned(s), rows.push_back(r);
+        r.layout = methods::Layout{}, r.layout.graded = true;
+        if (!no_graded) rows.push_back(r);
+      }
+
+    // 3. The work, before any row runs: per row the three runs (n × steps each, 150 µs twice and
+    //    20 transits once) and stable_cfl's power iteration (500 × 2n × the band width, counted on
+    //    the uniform layout: a jittered one is a little wider). The rows run on every core.
+    bar::Config base;
+    base.n = std::size_t(n), base.modes = 0;
+    const double dt = bar::time_step(base), transit = base.L / bar::wave_speed(base);
+    const std::size_t steps = ex::step_count(base.t_end, dt, "--n"), long_steps = ex::step_count(transits * transit, dt, "--n");
+    const double N = double(n), threads = double(ex::worker_threads());
+    ex::Work work;
+    double width = 1;
+    for (const Row& r : rows) {
+      const double w = double(ex::band_width(methods::Layout{}, base.n, r.h_ratio, *r.K));
+      work.particle_steps += N * double(2 * steps + long_steps) + 500 * 2 * N * w, width = std::max(width, w);
+    }
+    work.rows = double(rows.size());
+    work.bytes = ex::Work::csv_bytes(work.rows, 15);
+    work.memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + 24 * double(long_steps));  // a row per thread
+    work.ns = 10 / threads;
+    work.note = "on " + ex::human_count(threads) + " threads";
+    work.check("sbp_sweep", output);
+    ex::Progress shown(double(rows.size()), progress);
+
+    // 4. Every row; a refusal of the operator is a result, any other error names its row.
+    ex::parallel_for(rows.size(), [&](std::size_t i) {
+      Row& r = rows[i];
+      bar::Config cfg = base;
+      cfg.method = r.method, cfg.kernel = *r.K, cfg.h_ratio = r.h_ratio, cfg.layout = r.layout;
+      try {
+        try {
+          measure_operator(r, cfg);
+        } catch (const std::invalid_argument& e) {
+          r = Row(r.method, r.K, r.h_ratio, r.layout), r.refused = true, r.why = e.what();
+          return;
+        }
+        measure_bar(r, cfg, steps, long_steps);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(std::string(e.what()) + " [" + r.method + ", kernel " + r.K->name + ", " +
+                                 r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
+      }
+    }, [&](std::size_t k) { shown.tick(double(k)); });
+    shown.tick(double(rows.size()));
+
+    // 5. The CSV, one row per method, kernel and layout.
+    out.line("method,kernel,layout,jitter,seed,h_ratio,n,h_min,h_max,quad_residual,stable_cfl,l1_square,l1_smooth,"
+             "bounded_20,refused");
+    for (const Row& r : rows)
+      out.row({r.h_min, r.h_max, r.quad, r.cfl, r.l1_square, r.l1_smooth, r.refused ? NAN : double(r.bounded),
+               double(r.refused)},
+              r.method + "," + r.K->name + "," + r.kind() + "," + ex::fmt(r.layout.jitter) + "," +
+                  (r.layout.jitter > 0 ? std::to_string(r.layout.seed) : "") + "," + ex::fmt(r.h_ratio) + "," +
+                  std::to_string(n));
+    const std::string path = out.commit();
+
+    // 6. Summary: per method and kernel the worst over the seeds of each layout, then per method.
+    std::FILE* f = out.report();
+    std::fprintf(f, "Summation by parts on the bar of Fig. 4, n = %ld, leapfrog, no mirrors: worst over seeds 1..%ld of each\n"
+                 "jitter. H/dx: H_I/dx_I; quad: max |sum_J D_IJ (x_J - x_I)^2| / sum_J |...|; cfl: stable c*dt/dx;\n"
+                 "L1: at mid-bar over %g us at c*dt/dx = %g (inf: grew); unbnd: grew within %g transits (square pulse)\n",
+                 n, seeds, base.t_end * 1e6, base.cfl, transits);
+    std::fprintf(f, "  %-6s %-12s %5s %-9s %5s %7s %7s %8s %7s %9s %9s %5s %7s\n", "method", "kernel", "h/dx", "layout",
+                 "rows", "H/dx>=", "H/dx<=", "quad<=", "cfl>=", "L1 sq<=", "L1 sm<=", "unbnd", "refused");
+    const auto num = [](const char* format, double v, bool measured) {  // "-" when every row was refused
+      char buf[32] = "-";
+      if (measured) std::snprintf(buf, sizeof buf, format, v);
+      return std::string(buf);
+    };
+    for (const std::string m : {"sbp", "sbp2"}) {
+      Worst all;
+      for (const sph::Kernel* K : sph::kernels())
+        for (std::size_t level = 0; level <= levels.size(); ++level) {  // each jitter, then graded
+          const bool graded = level == levels.size();
+          const double j = graded ? 0 : levels[level];
+          Worst w;
+          for (const Row& r : rows)
+            if (r.method == m && r.K == K && r.layout.graded == graded && r.layout.jitter == j)
+              w.add(r, base.cfl), all.add(r, base.cfl);
+          if (w.rows == 0) continue;
+          const bool on = w.measured();
+          std::fprintf(f, "  %-6s %-12s %5.3g %-9s %5zu %7s %7s %8s %7s %9s %9s %5zu %7zu\n", m.c_str(), K->name, w.h_ratio,
+                       graded ? "graded" : j == 0 ? "uniform" : ("j=" + ex::fmt(j, 4)).c_str(), w.rows,
+                       num("%.3f", w.h_min, on).c_str(), num("%.3f", w.h_max, on).c_str(), num("%.1e", w.quad, on).c_str(),
+                       num("%.4f", w.cfl, on).c_str(), num("%.4f", w.l1_square, on).c_str(),
+                       num("%.4f", w.l1_smooth, on).c_str(), w.unbounded, w.refused);
+        }
+      if (all.rows == 0) continue;
+      const bool on = all.measured();
+      std::fprintf(f, "  %s, all %zu layouts: H/dx >= %s, stable c*dt/dx >= %s, L1 <= %s (square), %s (smooth); %zu unbounded\n"
+                   "    over %g transits, %zu grew at c*dt/dx = %g (%zu with a stable c*dt/dx below it), %zu refused\n",
+                   m.c_str(), all.rows, num("%.3f", all.h_min, on).c_str(), num("%.4f", all.cfl, on).c_str(),
+                   num("%.4f", all.l1_square, on).c_str(), num("%.4f", all.l1_smooth, on).c_str(), all.unbounded,
+                   transits, all.grew, base.cfl, all.slow, all.refused);
+      if (all.refused > 0) std::fprintf(f, "    refused, e.g.: %s\n", all.why.c_str());
+    }
+    if (path != "-") std::printf("wrote %s\n", path.c_str());
+  });
+}
