@@ -111,8 +111,8 @@ inline double v_images(const Config& cfg, double x, double t) {
 //   σ(x, t) = Σ_n (2/(L k_n)) sin(k_n x) ∫_0^t1 p(τ) ω_n sin ω_n(t − τ) dτ;
 // for the square pulse the integral is p0 [cos ω_n(t − t1) − cos ω_n t], for the smooth one
 // (p = p0 (1 − cos ντ)/2, ν = 2π/t_pulse) that minus (p0 ω_n/4) Σ_± ∫_0^t1 sin(ω_n t − (ω_n ± ν)τ) dτ.
-// It tends to the images as the modes grow (square: slowly, terms ~ 1/n, ringing near the
-// fronts; smooth: terms ~ 1/n³).
+// It tends to the images as the modes grow, slowly (terms ~ 1/n: every mode vanishes at x = 0,
+// where σ = p(t)); the square pulse also rings near its fronts, the smooth one does not.
 struct Modal {
   Vec a, omega;  // a_n = (2 p0/(L k_n)) sin(k_n x), ω_n = c k_n
   double t_pulse;

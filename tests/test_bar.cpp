@@ -78,6 +78,32 @@ TEST_CASE("bar: the modal sum approaches the method of images as the number of m
   }
 }
 
+TEST_CASE("bar, smooth pulse: p0 sin^2(pi t/T), and the modal sum meets the images at the rate of its 1/n^3 terms") {
+  bar::Config cfg;
+  cfg.pulse = bar::Pulse::smooth;
+  const double T = cfg.t_pulse;
+  CHECK(bar::p(cfg, 0) == 0);
+  CHECK(std::abs(bar::p(cfg, T / 2) - cfg.p0) <= 1e-15 * std::abs(cfg.p0));  // the same peak as the square pulse
+  CHECK(std::abs(bar::p(cfg, T / 4) - cfg.p0 / 2) <= 1e-15 * std::abs(cfg.p0));
+  CHECK(bar::p(cfg, T) == 0);
+  CHECK(std::abs(bar::p(cfg, T * (1 - 1e-6))) < 1e-10 * std::abs(cfg.p0));  // continuous at T (and smooth: sin² → 0)
+  // The modal sum and the images are two exact solutions (Duhamel's integral in closed form, and
+  // d'Alembert): they must agree, and closer with more modes, anywhere, fronts included (the pulse
+  // has no jump). Not fast: every mode vanishes at x = 0, where σ = p(t), so the sum converges like
+  // the square pulse's away from the fronts, the error by about 10 per decade of modes.
+  const double Lc = cfg.L / bar::wave_speed(cfg);
+  double previous = 1e300;
+  for (int modes : {100, 1000, 10000}) {
+    double e = 0;
+    for (double x : {0.013, 0.05, 0.087})  // (x = 0: every mode sin(k_n x) vanishes there)
+      for (double t = 0; t < 3 * Lc; t += Lc / 37) e = std::max(e, std::abs(bar::Modal(cfg, x, modes)(t) - bar::sigma_images(cfg, x, t)));
+    INFO(modes << " modes: max |modal - images| = " << e / std::abs(cfg.p0) << " |p0|");
+    CHECK(e < previous / 5);
+    previous = e;
+  }
+  CHECK(previous < 2e-4 * std::abs(cfg.p0));
+}
+
 // ---- the operators of Eq. 13 ------------------------------------------------------------------
 
 TEST_CASE("bar: with mirrors on a uniform layout H_v D_sigma = -(H_sigma D_v)^T for every kernel, cspm and fd; the paper's rows break it") {

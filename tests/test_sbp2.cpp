@@ -1,0 +1,313 @@
+// test_sbp2.cpp — methods::sbp2, the summation-by-parts first derivative exact for quadratics on
+// any layout (examples/methods.hpp), and the scenes closed with it.
+//
+// What is checked, and where the expected values come from:
+//   1. exactness: D·1 = 0, D x = 1, D x² = 2x at every particle, ends included, on uniform, graded
+//      and jittered layouts (jitter up to 0.49), several n, every kernel, to the round-off of each
+//      row's terms (the property sbp2 is built for; sbp misses the last one by O(1));
+//   2. the SBP identities Q + Qᵀ = B, Q·1 = 0, H > 0, and their consequence that H is a quadrature
+//      exact for cubics, Σ H_I x_I^k = (b^{k+1} − a^{k+1})/(k + 1), k ≤ 3 (from vᵀ(Q + Qᵀ)w = vᵀBw
+//      with v, w ∈ {1, x, x²}: Hicken, Del Rey Fernández and Zingg 2016) — a check by integration,
+//      not by the construction's own equations;
+//   3. the blocked solve of a long layout equals the one-piece solve (to the solve's rounding);
+//   4. an h too small for three neighbours a side is refused with the smallest h/dx that works,
+//      computed here from the layout (max_I (x_{I+3} − x_I)/κ) and shown to work;
+//   5. no light particle: H_I ≥ 0.6 Δx_I over jitter 0 … 0.49, 24 seeds, every kernel (the issue
+//      asks ≥ 0.5; measured 0.72 at n = 501 by sbp_sweep);
+//   6. the bar with sbp2 and the strong end values is skew-adjoint in its energy norm (every
+//      eigenvalue imaginary), and runs of 20 transits stay bounded on the roughest layouts;
+//   7. accuracy against exact solutions: Fig. 2's 100 sin x at order 2.0 ± 0.25 in the worst case
+//      over seeds (one layout alone is erratic, docs/findings.md says why); Fig. 4 with the smooth
+//      pulse against the method of images: L1 ≤ 0.003 at n = 501, jitter 0.45, order ≥ 1.8 from
+//      n = 126 to 1001; the rod of Fig. 5 at jitter 0.3 converging at about second order;
+//   8. sbp2 twice (the rod): H·(D Z D) symmetric and non-positive on the unknowns, so ½ TᵀHT
+//      never grows (checked on a forward-Euler run too).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "examples/bar.hpp"
+#include "examples/methods.hpp"
+#include "examples/rod.hpp"
+#include "examples/spectrum.hpp"
+#include "helpers.hpp"
+#include "sph.hpp"
+
+namespace {
+
+using helpers::eps;
+using helpers::row_scale;
+using sph::Vec;
+const double pi = 3.14159265358979323846;
+
+std::vector<helpers::Layout> rough_layouts(double a, double b, std::size_t n) {
+  std::vector<helpers::Layout> L = helpers::layouts(a, b, n);  // uniform, graded, jitter 0.45 (4 seeds)
+  for (unsigned seed : {1u, 9u}) L.push_back({"jitter 0.49 seed " + std::to_string(seed), sph::jittered_layout(a, b, n, 0.49, seed)});
+  L.push_back({"jitter 0.2 seed 5", sph::jittered_layout(a, b, n, 0.2, 5)});
+  return L;
+}
+double h_for(const sph::Kernel& K, const Vec& x) { return methods::sbp2_h_ratio(K) * sph::mean_spacing(x); }
+
+}  // namespace
+
+TEST_CASE("sbp2: D 1 = 0, D x = 1 and D x^2 = 2x at every particle, ends included, every kernel and layout") {
+  for (const sph::Kernel* K : sph::kernels())
+    for (double stretch : {1.0, 1.4})  // the studies' h, and a wider support
+      for (std::size_t n : {21, 51, 201})
+        for (const helpers::Layout& L : rough_layouts(1, 3, n)) {
+          CAPTURE(K->name); CAPTURE(stretch); CAPTURE(n); CAPTURE(L.name);
+          const sph::Particles P(L.x, stretch * h_for(*K, L.x), *K);
+          const sph::Operator D = methods::sbp2_dx(P);
+          const Vec one(n, 1.0), x = P.x, x2 = helpers::sample(P.x, [](double s) { return s * s; });
+          const Vec d1 = D.apply(one), dx = D.apply(x), dx2 = D.apply(x2);
+          double worst = 0;  // in units of ε times the row's terms
+          for (std::size_t I = 0; I < n; ++I) {
+            worst = std::max(worst, std::abs(d1[I]) / (eps * row_scale(D, I, one)));
+            worst = std::max(worst, std::abs(dx[I] - 1) / (eps * row_scale(D, I, x)));
+            worst = std::max(worst, std::abs(dx2[I] - 2 * x[I]) / (eps * row_scale(D, I, x2)));
+          }
+          CHECK(worst <= 5000);  // the multipliers hold the constraint to ~10⁻¹³ of its terms
+        }
+  // The control: sbp (degree one, its quadratic term only weighed) misses x² by far more.
+  const Vec x = sph::jittered_layout(1, 3, 51, 0.45, 1);
+  const sph::Particles P(x, 1.5 * sph::mean_spacing(x));
+  const Vec d = methods::sbp_dx(P).apply(helpers::sample(x, [](double s) { return s * s; }));
+  double miss = 0;
+  for (std::size_t I = 0; I < x.size(); ++I) miss = std::max(miss, std::abs(d[I] - 2 * x[I]));
+  CHECK(miss > 0.01);  // measured 0.03 at the left end
+}
+
+TEST_CASE("sbp2: Q + Q^T = B, Q 1 = 0, H > 0, and H integrates cubics exactly") {
+  for (const sph::Kernel* K : sph::kernels())
+    for (const helpers::Layout& L : rough_layouts(0.5, 2, 41)) {
+      CAPTURE(K->name); CAPTURE(L.name);
+      const sph::Particles P(L.x, h_for(*K, L.x), *K);
+      const methods::SBP S = methods::sbp2(P);
+      const std::size_t N = P.size();
+      double qmax = 0, sym = 0, rows = 0;
+      for (std::size_t I = 0; I < N; ++I) {
+        double r = 0;
+        for (std::size_t J = 0; J < N; ++J) {
+          const double Q = S.H[I] * helpers::entry(S.D, I, J), QT = S.H[J] * helpers::entry(S.D, J, I);
+          const double B = I != J ? 0 : I == 0 ? -1 : I == N - 1 ? 1 : 0;
+          qmax = std::max(qmax, std::abs(Q)), sym = std::max(sym, std::abs(Q + QT - B)), r += Q;
+        }
+        rows = std::max(rows, std::abs(r));
+        CHECK(S.H[I] > 0);
+      }
+      CHECK(sym <= 64 * eps * qmax);
+      CHECK(rows <= 64 * eps * qmax);
+      const double a = P.x.front(), b = P.x.back();
+      for (int k = 0; k <= 3; ++k) {
+        double sum = 0;
+        for (std::size_t I = 0; I < N; ++I) sum += S.H[I] * std::pow(P.x[I], k);
+        const double exact = (std::pow(b, k + 1) - std::pow(a, k + 1)) / (k + 1);
+        CHECK(std::abs(sum - exact) <= 1e-11 * exact);
+      }
+    }
+}
+
+TEST_CASE("sbp2 on a long layout: the blocked solve equals the one-piece solve, exact at the seams") {
+  const std::size_t n = 20001;  // more than twice a block (4096) and its margins: solved in blocks
+  const Vec x = sph::jittered_layout(0, 1, n, 0.45, 4);
+  const double dx = sph::mean_spacing(x);
+  const sph::Particles P(x, 2.5 * dx);
+  const methods::SBP blocked = methods::sbp2(P);
+  const methods::SBP whole = methods::sbp_build(P, methods::Weights2{}, 2, n);
+  REQUIRE(blocked.D.width == whole.D.width);
+  double diff = 0;
+  for (std::size_t i = 0; i < whole.D.c.size(); ++i) diff = std::max(diff, std::abs(blocked.D.c[i] - whole.D.c[i]) * dx);
+  MESSAGE("max |D_blocked - D_whole| dx = " << diff);
+  CHECK(diff <= 1e-8);  // measured 4e-10: each solve's own rounding; a wrong seam is O(1)
+  const Vec x2 = helpers::sample(x, [](double s) { return s * s; }), d = blocked.D.apply(x2);
+  double worst = 0;
+  for (std::size_t I = 0; I < n; ++I) worst = std::max(worst, std::abs(d[I] - 2 * x[I]) / (eps * row_scale(blocked.D, I, x2)));
+  CHECK(worst <= 5000);
+}
+
+TEST_CASE("sbp2 refuses an h without three neighbours on each side, naming the smallest h/dx that works") {
+  for (const sph::Kernel* K : sph::kernels())
+    for (double jitter : {0.0, 0.3, 0.49}) {
+      CAPTURE(K->name); CAPTURE(jitter);
+      const Vec x = jitter > 0 ? sph::jittered_layout(0, 1, 101, jitter, 2) : sph::uniform_layout(0, 1, 101);
+      const double dx = sph::mean_spacing(x);
+      double span = 0;  // the widest three consecutive gaps: the support must be longer
+      for (std::size_t I = 0; I + 3 < x.size(); ++I) span = std::max(span, x[I + 3] - x[I]);
+      const double need = span / (K->support * dx);
+      std::string what;
+      try {
+        methods::sbp2(sph::Particles(x, 0.999 * need * dx, *K));
+      } catch (const std::invalid_argument& e) {
+        what = e.what();
+      }
+      REQUIRE_MESSAGE(!what.empty(), "h/dx = " << 0.999 * need << " was not refused");
+      CHECK(what.find("three neighbours") != std::string::npos);
+      CHECK(what.find("larger h") != std::string::npos);  // ex::run adds the program's flag
+      const std::size_t at = what.find("h/dx >= ");
+      REQUIRE(at != std::string::npos);
+      const double said = std::stod(what.substr(at + 8));
+      CHECK(said > need);
+      CHECK(said <= need + 0.02);
+      CHECK_NOTHROW(methods::sbp2(sph::Particles(x, said * dx, *K)));
+    }
+}
+
+TEST_CASE("sbp2: no light particle, H_I >= 0.6 dx_I over jitter 0 to 0.49, 24 seeds, every kernel") {
+  double lightest = 1e9;
+  for (const sph::Kernel* K : sph::kernels())
+    for (double jitter : {0.0, 0.1, 0.2, 0.3, 0.45, 0.49})
+      for (unsigned seed = 1; seed <= (jitter > 0 ? 24u : 1u); ++seed) {
+        const Vec x = jitter > 0 ? sph::jittered_layout(0, 1, 201, jitter, seed) : sph::uniform_layout(0, 1, 201);
+        const sph::Particles P(x, h_for(*K, x), *K);
+        const methods::SBP S = methods::sbp2(P);
+        for (std::size_t I = 0; I < P.size(); ++I) lightest = std::min(lightest, S.H[I] / P.dx[I]);
+      }
+  MESSAGE("smallest H_I / dx_I: " << lightest);
+  CHECK(lightest >= 0.6);
+}
+
+TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bounded over 20 transits") {
+  const double E = 227e9, rho = 7800, L = 0.1;
+  for (const sph::Kernel* K : sph::kernels())
+    for (unsigned seed : {1u, 2u}) {
+      CAPTURE(K->name); CAPTURE(seed);
+      const std::size_t n = 41;
+      const Vec x = sph::jittered_layout(0, L, n, 0.49, seed);
+      const methods::SBP S = methods::sbp2(sph::Particles(x, h_for(*K, x), *K));
+      // K = M^½ A M^−½ on z = (v, σ), M = diag(ρH, H/E), the rows and columns of v_N and σ_1 zero;
+      // max Re λ ≤ ‖(K + Kᵀ)/2‖∞, zero for summation by parts up to round-off of ‖K‖∞.
+      const std::size_t m = 2 * n;
+      Vec A(m * m, 0);
+      for (std::size_t I = 0; I < n; ++I)
+        for (std::size_t J = 0; J < n; ++J) {
+          const double d = helpers::entry(S.D, I, J);
+          if (I != n - 1 && J != 0) A[I * m + n + J] = std::sqrt(rho * S.H[I]) * d / rho / std::sqrt(S.H[J] / E);
+          if (I != 0 && J != n - 1) A[(n + I) * m + J] = std::sqrt(S.H[I] / E) * E * d / std::sqrt(rho * S.H[J]);
+        }
+      double growth = 0, scale = 0;
+      for (std::size_t i = 0; i < m; ++i) {
+        double g = 0, s = 0;
+        for (std::size_t j = 0; j < m; ++j) g += std::abs(A[i * m + j] + A[j * m + i]) / 2, s += std::abs(A[i * m + j]);
+        growth = std::max(growth, g), scale = std::max(scale, s);
+      }
+      CHECK(growth <= 64 * eps * scale);
+    }
+  // Twenty transits of the square pulse (broadband) at the default c·Δt/Δx = 0.3 on the roughest
+  // layouts: bounded, and the largest |σ| near the exact 2|p0| (the fixed end).
+  for (unsigned seed : {3u, 7u}) {
+    bar::Config cfg;
+    cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.layout.jitter = 0.49, cfg.layout.seed = seed, cfg.modes = 0, cfg.n = 201;
+    cfg.t_end = 20 * cfg.L / bar::wave_speed(cfg);
+    const bar::Result R = bar::run(cfg);
+    CHECK_FALSE(R.blew_up);
+    CHECK(R.max_bar < 3 * std::abs(cfg.p0));
+  }
+}
+
+TEST_CASE("sbp2 on Fig. 2's 100 sin x: order 2.0 +- 0.25 in the worst case over 24 seeds, inside and at the ends") {
+  // One jittered layout per N is a fresh draw: its worst-placed particle sets the max error, so
+  // the order between two single draws jumps (docs/findings.md, finding 7). The worst case over
+  // many draws at each N is the stable statistic: it must fall like Δx².
+  for (double jitter : {0.3, 0.45}) {
+    std::vector<double> ends, inner;
+    for (std::size_t n : {81, 161, 321, 641}) {
+      double e = 0, i = 0;
+      for (unsigned seed = 1; seed <= 24; ++seed) {
+        const Vec x = sph::jittered_layout(0, pi, n, jitter, seed);
+        const sph::Particles P(x, h_for(sph::cubic, x));
+        const Vec d = methods::sbp2_dx(P).apply(helpers::sample(x, [](double s) { return 100 * std::sin(s); }));
+        for (std::size_t I = 0; I < n; ++I) {
+          const double err = std::abs(d[I] - 100 * std::cos(x[I]));
+          if (I == 0 || I == n - 1) e = std::max(e, err);
+          else if (x[I] >= P.support() && pi - x[I] >= P.support()) i = std::max(i, err);
+        }
+      }
+      ends.push_back(e), inner.push_back(i);
+    }
+    for (std::size_t k = 1; k < ends.size(); ++k) {
+      CAPTURE(jitter); CAPTURE(k);
+      CHECK(std::abs(helpers::order(ends, k) - 2) <= 0.25);
+      CHECK(std::abs(helpers::order(inner, k) - 2) <= 0.25);
+    }
+  }
+}
+
+TEST_CASE("bar of Fig. 4 with sbp2 and the smooth pulse, jitter 0.45: L1 <= 0.003 at n = 501, order >= 1.8 to n = 1001") {
+  std::vector<double> l1;
+  for (std::size_t n : {126, 251, 501, 1001}) {
+    bar::Config cfg;
+    cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.pulse = bar::Pulse::smooth, cfg.modes = 0;
+    cfg.n = n, cfg.layout.jitter = 0.45, cfg.layout.seed = 3;
+    const bar::Result R = bar::run(cfg);
+    REQUIRE_FALSE(R.blew_up);
+    l1.push_back(R.l1);
+    if (n == 501) CHECK(R.l1 <= 0.003);
+  }
+  for (std::size_t k = 1; k < l1.size(); ++k) {
+    CAPTURE(k);
+    CHECK(helpers::order(l1, k) >= 1.8);
+  }
+  // The control: the degree-one sbp on the same layout, 20 times the error at n = 501.
+  bar::Config cfg;
+  cfg.method = "sbp", cfg.pulse = bar::Pulse::smooth, cfg.modes = 0, cfg.layout.jitter = 0.45, cfg.layout.seed = 3;
+  CHECK(bar::run(cfg).l1 > 10 * l1[2]);
+}
+
+TEST_CASE("rod of Fig. 5 with sbp2 twice: H (D Z D) symmetric and non-positive, the energy never grows, second order") {
+  for (const helpers::Layout& L : rough_layouts(0, 1, 41))
+    for (bool insulated : {false, true}) {
+      CAPTURE(L.name); CAPTURE(insulated);
+      const std::size_t n = L.x.size();
+      const sph::Particles P(L.x, h_for(sph::cubic, L.x));
+      const methods::SBP S = methods::sbp2(P);
+      const sph::Operator D2 = methods::sbp_dxx(P, insulated, 2);
+      const std::size_t last = insulated ? n : n - 1;  // unknown rows 1 … last − 1 (0-based)
+      double big = 0, asym = 0;
+      for (std::size_t I = 1; I < last; ++I)
+        for (std::size_t J = 1; J < last; ++J) {
+          const double a = S.H[I] * helpers::entry(D2, I, J), b = S.H[J] * helpers::entry(D2, J, I);
+          big = std::max(big, std::abs(a)), asym = std::max(asym, std::abs(a - b));
+        }
+      CHECK(asym <= 1e-11 * big);
+      // Forward Euler from a random state, the end values held at 0, at half the Gershgorin step:
+      // ½ TᵀHT must fall at every step (a symmetric non-positive operator, a step inside its limit).
+      std::mt19937 gen(11);
+      std::uniform_real_distribution<double> u(-1, 1);
+      Vec T(n, 0), r;
+      for (std::size_t I = 1; I < last; ++I) T[I] = u(gen);
+      const double dt = 1 / sph::gershgorin_bound(D2);
+      double before = INFINITY;
+      bool fell = true;
+      for (int step = 0; step < 200; ++step) {
+        double e = 0;
+        for (std::size_t I = 0; I < n; ++I) e += 0.5 * S.H[I] * T[I] * T[I];
+        fell = fell && e <= before * (1 + 1e-13);
+        before = e;
+        D2.apply(T, r);
+        for (std::size_t I = 1; I < last; ++I) T[I] += dt * r[I];
+      }
+      CHECK(fell);
+    }
+  // Accuracy, Fig. 5 on jitter 0.3 (seed 1) at t = 2 ms: the largest error falls at about second
+  // order from n = 41 to 161 in both cases (measured: 2.4 and 1.8; Eq. 12 does not converge there).
+  for (rod::Case ends : {rod::Case::both_hot, rod::Case::insulated}) {
+    std::vector<double> e;
+    for (std::size_t n : {41, 161}) {
+      rod::Config cfg;
+      cfg.n = n, cfg.ends = ends, cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.times = {2e-3};
+      cfg.layout.jitter = 0.3, cfg.layout.seed = 1;
+      const rod::Result R = rod::run(cfg);
+      REQUIRE_FALSE(R.blew_up);
+      e.push_back(R.profiles.back().max_error);
+    }
+    const double order = std::log2(e[0] / e[1]) / 2;  // N − 1 grew 4 times
+    CAPTURE(e[0]); CAPTURE(e[1]);
+    CHECK(order >= 1.7);
+    CHECK(e[1] <= 1e-5);
+  }
+}
