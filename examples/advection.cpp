@@ -50,9 +50,10 @@ int main(int argc, char** argv) {
     cli.integer("--n", n, 3, 10000000, "particles on [0, L], both ends included");
     cli.real("--h-ratio", h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
     cli.choice("--method", method, methods::dx_names(),
-               "u_x: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator");
+               "u_x: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, sbp2 = the same "
+               "exact for quadratics (needs --h-ratio 2.5 or so)");
     cli.choice("--boundary", boundary, {"one-sided", "mirror"},
-               "ends: the operator's own rows, or mirror particles continuing u linearly (sbp ignores this)");
+               "ends: the operator's own rows, or mirror particles continuing u linearly (sbp and sbp2 ignore this)");
     cli.choice("--integrator", integrator, {"rk4", "leapfrog", "euler"},
                "time update: classical Runge-Kutta, Richardson's leapfrog, forward Euler");
     cli.real("--cfl", cfl, 0, 100, "a * dt / dx", true);

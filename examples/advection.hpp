@@ -4,7 +4,7 @@
 //   u_t + a u_x = 0,  x ∈ [0, L], a > 0;  u(x, 0) = 0;
 //   inflow  at x = 0: u(0, t) = g(t), the pulse g(t) = A sin⁴(π t/T) for 0 ≤ t ≤ T, 0 after;
 //   outflow at x = L: nothing is prescribed (the characteristics leave the domain there).
-//   u_x from Eq. 10 (cspm), or another of methods::dx_names() (fd, sbp).
+//   u_x from Eq. 10 (cspm), or another of methods::dx_names() (fd, sbp, sbp2).
 //
 // The scene only: its parameters (Config), its exact solution, the assembled system (System),
 // its stable step and run(). Nothing here writes a file.
@@ -14,7 +14,7 @@
 // there). Why one_sided is the default: while the pulse is inside the two agree, but the
 // mirrors' linear continuation at the outflow assumes u_xx = 0, which the passing pulse breaks,
 // and leaves more behind once it has gone (tests/test_advection.cpp compares them at t_end).
-// sbp closes its ends itself (summation by parts on the real particles) and ignores the choice.
+// sbp and sbp2 close their ends themselves (summation by parts on the real particles) and ignore the choice.
 //
 // Time update (Integrator): the eigenvalues λ of −a·D lie near the imaginary axis, and the
 // outflow end damps (Re λ < 0). Forward Euler (sph::step's euler) misses the imaginary axis: it

@@ -148,7 +148,7 @@ struct Modal {
 // The two derivatives of Eq. 13 on the scene's particles, the chosen method with the chosen
 // ends: D_σ for σ_,x (its datum p(t) at x = 0) and D_v for v_,x (its datum 0 at x = L). With
 // mirrors they differ in the folds: σ odd about p(t) | even, v even | odd about 0. The paper's
-// one-sided rows, and sbp, which closes its ends itself (summation by parts on the real
+// one-sided rows, and sbp and sbp2, which close their ends themselves (summation by parts on the real
 // particles with the end values imposed keeps the energy exactly; mirrors would not), give one
 // operator for both.
 enum class Field { sigma, v };

@@ -4,7 +4,8 @@
 //
 // Estimates of Figs. 2–3 at the particles, with h = h_ratio · Δx shrinking with Δx:
 //   Fig. 2, u = 100 sin x on [0, π]:  Eq. 6 (sph), Eq. 10 (cspm), the summation-by-parts operator
-//                                     (sbp, methods::sbp_dx: no mirrors, no virtual points), MSPH,
+//                                     (sbp, methods::sbp_dx: no mirrors, no virtual points), the one
+//                                     exact for quadratics (sbp2, at its own h = 2.5 Δx), MSPH,
 //                                     Eq. 10 with virtual points;
 //   Fig. 3, u = (x − 0.5)⁴ on [0, 1]: Eq. 11 (sph), Eq. 12 with |∂w/∂x| (cspm, the paper's) and
 //                                     with w (cspm_kernel), MSPH, Eq. 12 with virtual points.
@@ -18,14 +19,17 @@
 // The virtual points are as many as cover the support beyond each end.
 //
 // The scenes of Figs. 4–5, with their default parameters and N − 1 doubling:
-//   Fig. 4 (bar, from N = 51), twice: Eq. 10 with mirror ends (cspm_ghost) and the
-//     summation-by-parts operator, which closes its own ends (sbp, fig4_stress_wave --method sbp):
+//   Fig. 4 (bar, from N = 51): Eq. 10 with mirror ends (cspm_ghost) and the two
+//     summation-by-parts operators, which close their own ends (sbp, and sbp2 at h = 2.5 Δx,
+//     fig4_stress_wave --method sbp|sbp2), for the paper's square pulse (fig4) and the smooth one
+//     (fig4s, --pulse smooth: there the orders show):
 //     "probe", the relative L1 error of σ at mid-bar over the whole history (the figure's
 //     measure), and at the last time the relative L1 error of σ over the particles within the
-//     support of an end ("near_ends") and over the rest ("interior"). The pulse is
-//     discontinuous, so no method reaches order 2 here, nor order 1.
-//   Fig. 5 (rod, from N = 11, both cases, ghost and paper ends, and sbp applied twice,
-//     fig5_heat --method sbp): the largest |T − T_exact| at t = 2 ms near the ends (within the
+//     support of an end ("near_ends") and over the rest ("interior"). The square pulse is
+//     discontinuous, so no method reaches order 2 on it, nor order 1; on the smooth one sbp2
+//     converges at about order 2 even on a jittered layout.
+//   Fig. 5 (rod, from N = 11, both cases, ghost and paper ends, and sbp and sbp2 applied twice,
+//     fig5_heat --method sbp|sbp2): the largest |T − T_exact| at t = 2 ms near the ends (within the
 //     support) and in the interior. Expect 2, except the paper's one-sided insulated end: order
 //     1 (Eq. 10's O(h) slope error, times Eq. 12's O(1/h), is an O(1) error in T_xx next to an
 //     end where nothing pins T).

@@ -19,6 +19,9 @@
 // sbp is the first derivative of methods.hpp that obeys summation by parts on any layout (what
 // keeps the bar of Fig. 4 stable without mirrors); it is exact for linears too, ends included,
 // and its column shows what that property costs or gains against cspm on the same layout.
+// sbp2 obeys it too and is exact for quadratics at every particle, ends included, on any layout
+// (second order where sbp is first on a jittered one); it needs three neighbours on each side,
+// so below that h it is built at its own (a support of five spacings) and its row says so.
 // The fields of --function:
 //   paper      u = 100 sin x        (Fig. 2)
 //   100cos     u = 100 cos x        Eq. 10's first-order end error, not hidden by u_xx = 0
@@ -41,8 +44,8 @@
 // Sample runs:     ./examples/fig2_first_derivative --n 41 --h-ratio 2 -o out/fig2_n41.csv
 //                  ./examples/fig2_first_derivative --jitter 0.3 --seed 7 --virtual 3 -o - | head
 //                  ./examples/fig2_first_derivative --function 100cos --kernel quintic
-// Writes CSV:      x,exact,sph,cspm,msph,sbp               (one row per particle)
-//                  x,exact,sph,cspm,msph,sbp,cspm_virtual  (with --virtual K, K > 0)
+// Writes CSV:      x,exact,sph,cspm,msph,sbp,sbp2               (one row per particle)
+//                  x,exact,sph,cspm,msph,sbp,sbp2,cspm_virtual  (with --virtual K, K > 0)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -153,7 +156,15 @@ int main(int argc, char** argv) {
     };
     const sph::Vec d_msph = or_nan("msph", [&] { return sph::msph_dx_dxx(P).first; });  // reference [3]
     const sph::Vec d_sbp = or_nan("sbp", [&] { return methods::sbp_dx(P); });            // methods.hpp
-    const sph::Vec d_sbp2 = or_nan("sbp2", [&] { return methods::sbp2_dx(P); });         // exact for quadratics
+    // sbp2 (exact for quadratics) needs three neighbours on each side: below that it is built at
+    // its own h (a support of five spacings), and its row in the table says so.
+    double h2 = h;
+    try {
+      methods::sbp2_dx(P);
+    } catch (const std::invalid_argument&) {
+      h2 = std::max(h, methods::sbp2_h_ratio(kernel) * sph::mean_spacing(x));
+    }
+    const sph::Vec d_sbp2 = or_nan("sbp2", [&] { return methods::sbp2_dx(sph::Particles(x, h2, kernel)); });
 
     // 4. The paper's virtual points: K more particles beyond each end, continuing the end
     //    spacing. Their u comes from the formula, which is possible only because u is known
@@ -168,7 +179,7 @@ int main(int argc, char** argv) {
                                          {"cspm", "CSPM (Eq. 10)", &d_cspm},
                                          {"msph", "MSPH", &d_msph},
                                          {"sbp", "SBP (methods.hpp)", &d_sbp},
-                                         {"sbp2", "SBP2 (methods.hpp)", &d_sbp2}};
+                                         {"sbp2", h2 == h ? "SBP2 (methods.hpp)" : "SBP2, h = " + ex::fmt(h2 / sph::mean_spacing(x), 3) + " dx", &d_sbp2}};
     if (K > 0) columns.push_back({"cspm_virtual", "CSPM, virtual K=" + std::to_string(K), &d_virtual});
     std::fprintf(out.report(), "Fig. 2: du/dx of u = %s (--function %s), N = %zu, h = %g dx, kernel %s, %s layout", f.u_text,
                  f.name, N, h_ratio, kernel.name, layout.describe().c_str());

@@ -16,7 +16,10 @@
 // the program stops with exit status 3; so does --integrator euler, for any Δt. Off the
 // lattice (--jitter J --seed S) Eq. 10 loses summation by parts and grows too (docs/findings.md,
 // finding 6); --method sbp, an operator that keeps it on any layout, stays bounded, and --method
-// fd is the three-point baseline. A --cfl above the predicted limit (Δt·ω_max ≤ 2; the cheap
+// fd is the three-point baseline. --method sbp2 keeps it too and is exact for quadratics (it needs
+// three neighbours on each side: --h-ratio 2.5). The paper's pulse is a step, on which every
+// method converges at order ½ or below; --pulse smooth (p0 sin²(πt/T), the same length and peak)
+// shows each method's order (docs/findings.md, finding 8). A --cfl above the predicted limit (Δt·ω_max ≤ 2; the cheap
 // Gershgorin bound first, power iteration only above it) and --integrator euler are warned
 // about on standard error before the run; a run estimated above ~10 s is announced.
 //
@@ -25,8 +28,9 @@
 //                  ./examples/fig4_stress_wave --n 101 --h-ratio 1.5 --integrator symplectic --t-end 40e-6 -o -
 //                  ./examples/fig4_stress_wave --boundary paper     (stops: exit status 3)
 //                  ./examples/fig4_stress_wave --jitter 0.45 --seed 3 --method sbp --kernel quintic
+//                  ./examples/fig4_stress_wave --pulse smooth --jitter 0.45 --method sbp2 --h-ratio 2.5
 // Writes CSV:      t_us,sigma_METHOD_GPa,sigma_modal_GPa,sigma_exact_GPa   (one row per K-th step;
-//                  METHOD is --method: cspm, fd or sbp)
+//                  METHOD is --method: cspm, fd, sbp or sbp2)
 //   --field FILE:  t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact   (the whole bar at t = T/2 + k·L/(2c),
 //                  T the pulse length, k = 0, 1, …: the step nearest each; v in m/s; with
 //                  --field-every K, every K-th step instead: one block of n rows per snapshot)
@@ -67,9 +71,10 @@ int main(int argc, char** argv) {
     cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog"},
                "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
     cli.choice("--boundary", boundary, {"paper", "ghost"},
-               "ends: one-sided sums (paper) or mirror particles (sbp closes its ends itself and ignores this)");
+               "ends: one-sided sums (paper) or mirror particles (sbp and sbp2 close their ends themselves and ignore this)");
     cli.choice("--method", method, methods::dx_names(),
-               "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator");
+               "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, "
+               "sbp2 = the same exact for quadratics (needs --h-ratio 2.5 or so)");
     ex::EstimateFlags est;
     est.add(cli);
     cli.integer("--modes", modes, 0, 1000000, "fixed-free modes in the modal reference (0: none)");

@@ -20,13 +20,15 @@
 // Off the lattice (--jitter J --seed S) Eq. 12 stays stable but stops converging (its Eq. 10
 // slope error times O(1/h): docs/findings.md, finding 6); --method fd converges at order 2,
 // --method sbp (the summation-by-parts first derivative twice, energy-decreasing by
-// construction) at about order 1.
+// construction) at about order 1, --method sbp2 (the one exact for quadratics, twice; it needs
+// --h-ratio 2.5 or so) at about order 2 without a mesh (docs/findings.md, finding 8).
 //
 // Build and run:   make && ./examples/fig5_heat
 // Sample runs:     ./examples/fig5_heat --case insulated --boundary paper -o out/fig5_paper.csv
 //                  ./examples/fig5_heat --n 21 --times 0.001,0.01 -o -
 //                  ./examples/fig5_heat --dt-factor 1.05     (stops: exit status 3)
 //                  ./examples/fig5_heat --jitter 0.3 --seed 1 --method fd
+//                  ./examples/fig5_heat --jitter 0.3 --seed 1 --method sbp2 --h-ratio 2.5 --n 161
 // Writes CSV:      case,t,x,T,T_exact   (one row per case, output time and particle)
 #include <algorithm>
 #include <cmath>
@@ -64,11 +66,11 @@ int main(int argc, char** argv) {
     cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog"},
                "forward Euler; symplectic = forward Euler for one field; leapfrog = Richardson's two-step scheme");
     cli.choice("--boundary", boundary, {"paper", "ghost"},
-               "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp closes its ends itself)");
+               "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp and sbp2 close their ends themselves)");
     cli.choice("--weight", weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
     cli.choice("--method", method, {"cspm", "fd", "sbp", "sbp2"},
-               "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp = the summation-by-parts "
-               "first derivative applied twice");
+               "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp (sbp2) = the summation-by-parts "
+               "first derivative applied twice (sbp2: the one exact for quadratics; needs --h-ratio 2.5 or so)");
     ex::EstimateFlags est;
     est.add(cli);
     bool progress = false;

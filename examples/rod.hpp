@@ -60,7 +60,7 @@ struct Config {
   methods::Layout layout;    // where they sit (uniform)
   double h_ratio = 1.5;      // smoothing length h/Δx, Δx the mean spacing
   sph::Kernel kernel = sph::cubic;  // Eq. 4
-  std::string method = "cspm";      // T_,xx: Eq. 12 (cspm), three-point differences (fd) or sbp twice (sbp)
+  std::string method = "cspm";      // T_,xx: Eq. 12 (cspm), three-point differences (fd), sbp or sbp2 twice
   double dt_factor = 0.5;    // Δt as a fraction of the largest stable forward-Euler step 2/ρ(κ D2)
   Vec times = {1e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2};  // output times [s] (L²/κ = 0.01 s)
   sph::Integrator integrator = sph::Integrator::euler;   // symplectic = euler for one field
@@ -115,7 +115,7 @@ inline double T_exact(const Config& cfg, double x, double t) {
 
 // ---------------------------------------------------------------------------------------
 // T_,xx on the scene's particles with its ends closed (Eq. 12, three-point differences, or the
-// summation-by-parts first derivative twice, which closes its ends itself: methods::sbp_dxx).
+// summation-by-parts first derivative twice, sbp or sbp2, which close their ends: methods::sbp_dxx).
 inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
   if (cfg.method != "cspm" && cfg.method != "fd" && !methods::own_ends(cfg.method))
     throw std::invalid_argument("unknown method '" + cfg.method + "'");

@@ -16,7 +16,12 @@
 //             evaluation (below, in this file: it exists to be timed). The same numbers as cspm
 //             to round-off (the summary checks it), so it runs only where it is affordable,
 //             n ≤ 201 (bar) and n ≤ 101 (rod) by default (--literal-max-bar, --literal-max-rod).
-// fd has no smoothing length: its rows carry h_ratio = nan.
+// fd has no smoothing length: its rows carry h_ratio = nan. sbp2 needs three neighbours on each
+// side: it runs at its own h (methods::sbp2_h_ratio, a support of five spacings) and at those of
+// --h-ratios above it. The rod runs cspm, fd, and sbp and sbp2 applied twice.
+// --pulse smooth (p0 sin²(πt/T)) replaces the paper's square pulse, on which every method
+// converges at order ½ or below, by one on which each shows its order; its targets default to
+// 1e-2 and 1e-3.
 //
 // The error of a run:
 //   bar — relative L1 error of σ at mid-bar against the method of images over every step of
