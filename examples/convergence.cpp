@@ -114,6 +114,7 @@ std::vector<Estimate> estimates() {
 struct Setup {
   sph::Kernel kernel = sph::cubic;
   methods::Layout layout;
+  long seeds = 1;  // Figs. 2–3 on a jittered layout: the worst over seeds seed … seed + seeds − 1
 };
 
 // The errors of one run, by region.
@@ -123,14 +124,17 @@ using Errors = std::vector<std::pair<std::string, double>>;
 // support does not reach an end).
 Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const Setup& setup) {
   const double a = 0, b = est.figure == "fig2" ? pi : 1;
-  const sph::Vec x = setup.layout.on(a, b, n);
-  const sph::Particles P(x, h_ratio * sph::mean_spacing(x), setup.kernel);
-  const sph::Vec got = est.at(P);
   double ends = 0, interior = NAN;  // nan: no particle is that far from both ends (a wide support, small N)
-  for (std::size_t I = 0; I < n; ++I) {
-    const double e = std::abs(got[I] - est.exact(x[I]));
-    if (I == 0 || I == n - 1) ends = std::max(ends, e);
-    else if (x[I] - a >= P.support() && b - x[I] >= P.support()) interior = std::isnan(interior) ? e : std::max(interior, e);
+  methods::Layout layout = setup.layout;
+  for (long s = 0; s < (layout.jitter > 0 ? setup.seeds : 1); ++s, ++layout.seed) {
+    const sph::Vec x = layout.on(a, b, n);
+    const sph::Particles P(x, h_ratio * sph::mean_spacing(x), setup.kernel);
+    const sph::Vec got = est.at(P);
+    for (std::size_t I = 0; I < n; ++I) {
+      const double e = std::abs(got[I] - est.exact(x[I]));
+      if (I == 0 || I == n - 1) ends = std::max(ends, e);
+      else if (x[I] - a >= P.support() && b - x[I] >= P.support()) interior = std::isnan(interior) ? e : std::max(interior, e);
+    }
   }
   return {{"ends", ends}, {"interior", interior}};
 }
@@ -183,6 +187,7 @@ int main(int argc, char** argv) {
     long n0 = 11;          // particles at the coarsest level (N − 1 doubles per level)
     long levels = 6;       // number of refinement levels
     long scene_levels = 5;  // at most this many for the scenes of Figs. 4–5 (their cost grows fast; 0: skip them)
+    long seeds = 1;         // Figs. 2–3 on a jittered layout: the worst over this many seeds
     ex::EstimateFlags est;  // --kernel, --graded, --jitter, --seed (cubic, uniform)
     std::string output = "out/convergence.csv";
     ex::Cli cli("convergence",
@@ -194,11 +199,14 @@ int main(int argc, char** argv) {
     cli.integer("--levels", levels, 2, 14, "refinement levels");
     cli.integer("--scene-levels", scene_levels, 0, 8, "refinement levels for the scenes of Figs. 4-5 (0: skip them)");
     est.add(cli);
+    cli.integer("--seeds", seeds, 1, 10000,
+                "Figs. 2-3 on a jittered layout: the largest error over seeds --seed ... --seed + N - 1 at each N "
+                "(one draw's worst particle makes single-layout orders jump)");
     bool progress = false;
     cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
-    const Setup setup{est.K(), est.layout(cli)};
+    const Setup setup{est.K(), est.layout(cli), seeds};
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
 
     // 2. Every study: an estimate of Figs. 2–3 or a scene of Figs. 4–5, with its errors by
@@ -223,8 +231,8 @@ int main(int argc, char** argv) {
       const double We = e.own_h ? 2 * setup.kernel.support * h + 3 : W;  // its own band width
       studies.push_back({e.figure, e.method, std::size_t(n0), levels, h,
                          [e, h, setup](std::size_t n) { return estimate_errors(e, n, h, setup); },
-                         [We, twice = e.method == "msph" || e.method == "sbp" || e.own_h](std::size_t n) {
-                           return (twice ? 8 : 4) * double(n) * (We + 20);  // sbp: S⁰, the band solve, H
+                         [We, setup, twice = e.method == "msph" || e.method == "sbp" || e.own_h](std::size_t n) {
+                           return (twice ? 8 : 4) * double(n) * (We + 20) * double(setup.seeds);  // sbp: S⁰, the band solve, H
                          }});
     }
     using rod::Boundary, rod::Case;
@@ -297,6 +305,9 @@ int main(int argc, char** argv) {
     std::fprintf(rep, "kernel %s, %s layout, h = %g dx for Figs. 2-3 (sbp2: %g dx everywhere)%s\n", setup.kernel.name,
                  setup.layout.describe().c_str(), h_ratio, methods::sbp2_h_ratio(setup.kernel),
                  sl > 0 ? "; fig4 the square pulse, fig4s the smooth one" : " (scenes of Figs. 4-5 skipped)");
+    if (seeds > 1 && setup.layout.jitter > 0)
+      std::fprintf(rep, "Figs. 2-3: the largest error over seeds %u to %lu at each N\n", setup.layout.seed,
+                   (unsigned long)(setup.layout.seed + seeds - 1));
     std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
     std::fprintf(rep, "%-5s %-13s %-9s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
                  "method", "region", "N", "error", "N", "error");

@@ -174,7 +174,7 @@ struct Weights {
 // spectral radius and the stable Δt, moderate where a layout is rough: without it the
 // smallest stable c·Δt/Δx of the bar fell to 0.16 at jitter 0.45, h/Δx = 2.5. A support of
 // about five spacings (h/Δx = 2.5 with the cubic spline) leaves the freedom this needs; at the
-// smallest h the stable c·Δt/Δx drops (docs/findings.md, finding 7, has the sweep).
+// smallest h the stable c·Δt/Δx drops (docs/findings.md, finding 8, has the sweep).
 struct Weights2 : Weights {
   Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10; }
 };

@@ -211,7 +211,7 @@ TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bo
 
 TEST_CASE("sbp2 on Fig. 2's 100 sin x: order 2.0 +- 0.25 in the worst case over 24 seeds, inside and at the ends") {
   // One jittered layout per N is a fresh draw: its worst-placed particle sets the max error, so
-  // the order between two single draws jumps (docs/findings.md, finding 7). The worst case over
+  // the order between two single draws jumps (docs/findings.md, finding 8). The worst case over
   // many draws at each N is the stable statistic: it must fall like Δx².
   for (double jitter : {0.3, 0.45}) {
     std::vector<double> ends, inner;
