@@ -1,7 +1,6 @@
 // examples/common.hpp — what every example program shares, kept out of the core module:
 // command-line flags with named errors and --help, and CSV output that never leaves a
-// half-written file and never harms what it replaces (class Output), and parallel_for for the
-// independent rows of a sweep. The work estimate a program checks before computing is in work.hpp.
+// half-written file and never harms what it replaces (class Output). The work estimate a program checks before computing is in work.hpp.
 //
 // Flags accept `--flag value` and `--flag=value`. A bad flag prints one line naming the flag
 // and what it accepts, and the program exits with status 2 without writing anything.
@@ -705,35 +704,17 @@ inline std::string write_at_particles(Output& out, const std::vector<double>& x,
   return path;
 }
 
-// Runs job(i) for i in [0, count) on every core (the rows are independent); rethrows the
-// first error (in the order of the threads) after all threads have stopped. done(k), when
-// given, is called on the calling thread only (a progress display need not be thread-safe),
-// after each of its jobs, with k the jobs finished by all threads so far.
-inline std::size_t worker_threads() { return std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)); }
-inline void parallel_for(std::size_t count, const std::function<void(std::size_t)>& job,
-                         const std::function<void(std::size_t)>& done = {}) {
-  const std::size_t threads = worker_threads();
-  std::atomic<std::size_t> next{0}, finished{0};
-  std::atomic<bool> failed{false};
-  std::vector<std::exception_ptr> errors(threads);
-  auto work = [&](std::size_t t) {
-    for (std::size_t i; !failed && (i = next++) < count;) {
-      try {
-        job(i);
-      } catch (...) {
-        errors[t] = std::current_exception();
-        failed = true;
-      }
-      const std::size_t k = ++finished;
-      if (t == 0 && done) done(k);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& th : pool) th.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+// The independent rows of a sweep on every core: methods::parallel_for (examples/methods.hpp,
+// where sbp's blocks use it too).
+using methods::parallel_for;
+using methods::worker_threads;
+
+// Whether argv names the flag (as `--flag value` or `--flag=value`): a program whose flags
+// depend on each other (a mode, --quick) checks what was given.
+inline bool given(int argc, char** argv, const std::string& flag) {
+  for (int i = 1; i < argc; ++i)
+    if (argv[i] == flag || std::strncmp(argv[i], (flag + "=").c_str(), flag.size() + 1) == 0) return true;
+  return false;
 }
 
 // main()'s frame: runs body, turns Exit and errors into exit statuses (an error: its message,

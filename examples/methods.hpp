@@ -6,11 +6,13 @@
 // Each is an sph::Builder: a function of sph::Particles returning an sph::Operator.
 #pragma once
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <stdexcept>
 #include <exception>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -73,6 +75,37 @@ struct Layout {
     return "uniform";
   }
 };
+
+// Runs job(i) for i in [0, count) on every core (independent jobs: sbp's blocks below, the rows of a sweep); rethrows the
+// first error (in the order of the threads) after all threads have stopped. done(k), when
+// given, is called on the calling thread only (a progress display need not be thread-safe),
+// after each of its jobs, with k the jobs finished by all threads so far.
+inline std::size_t worker_threads() { return std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)); }
+inline void parallel_for(std::size_t count, const std::function<void(std::size_t)>& job,
+                         const std::function<void(std::size_t)>& done = {}) {
+  const std::size_t threads = worker_threads();
+  std::atomic<std::size_t> next{0}, finished{0};
+  std::atomic<bool> failed{false};
+  std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](std::size_t t) {
+    for (std::size_t i; !failed && (i = next++) < count;) {
+      try {
+        job(i);
+      } catch (...) {
+        errors[t] = std::current_exception();
+        failed = true;
+      }
+      const std::size_t k = ++finished;
+      if (t == 0 && done) done(k);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
 
 // ---------------------------------------------------------------------------------------
 // sbp — a first derivative that satisfies summation by parts (SBP) on ANY strictly increasing
@@ -404,27 +437,14 @@ inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std
   if (N / 2 <= core + margin) {
     sbp_pairs(P, mu, degree, put);
   } else {  // the blocks on every core: each writes the pairs of its own core, no two the same
-    const std::size_t threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 16u));
-    std::vector<std::exception_ptr> failed(threads);
-    const auto blocks = [&](std::size_t t) {
-      try {
-        for (std::size_t c0 = t * core; c0 < N; c0 += threads * core) {
-          const std::size_t c1 = std::min(N, c0 + core), e0 = c0 > margin ? c0 - margin : 0, e1 = std::min(N, c1 + margin);
-          const sph::Particles block(Vec(P.x.begin() + long(e0), P.x.begin() + long(e1)), P.h, P.K);
-          sbp_pairs(block, mu, degree, [&](std::size_t K, std::size_t J, double s) {
-            if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
-          });
-        }
-      } catch (...) {
-        failed[t] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(blocks, t);
-    blocks(0);
-    for (std::thread& th : pool) th.join();
-    for (const std::exception_ptr& e : failed)
-      if (e) std::rethrow_exception(e);
+    parallel_for((N + core - 1) / core, [&](std::size_t k) {
+      const std::size_t c0 = k * core, c1 = std::min(N, c0 + core);
+      const std::size_t e0 = c0 > margin ? c0 - margin : 0, e1 = std::min(N, c1 + margin);
+      const sph::Particles block(Vec(P.x.begin() + long(e0), P.x.begin() + long(e1)), P.h, P.K);
+      sbp_pairs(block, mu, degree, [&](std::size_t K, std::size_t J, double s) {
+        if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
+      });
+    });
   }
   // 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
   // whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the

@@ -113,12 +113,6 @@ struct Worst {
   bool measured() const { return rows > refused; }
 };
 
-// Whether argv names the flag (as `--flag value` or `--flag=value`): --quick yields to it.
-bool given(int argc, char** argv, const std::string& flag) {
-  for (int i = 1; i < argc; ++i)
-    if (argv[i] == flag || std::strncmp(argv[i], (flag + "=").c_str(), flag.size() + 1) == 0) return true;
-  return false;
-}
 
 }  // namespace
 
@@ -157,9 +151,9 @@ int main(int argc, char** argv) {
     if (h_ratio != 0 && h_ratio < 0.5)
       cli.error("--h-ratio expects 0 (each method's own) or a number in [0.5, 10], got '" + ex::fmt(h_ratio, 6) + "'");
     if (quick) {
-      if (!given(argc, argv, "--n")) n = 101;
-      if (!given(argc, argv, "--seeds")) seeds = 2;
-      if (!given(argc, argv, "--jitter")) jitters = {0, 0.3, 0.45};
+      if (!ex::given(argc, argv, "--n")) n = 101;
+      if (!ex::given(argc, argv, "--seeds")) seeds = 2;
+      if (!ex::given(argc, argv, "--jitter")) jitters = {0, 0.3, 0.45};
     }
     std::vector<double> levels;  // the jitters, each once, in the order given
     for (double j : jitters)

@@ -549,13 +549,6 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   if (path != "-") std::printf("wrote %s\n", path.c_str());
 }
 
-// Whether argv names the flag (as `--flag value` or `--flag=value`): a flag of the other mode
-// is refused rather than silently ignored.
-bool given(int argc, char** argv, const std::string& flag) {
-  for (int i = 1; i < argc; ++i)
-    if (argv[i] == flag || std::strncmp(argv[i], (flag + "=").c_str(), flag.size() + 1) == 0) return true;
-  return false;
-}
 
 }  // namespace
 
@@ -604,7 +597,7 @@ int main(int argc, char** argv) {
     if (n == 1 || n == 2) cli.error("--n expects 0 or an integer from 3 to 1000000, got '" + std::to_string(n) + "'");
     for (const char* flag : map_mode ? std::vector<const char*>{"--scene", "--t-end", "--tol", "--case"}
                                      : std::vector<const char*>{"--jitter", "--seeds"})
-      if (given(argc, argv, flag))
+      if (ex::given(argc, argv, flag))
         cli.error(std::string(flag) + (map_mode ? " sets the limits, not the map (drop --map or " + std::string(flag) + ")"
                                                 : " sets the map: add --map"));
     for (double j : jitters)
