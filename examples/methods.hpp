@@ -142,7 +142,7 @@ inline void parallel_for(std::size_t count, const std::function<void(std::size_t
 //      The row sums are met exactly by the unknowns chosen (the code's step 2: the pairs that
 //      skip a particle are free, each nearest pair carries the rest of its gap's flux ½); what
 //      is left is an unconstrained least-squares problem with a banded, well-conditioned
-//      normal matrix (band_solve below, O(N b⁴) for b neighbours on one side), so the
+//      normal matrix (band_factor below, O(N b⁴) for b neighbours on one side), so the
 //      coefficients keep their digits at any N;
 //   3. what rounding leaves in the row sums is cleared gap by gap: row I sums to F_I − F_{I−1},
 //      where F_I = Σ_{K ≤ I < J} S_KJ is the flux across the gap (x_I, x_{I+1}) and must be ½;
@@ -157,7 +157,8 @@ inline void parallel_for(std::size_t count, const std::function<void(std::size_t
 // at the ends, H = Δx_I. The weights μ (Weights below) were chosen by a sweep of the bar of
 // Fig. 4 at n = 501: 3 kernels, h/Δx 1 … 3, jitter 0 … 0.45, 24 seeds (the numbers are
 // in docs/findings.md, finding 6).
-// Cost: O(N b⁴) time, O(N b²) memory, b the neighbours on one side (2 at h/Δx = 1.2, 4 at 2).
+// Cost: O(N b⁴) time, b the neighbours on one side (2 at h/Δx = 1.2, 4 at 2); memory O(N b) for
+// the operator and, a long layout being solved in blocks (sbp_build), O(b²) per block particle.
 // Throws std::invalid_argument naming the particles when two consecutive ones are not
 // neighbours (the graph is cut: h too small for the largest gap) and when some H_I ≤ 0.
 // Accuracy: exact for constants and linears at every particle, ends included; on a uniform
