@@ -106,7 +106,9 @@ int main(int argc, char** argv) {
     ex::Output out(output);
     std::unique_ptr<ex::Output> f;  // the field file, committed only once the history is in place
     if (!field.empty()) f = std::make_unique<ex::Output>(field, "--field");
-    std::FILE* r = (output == "-" || field == "-") ? stderr : stdout;  // standard output stays pure CSV
+    // Standard output stays pure CSV: the summary goes to standard error when either output is
+    // standard output, by file identity (ex::Output decides: "-", or a path that names it).
+    std::FILE* r = (out.is_stdout() || (f && f->is_stdout())) ? stderr : stdout;
     const std::size_t steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--t-end / --cfl");
     if (field_every > 0) {
       if (double(steps) / double(field_every) > 1e6) cli.error("--field-every " + std::to_string(field_every) +
