@@ -136,8 +136,11 @@ void bisect(const std::function<Run(double)>& run, double g, double smallest, do
   }
   Run at_hi = run(hi);
   for (int k = 0; k < 20 && !at_hi.grew; ++k) lo = hi, at_lo = at_hi, hi *= 2, at_hi = run(hi);
-  while (hi - lo > tol * lo) {
+  // At most 200 halvings, and none once the bracket has no number between its ends (--tol has
+  // a floor of 1e-12, far above that, but the search must end whatever it is given).
+  for (int k = 0; k < 200 && hi - lo > tol * lo; ++k) {
     const double mid = (lo + hi) / 2;
+    if (!(mid > lo && mid < hi)) break;
     const Run r = run(mid);
     if (r.grew) hi = mid;
     else lo = mid, at_lo = r;
@@ -583,7 +586,7 @@ int main(int argc, char** argv) {
     est.add(cli, false);
     cli.choice("--scene", scene, {"bar", "rod", "both"}, "limits: the stress wave, the heated rod, or both");
     cli.real("--t-end", t_end, 0, 10, "limits: a rod run counts as stable if bounded up to this time [s]", true);
-    cli.real("--tol", tol, 0, 0.1, "limits: relative tolerance of the bisection", true);
+    cli.real("--tol", tol, 1e-12, 0.1, "limits: relative tolerance of the bisection (from 1e-12: about log2(0.2/tol) runs)");
     cli.choice("--case", ends, {"both-hot", "insulated"}, "limits: rod with T = 1 at both ends, or T(0) = 1, T_x(L) = 0");
     cli.reals("--jitter", jitters, 0, 0.5,
               "--map: jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform "
