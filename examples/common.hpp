@@ -748,6 +748,9 @@ inline int run(const char* program, const std::function<void()>& body, const std
     std::cerr << program << ": cannot write standard output: " << std::strerror(err) << "\n";
     status = 2;
   }
+  // The summary on standard error (with -o -) lost to a full disk or a closed pipe: a run whose
+  // report went nowhere is not a success either (there is nowhere left to say so).
+  if ((std::ferror(stderr) || !std::cerr) && status == 0) status = 2;
   return status;
 }
 

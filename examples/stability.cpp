@@ -622,6 +622,11 @@ int main(int argc, char** argv) {
       o.seeds = seed_list.empty() ? std::vector<unsigned>{1, 2, 3} : seed_list;
       o.n = n ? n : 101, o.transits = transits > 0 ? transits : 40, o.kernel = est.K();
       o.output = output;
+      // A growth rate is read from the run's second half: shorter than a transit, no wave has
+      // crossed the bar and the rate would be noise, printed as if it were a measurement.
+      if (o.transits < 1)
+        cli.error("--transits " + ex::fmt(o.transits, 6) + " is shorter than one transit L/c: the map needs the wave "
+                  "to cross the bar; give at least 1 (default 40)");
       map(o, out, progress);
     } else {
       LimitsOptions o{scene, ends, output, h_ratios, n, transits > 0 ? transits : 20, t_end, tol, est.K()};
