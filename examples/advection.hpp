@@ -103,7 +103,7 @@ inline sph::Operator derivative(const Config& cfg, const Vec& x) {
   const sph::Builder D = methods::dx_builder(cfg.method);
   const double h = cfg.h_ratio * sph::mean_spacing(x);
   if (cfg.boundary == Boundary::one_sided || methods::own_ends(cfg.method)) return D(sph::Particles(x, h, cfg.kernel));
-  return sph::assemble(D, x, h, cfg.kernel, sph::Reflect::odd, sph::Reflect::odd);
+  return methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, sph::Reflect::odd, sph::Reflect::odd);
 }
 
 // The assembled semi-discrete system u̇ = −a D u, built once (the particles do not move).

@@ -158,8 +158,8 @@ inline sph::Operator derivative(const Config& cfg, const Vec& x, Field f) {
   const double h = cfg.h_ratio * spacing(cfg);
   if (one_operator(cfg)) return D(sph::Particles(x, h, cfg.kernel));
   using sph::Reflect;
-  return f == Field::sigma ? sph::assemble(D, x, h, cfg.kernel, Reflect::odd, Reflect::even)
-                           : sph::assemble(D, x, h, cfg.kernel, Reflect::even, Reflect::odd);
+  return f == Field::sigma ? methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, Reflect::odd, Reflect::even)
+                           : methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, Reflect::even, Reflect::odd);
 }
 inline std::pair<sph::Operator, sph::Operator> derivatives(const Config& cfg, const Vec& x) {
   sph::Operator D_sigma = derivative(cfg, x, Field::sigma);

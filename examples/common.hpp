@@ -734,7 +734,7 @@ inline int run(const char* program, const std::function<void()>& body, const std
   } catch (const std::exception& e) {
     std::string what = e.what();
     if ((what.find("larger h") != std::string::npos || what.find("use h <=") != std::string::npos) &&
-        !h_flag.empty() && Cli::defines(h_flag))
+        what.find("(h is set by ") == std::string::npos && !h_flag.empty() && Cli::defines(h_flag))
       what += " (h is set by " + h_flag + ")";
     std::cerr << program << ": " << what << "\n";
     status = 2;

@@ -50,7 +50,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <stdexcept>
 
 #include "bar.hpp"
 #include "spectrum.hpp"
@@ -301,7 +303,17 @@ int main(int argc, char** argv) {
     //    scene that grew without bound has error inf from that N on: its line gives the orders
     //    up to there and the N at which it grew.
     out.line("figure,method,region,n,h_ratio,error,ratio,order");
-    std::FILE* rep = out.report();
+    // The table is printed only once every study has run: a study that fails (an h too small for
+    // one estimate) must not leave half a table on standard output behind its error.
+    char* table = nullptr;
+    std::size_t table_size = 0;
+    std::FILE* rep = open_memstream(&table, &table_size);
+    if (!rep) throw std::runtime_error("convergence: cannot hold the table in memory");
+    struct Closer {
+      std::FILE*& f;
+      char*& buf;
+      ~Closer() { if (f) std::fclose(f); std::free(buf); }
+    } closer{rep, table};
     std::fprintf(rep, "kernel %s, %s layout, h = %g dx for Figs. 2-3 (sbp2: %g dx everywhere)%s\n", setup.kernel.name,
                  setup.layout.describe().c_str(), h_ratio, methods::sbp2_h_ratio(setup.kernel),
                  sl > 0 ? "; fig4 the square pulse, fig4s the smooth one" : " (scenes of Figs. 4-5 skipped)");
@@ -347,6 +359,8 @@ int main(int argc, char** argv) {
       }
     }
     const std::string path = out.commit();
-    if (path != "-") std::fprintf(rep, "wrote %s\n", path.c_str());
+    std::fclose(rep), rep = nullptr;  // the table is complete: print it
+    std::fwrite(table, 1, table_size, out.report());
+    if (path != "-") std::fprintf(out.report(), "wrote %s\n", path.c_str());
   });
 }

@@ -37,6 +37,7 @@
 #include <memory>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -173,10 +174,15 @@ int main(int argc, char** argv) {
             0, NAN, 0};
       bar::Config cfg = base;
       cfg.kernel = *K;
-      r.cfl_limit = bar::stable_cfl(cfg);
-      const bar::Result R = bar::run(cfg);
-      if (!R.blew_up) r.l1 = R.l1;
-      r.width = timed_width(cfg);
+      try {  // the bar's h is --bar-h-ratio's, not --h-ratio's: an error about it names that flag
+        r.cfl_limit = bar::stable_cfl(cfg);
+        const bar::Result R = bar::run(cfg);
+        if (!R.blew_up) r.l1 = R.l1;
+        r.width = timed_width(cfg);
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        throw std::invalid_argument(what + (what.find("larger h") != std::string::npos ? " (h is set by --bar-h-ratio)" : ""));
+      }
       rows.push_back(r), configs.push_back(cfg);
     }
     const std::vector<double> ns = ns_per_particle_step(configs, timed_steps);

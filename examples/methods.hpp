@@ -55,6 +55,15 @@ inline sph::Operator fd(const sph::Particles& P, bool second) {
 inline sph::Operator fd_dx(const sph::Particles& P) { return fd(P, false); }
 inline sph::Operator fd_dxx(const sph::Particles& P) { return fd(P, true); }
 
+// A builder with mirror particles at both ends (sph::assemble: as many as the kernel's support
+// reaches), except fd, which reads its nearest neighbours only: one mirror a side whatever h is
+// (the same rows: the other mirrors carry no coefficient), so no h is refused for fd.
+inline sph::Operator with_mirrors(const std::string& method, const sph::Builder& D, const Vec& x, double h,
+                                  const sph::Kernel& K, sph::Reflect left, sph::Reflect right) {
+  if (method != "fd") return sph::assemble(D, x, h, K, left, right);
+  return sph::fold_ghosts(D(sph::Particles(sph::mirrored(x, 1, 1), h, K)), 1, 1, left, right);
+}
+
 // Where the particles sit (--graded, --jitter J --seed S): uniform unless told otherwise.
 // The two are not combined: the library jitters a uniform layout only.
 struct Layout {

@@ -130,7 +130,8 @@ inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
   // Mirrors: T odd about T_hot at x = 0; odd or even at x = L. Three-point differences have no
   // one-sided slope closure, so their insulated end is the mirror with either boundary.
   if (cfg.boundary == Boundary::ghost || cfg.method == "fd")
-    return sph::assemble(D2, x, h, cfg.kernel, sph::Reflect::odd, insulated ? sph::Reflect::even : sph::Reflect::odd);
+    return methods::with_mirrors(cfg.method, D2, x, h, cfg.kernel, sph::Reflect::odd,
+                                 insulated ? sph::Reflect::even : sph::Reflect::odd);
   // The paper's ends: one-sided rows; the insulated end's slope 0 enters Eq. 12 as (∂T/∂x)_N
   // (Eq. 17, datum gR).
   return sph::cspm_dxx(sph::Particles(x, h, cfg.kernel), S, sph::End::free, insulated ? sph::End::slope : sph::End::free);

@@ -603,6 +603,12 @@ int main(int argc, char** argv) {
       if (ex::given(argc, argv, flag))
         cli.error(std::string(flag) + (map_mode ? " sets the limits, not the map (drop --map or " + std::string(flag) + ")"
                                                 : " sets the map: add --map"));
+    // A flag of the other scene would be ignored: refused instead (the limits of one scene).
+    if (!map_mode && scene != "both")
+      for (const char* flag : scene == "bar" ? std::vector<const char*>{"--case", "--t-end"} : std::vector<const char*>{"--transits"})
+        if (ex::given(argc, argv, flag))
+          cli.error(std::string(flag) + " is the " + (scene == "bar" ? "rod" : "bar") + "'s, not the " + scene +
+                    "'s (drop it, or --scene " + (scene == "bar" ? "rod" : "bar") + " or both)");
     for (double j : jitters)
       if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
     std::vector<unsigned> seed_list;

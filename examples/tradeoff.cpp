@@ -421,7 +421,8 @@ int main(int argc, char** argv) {
     cli.choice("--rod-case", rod_case, {"both-hot", "insulated"}, "rod: Fig. 5a (both ends hot) or 5b (x = L insulated)");
     cli.text("--boundaries", boundary_list, "LIST", "ends: comma-separated ghost (mirror particles), paper (one-sided)");
     cli.text("--bar-integrators", bar_integrator_list, "LIST", "bar: comma-separated euler, symplectic, leapfrog");
-    cli.text("--rod-integrators", rod_integrator_list, "LIST", "rod: comma-separated euler, leapfrog");
+    cli.text("--rod-integrators", rod_integrator_list, "LIST",
+             "rod: comma-separated euler, symplectic (forward Euler too, for one field), leapfrog");
     cli.integer("--literal-max-bar", literal_max_bar, 0, 10000000, "bar: run literal only for n up to this");
     cli.integer("--literal-max-rod", literal_max_rod, 0, 10000000, "rod: run literal only for n up to this");
     cli.integer("--repeats", repeats, 1, 1000, "timings per run; the median is kept");
