@@ -87,10 +87,16 @@ inline const char* pulse_name(Pulse P) { return P == Pulse::square ? "square" : 
 // reflection at the fixed end with the same sign (the stress doubles where they overlap),
 // at the free end with the opposite sign (compression returns as tension), and so on:
 //   σ(x, t) = Σ_{n≥0} (−1)^n [p(t − (2nL + x)/c) + p(t − (2(n+1)L − x)/c)].
+// The pulse lasts t_pulse, so only the images that arrived less than t_pulse ago are nonzero:
+// the sum starts at the first of them (a constant number of terms at any t, however late).
+inline long first_image(const Config& cfg, double x, double t) {
+  const double c = wave_speed(cfg), L = cfg.L;
+  return std::max(0L, long(std::floor((c * (t - cfg.t_pulse) - x - 2 * L) / (2 * L))));
+}
 inline double sigma_images(const Config& cfg, double x, double t) {
   const double c = wave_speed(cfg), L = cfg.L;
   double sum = 0;
-  for (int n = 0; (2 * n * L + x) / c <= t; ++n)  // later images have not arrived yet
+  for (long n = first_image(cfg, x, t); (2 * n * L + x) / c <= t; ++n)  // later images have not arrived yet
     sum += (n % 2 ? -1 : 1) * (p(cfg, t - (2 * n * L + x) / c) + p(cfg, t - (2 * (n + 1) * L - x) / c));
   return sum;
 }
@@ -100,7 +106,7 @@ inline double sigma_images(const Config& cfg, double x, double t) {
 inline double v_images(const Config& cfg, double x, double t) {
   const double c = wave_speed(cfg), L = cfg.L;
   double sum = 0;
-  for (int n = 0; (2 * n * L + x) / c <= t; ++n)
+  for (long n = first_image(cfg, x, t); (2 * n * L + x) / c <= t; ++n)
     sum += (n % 2 ? -1 : 1) * (-p(cfg, t - (2 * n * L + x) / c) + p(cfg, t - (2 * (n + 1) * L - x) / c));
   return sum / (cfg.rho * c);
 }

@@ -117,9 +117,12 @@ int main(int argc, char** argv) {
     }
     ex::Work work;
     const double N = double(cfg.n), levels = double(steps) + 1, snaps = double(cfg.snapshots.size());
-    work.particle_steps = N * double(steps);
+    // The march, plus the modal reference at every level: about 25 ns a mode (square pulse; the
+    // smooth one's closed form about 45), i.e. 3 or 5 of the estimate's 10-ns units.
+    work.particle_steps = N * double(steps) + (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
     work.rows = levels / double(every) + snaps * N;
-    work.bytes = ex::Work::csv_bytes(levels / double(every), 4) + ex::Work::csv_bytes(snaps * N, 6);
+    work.bytes = ex::Work::csv_bytes(levels / double(every), 4);  // the history; the field on its own file system
+    if (!field.empty()) work.other_outputs.push_back({field, ex::Work::csv_bytes(snaps * N, 6)});
     work.memory = N * 120 + levels * 32 + snaps * N * 16;  // positions, state, one operator being built; history; snapshots
     work.check("fig4_stress_wave", output);
 

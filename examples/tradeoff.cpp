@@ -560,7 +560,11 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     const auto t_sweep = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t_sweep).count(); };
-    ex::Progress shown(double(jobs.size()), show_progress);
+    // Progress by the work done (the runs' estimated units), not by the count of runs: the runs
+    // differ in cost by orders of magnitude, and counting them said "0.5 s left" for minutes.
+    double total_units = 0, done_units = 0;
+    for (const Job& j : jobs) total_units += j.units;
+    ex::Progress shown(total_units, show_progress);
     for (const Job& j : jobs) {
       Row r = j.row;
       if (r.scene == "bar") {
@@ -582,7 +586,7 @@ int main(int argc, char** argv) {
         r.error = r.blew_up ? inf : R.profiles.back().max_error;
       }
       rows.push_back(r);
-      shown.tick(double(rows.size()));
+      shown.tick(done_units += j.units);
     }
     const double sweep_s = elapsed();
 

@@ -30,6 +30,8 @@
 #include <stdexcept>
 #include <string>
 #include <sys/stat.h>
+#include <utility>
+#include <vector>
 
 namespace ex {
 
@@ -142,6 +144,9 @@ inline double free_bytes(const std::string& path) {
 // the estimate assumes, e.g. that a step count is an upper bound).
 struct Work {
   double particle_steps = 0, rows = 0, bytes = 0, memory = 0;
+  // Other outputs of the run (a second file), each with its estimated bytes, checked against the
+  // free space of its own file system; their bytes count in the time as well.
+  std::vector<std::pair<std::string, double>> other_outputs;
   const char* unit = "particle-steps";
   double ns = 10;
   static constexpr double ns_per_byte = 20;
@@ -151,15 +156,19 @@ struct Work {
   // Estimated wall time: the units at ns each (or at ns_per_particle_step), plus the writing.
   double seconds() const { return seconds(ns); }
   double seconds(double ns_per_particle_step) const {
-    return (particle_steps * ns_per_particle_step + bytes * ns_per_byte) * 1e-9;
+    double all = bytes;
+    for (const auto& o : other_outputs) all += o.second;
+    return (particle_steps * ns_per_particle_step + all * ns_per_byte) * 1e-9;
   }
 
   // Bytes of a CSV of rows × columns numbers at 17 significant digits (about 24 characters each).
   static double csv_bytes(double rows, double columns) { return rows * columns * 24; }
 
   // Before computing: throws std::runtime_error (run() prints it, status 2) when the memory
-  // estimate exceeds available_memory(), or the bytes exceed the free space of the output's
-  // file system (not when output_path is "-" or an existing device, fifo or socket); prints
+  // estimate exceeds available_memory(), or when an output certainly cannot fit in the free
+  // space of its file system: the estimate (24 characters a number) can be 3 times the real
+  // size, so only its floor, 2 characters a number (a digit and a comma: bytes / 12), is held
+  // against the space (not when the path is "-" or an existing device, fifo or socket); prints
   // one line to stderr when the estimated time is above 10 s:
   //   "program: about 25 s of work (2.5e+09 particle-steps, 1000 rows, 0.1 MB); --progress shows progress"
   // (with the unit, the note and the progress flag of this Work).
@@ -168,15 +177,19 @@ struct Work {
     if (mem > 0 && memory > mem)
       throw std::runtime_error("this run needs about " + human_bytes(memory) + " of memory (estimate), more than the " +
                                human_bytes(mem) + " available; make it smaller");
-    if (bytes > 0 && !output_path.empty() && output_path != "-") {
+    std::vector<std::pair<std::string, double>> outputs = other_outputs;
+    outputs.insert(outputs.begin(), {output_path, bytes});
+    for (const auto& [path, size] : outputs) {
+      if (!(size > 0) || path.empty() || path == "-") continue;
       struct stat st;
-      const bool special = ::stat(output_path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
-      const auto slash = output_path.find_last_of('/');
-      const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : output_path.substr(0, slash);
-      const double space = special ? -1 : free_bytes(dir);
-      if (space >= 0 && bytes > space)
-        throw std::runtime_error("'" + output_path + "' would be about " + human_bytes(bytes) + " (estimate), more than the " +
-                                 human_bytes(space) + " free on its file system; write fewer rows");
+      const bool special = ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+      const auto slash = path.find_last_of('/');
+      const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+      const double space = special ? -1 : free_bytes(dir), least = size / 12;
+      if (space >= 0 && least > space)
+        throw std::runtime_error("'" + path + "' would be at least " + human_bytes(least) + " (about " + human_bytes(size) +
+                                 " estimated), more than the " + human_bytes(space) +
+                                 " free on its file system; write fewer rows");
     }
     if (seconds() > 10) {
       std::fprintf(stderr, "%s: about %s of work (%s %s, %s rows, %s%s%s)%s%s\n", program.c_str(),

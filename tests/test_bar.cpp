@@ -104,6 +104,28 @@ TEST_CASE("bar, smooth pulse: p0 sin^2(pi t/T), and the modal sum meets the imag
   CHECK(previous < 2e-4 * std::abs(cfg.p0));
 }
 
+TEST_CASE("bar: the images sum skips the images that passed before the pulse ended, the same numbers at any t") {
+  // The d'Alembert sum written out from n = 0 (every image), against bar::sigma_images and
+  // bar::v_images, which start at the first image the pulse can still reach (constant cost).
+  for (bar::Pulse pulse : {bar::Pulse::square, bar::Pulse::smooth}) {
+    bar::Config cfg;
+    cfg.pulse = pulse;
+    const double c = bar::wave_speed(cfg), L = cfg.L;
+    double worst = 0;
+    for (double x : {0.0, 0.013, 0.05, 0.0999, 0.1})
+      for (double t = 0; t < 200 * L / c; t += 0.37 * L / c + 1e-9) {
+        double s = 0, v = 0;
+        for (int n = 0; (2 * n * L + x) / c <= t; ++n) {
+          const double a = bar::p(cfg, t - (2 * n * L + x) / c), b = bar::p(cfg, t - (2 * (n + 1) * L - x) / c);
+          s += (n % 2 ? -1 : 1) * (a + b), v += (n % 2 ? -1 : 1) * (-a + b);
+        }
+        worst = std::max(worst, std::abs(bar::sigma_images(cfg, x, t) - s));
+        worst = std::max(worst, std::abs(bar::v_images(cfg, x, t) - v / (cfg.rho * c)) * cfg.rho * c);
+      }
+    CHECK(worst == 0);  // the skipped terms are exact zeros
+  }
+}
+
 // ---- the operators of Eq. 13 ------------------------------------------------------------------
 
 TEST_CASE("bar: with mirrors on a uniform layout H_v D_sigma = -(H_sigma D_v)^T for every kernel, cspm and fd; the paper's rows break it") {

@@ -417,7 +417,18 @@ TEST_CASE("Work::check refuses what cannot fit and announces long runs") {
   CHECK(contains(error_of([&] { w.check("t", d / "a.csv"); }), "free on its file system"));
   CHECK(contains(error_of([&] { w.check("t", d / "new/dir/a.csv"); }), "free on its file system"));
   CHECK(error_of([&] { w.check("t", "-"); }).empty());  // standard output: no limit known
+  // A second output is checked on its own file system; an estimate up to 12 times the free
+  // space may still fit (its floor is 2 characters a number), so only beyond that is refused.
   w.bytes = 1e3;
+  w.other_outputs = {{d / "field.csv", 1e30}};
+  CHECK(contains(error_of([&] { w.check("t", d / "a.csv"); }), "'" + (d / "field.csv") + "' would be at least"));
+  const double space = ex::free_bytes(d.path);
+  REQUIRE(space > 0);
+  w.other_outputs = {{d / "field.csv", 6 * space}};
+  CHECK(error_of([&] { w.check("t", d / "a.csv"); }).empty());
+  w.other_outputs = {{d / "field.csv", 13 * space}};
+  CHECK_FALSE(error_of([&] { w.check("t", d / "a.csv"); }).empty());
+  w.other_outputs.clear();
   // A long run: one line on stderr (captured through a file on fd 2).
   w.particle_steps = 1e10;
   CHECK(w.seconds() == doctest::Approx(100));
