@@ -21,6 +21,8 @@
 #include <string>
 #include <thread>
 #include <fcntl.h>
+#include <linux/fs.h>
+#include <sys/ioctl.h>
 #include <new>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -402,8 +404,14 @@ class Output {
         mode_ = Mode::direct;
         target_ = p;
         enlist();
-        const int fd = ::open(p.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+        // A fifo is opened without blocking: with no reader, opening it would wait for one
+        // forever before any work; it fails at once instead (ENXIO, said as such below).
+        const bool fifo = S_ISFIFO(st.st_mode);
+        const int fd = ::open(p.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
+        if (fd < 0 && fifo && errno == ENXIO)
+          fail(std::string("it is a fifo that no process reads (start its reader first)"));
         if (fd < 0) fail(errno);
+        if (fifo) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // then written as any file
         if (!(file_ = ::fdopen(fd, "w"))) {
           const int err = errno;
           ::close(fd);
@@ -412,6 +420,18 @@ class Output {
         return;
       }
       bits = st.st_mode & 07777;
+      // An immutable or append-only file (chattr +i, +a) cannot be replaced: the rename at the
+      // end would fail after all the work. Its inode flags say so now (Linux; elsewhere, or on
+      // a file system without flags, the rename stays the check).
+      const int probe = ::open(p.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+      int flags = 0;
+      if (probe >= 0) {
+        if (::ioctl(probe, FS_IOC_GETFLAGS, &flags) != 0) flags = 0;
+        ::close(probe);
+      }
+      if (flags & (FS_IMMUTABLE_FL | FS_APPEND_FL))
+        fail(std::string("it is ") + (flags & FS_IMMUTABLE_FL ? "immutable (chattr +i)" : "append-only (chattr +a)") +
+             " and cannot be replaced; choose another file or clear the flag");
     } else if (errno != ENOENT) {
       fail(errno);
     }
