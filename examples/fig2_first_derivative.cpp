@@ -21,7 +21,7 @@
 // and its column shows what that property costs or gains against cspm on the same layout.
 // sbp2 obeys it too and is exact for quadratics at every particle, ends included, on any layout
 // (second order where sbp is first on a jittered one); it needs three neighbours on each side,
-// so below that h it is built at its own (a support of five spacings) and its row says so.
+// so below that h it is built at its own (methods::sbp2_h_ratio: 2.5 Δx, quintic 2) and its row says so.
 // The fields of --function:
 //   paper      u = 100 sin x        (Fig. 2)
 //   100cos     u = 100 cos x        Eq. 10's first-order end error, not hidden by u_xx = 0
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     const sph::Vec d_msph = or_nan("msph", [&] { return sph::msph_dx_dxx(P).first; });  // reference [3]
     const sph::Vec d_sbp = or_nan("sbp", [&] { return methods::sbp_dx(P); });            // methods.hpp
     // sbp2 (exact for quadratics) needs three neighbours on each side: below that it is built at
-    // its own h (a support of five spacings), and its row in the table says so.
+    // its own h (methods::sbp2_h_ratio), and its row in the table says so.
     double h2 = h;
     try {
       methods::sbp2_dx(P);

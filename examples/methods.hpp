@@ -222,12 +222,19 @@ struct Weights2 : Weights {
   Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10; }
 };
 // The smoothing length the programs use for sbp2 where a study compares methods: a support of
-// five mean spacings (h/Δx = 2.5 for the cubic spline and Wendland C2, 5/3 for the quintic).
-inline double sbp2_h_ratio(const sph::Kernel& K) { return 5 / K.support; }
-// A number as "%.3g" prints it, for messages.
+// five mean spacings for a kernel of support 2h (h/Δx = 2.5: the cubic spline, Wendland C2), six
+// for the quintic's 3h (h/Δx = 2): at five, one quintic layout in 181 (n = 101, jitter 0.49,
+// seed 45) had its stable c·Δt/Δx at 0.294, below the scenes' 0.3; at six the least is 0.61.
+inline double sbp2_h_ratio(const sph::Kernel& K) { return K.support > 2 ? 6 / K.support : 5 / K.support; }
+// A number as "%.3g" prints it, for messages; a threshold (already rounded up) as "%.2f".
 inline std::string short_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+inline std::string two_decimals(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
   return buf;
 }
 
@@ -246,7 +253,7 @@ inline void band_factor(Vec& band, std::size_t M, std::size_t w) {
     }
     double d = Gi[0];
     for (std::size_t k = 1; k <= std::min(w, i); ++k) d -= Gi[k] * Gi[k] * band[(i - k) * W];
-    if (!(d > 0)) throw std::invalid_argument("sbp: the correction's system is singular at unknown " + std::to_string(i));
+    if (!(d > 0)) throw std::invalid_argument("the correction's least-squares system is singular at unknown " + std::to_string(i));
     Gi[0] = d;
   }
 }
@@ -378,6 +385,9 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put
     row_start.push_back(col.size()), target.push_back(c);
   });
   Vec lambda(target.size(), 0);
+  int passes = 0;
+  Vec best;  // the pass that missed the constraints least (the last may be a little worse)
+  double best_miss = INFINITY;
   for (double before = INFINITY; Z > 0;) {
     z = rhs;
     for (std::size_t I = 0; I < target.size(); ++I)
@@ -389,9 +399,12 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put
       for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) G += coef[q] * z[col[q]];
       lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
     }
-    if (!(miss > 1e-15 && miss < 0.9 * before)) break;  // held, or at the rounding floor (~10⁻¹⁴)
+    if (miss < best_miss) best_miss = miss, best = z;
+    // held, at the rounding floor (~10⁻¹⁴), or no longer falling; at most 500 passes
+    if (!(miss > 1e-15 && miss < 0.9 * before) || ++passes == 500) break;
     before = miss;
   }
+  if (!best.empty()) z = best;
   for (std::size_t K = 0; K + 1 < N; ++K)
     for (std::size_t J = K + 1; J < last[K]; ++J) {
       g.clear();
@@ -415,11 +428,14 @@ inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std
   std::vector<std::size_t> last(N);
   std::size_t b = 1;  // neighbours on one side
   const std::size_t reach = degree == 2 ? 3 : 1;
+  if (degree == 2 && N < 5)
+    throw std::invalid_argument("sbp2 needs at least 5 particles (three neighbours on each side of the middle one), got " +
+                                std::to_string(N));
   double widest = 0;  // the widest span of `reach` consecutive gaps
   for (std::size_t I = 0; I < N; ++I) {
     last[I] = P.near(P.x[I]).second;
     b = std::max(b, last[I] - 1 - I);
-    if (I + reach < N) widest = std::max(widest, P.x[I + reach] - P.x[I]);
+    if (I + std::min(reach, N - 1) < N) widest = std::max(widest, P.x[I + std::min(reach, N - 1)] - P.x[I]);
   }
   for (std::size_t I = 0; I + 1 < N; ++I) {
     const std::size_t J = std::min(I + reach, N - 1);
@@ -431,19 +447,24 @@ inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std
                                   std::to_string(P.x[J]) + " are not within the support " +
                                   std::to_string(P.support()) + " (h = " + short_number(P.h / dx) +
                                   " dx): exactness for quadratics needs three neighbours on each side; use a larger "
-                                  "h, h/dx >= " + short_number(need) + " on this layout (" +
-                                  short_number(sbp2_h_ratio(P.K)) + ", a support of five spacings, is what the studies use)");
+                                  "h, h/dx >= " + two_decimals(need) + " on this layout" +
+                                  (sbp2_h_ratio(P.K) > need ? " (" + short_number(sbp2_h_ratio(P.K)) +
+                                                                  ", a support of five or six spacings, is what the studies use)"
+                                                            : std::string()));
     throw std::invalid_argument("sbp: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
                                 std::to_string(P.x[J]) + " are farther apart than the support " +
                                 std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
   }
   // 2. The pairs (sbp_pairs). The correction's influence decays fast along the layout (about
-  //    10⁻² every ten particles, measured), so a long layout is solved in overlapping blocks,
-  //    each as if it were the whole layout, keeping the pairs that start in the block's core: the
-  //    result equals the one-piece solve to round-off (tested), and the band matrix is a block's,
-  //    not the layout's (memory O(block), not O(N b²)).
+  //    10⁻² every ten particles at h/Δx = 2.5, measured; slower at a larger h), so a long layout
+  //    is solved in overlapping blocks, each as if it were the whole layout, keeping the pairs
+  //    that start in the block's core: the result equals the one-piece solve to that solve's own
+  //    reproducibility (10⁻¹¹ to 10⁻⁹ of the coefficients: the least-squares problem is
+  //    ill-conditioned), and the band matrix is a block's, not the layout's (memory O(block)).
+  //    sbp2's constraints G = 0 at a seam mix two solves, so they are met again there (below).
   const std::size_t margin = std::max<std::size_t>(256, 64 * b);
   const auto put = [&](std::size_t K, std::size_t J, double s) { D.at(K, J) = s, D.at(J, K) = -s; };
+  try {  // (band_factor's error, said for this operator)
   if (N / 2 <= core + margin) {
     sbp_pairs(P, mu, degree, put);
   } else {  // the blocks on every core: each writes the pairs of its own core, no two the same
@@ -455,6 +476,49 @@ inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std
         if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
       });
     });
+    // sbp2 at each seam c0: the gaps [c0 − 2b, c0 + 2b) get the smallest change δ of the pairs
+    // that skip a particle and lie inside them (each nearest pair changed by minus the δ of the
+    // pairs skipping its gap, so the fluxes F stay ½) that makes their G zero again:
+    // δ = −Cᵀ(CCᵀ)⁻¹ G, C the constraints' rows there (a few dozen: a dense solve).
+    for (std::size_t c0 = core; degree == 2 && c0 < N; c0 += core) {
+      const double dx = sph::mean_spacing(P.x);
+      const std::size_t g0 = c0 > 2 * b ? c0 - 2 * b : 0, g1 = std::min(N - 1, c0 + 2 * b);
+      std::vector<std::pair<std::size_t, std::size_t>> z;  // the pairs (K, J) moved
+      for (std::size_t K = g0; K < g1; ++K)
+        for (std::size_t J = K + 2; J < last[K] && J <= g1; ++J) z.push_back({K, J});
+      const std::size_t m = g1 - g0;
+      Vec C(m * z.size(), 0), G(m, 0);  // C(g, q) = ∂G_g/∂z_q, G_g in mean spacings²
+      for (std::size_t g = g0; g < g1; ++g) {
+        const double d = (P.x[g + 1] - P.x[g]) / dx;
+        for (std::size_t K = g + 1 > b ? g + 1 - b : 0; K <= g; ++K)
+          for (std::size_t J = g + 1; J < last[K]; ++J) {
+            const double r = (P.x[J] - P.x[K]) / dx;
+            G[g - g0] += D.at(K, J) * r * r;
+          }
+        for (std::size_t q = 0; q < z.size(); ++q)
+          if (z[q].first <= g && g < z[q].second) {
+            const double r = (P.x[z[q].second] - P.x[z[q].first]) / dx;
+            C[(g - g0) * z.size() + q] = r * r - d * d;
+          }
+      }
+      Vec band(m * m, 0);  // CCᵀ as a band of half width m − 1 (band_factor's storage)
+      for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t k = 0; k <= i; ++k)
+          for (std::size_t q = 0; q < z.size(); ++q) band[i * m + k] += C[i * z.size() + q] * C[(i - k) * z.size() + q];
+      band_factor(band, m, m - 1);
+      band_back(band, m, m - 1, G);  // y = (CCᵀ)⁻¹ G
+      for (std::size_t q = 0; q < z.size(); ++q) {
+        double delta = 0;
+        for (std::size_t i = 0; i < m; ++i) delta -= C[i * z.size() + q] * G[i];
+        const auto [K, J] = z[q];
+        D.at(K, J) += delta, D.at(J, K) -= delta;
+        for (std::size_t g = K; g < J; ++g) D.at(g, g + 1) -= delta, D.at(g + 1, g) += delta;
+      }
+    }
+  }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(name) + ": " + e.what() + ": the layout is too irregular for this construction" +
+                                (degree == 2 ? " (sbp, exact for linears, builds on it)" : ""));
   }
   // 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
   // whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
@@ -486,9 +550,9 @@ inline SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std
       m2 += t, scale += std::abs(t);
     }
     if (!(std::abs(m2) <= 1e-10 * scale))
-      throw std::invalid_argument("sbp2: cannot be exact for quadratics at " + where(I) + " with " + std::to_string(N) +
-                                  " particles (second moment " + short_number(m2 / scale) +
-                                  " of its terms); use more particles or a larger h");
+      throw std::invalid_argument("sbp2: cannot be exact for quadratics at " + where(I) + " (second moment " +
+                                  short_number(m2 / scale) + " of its terms: the multipliers stalled); the layout is "
+                                  "too irregular there for this construction (sbp, exact for linears, builds on it)");
   }
   return out;
 }

@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
               "jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, once");
     cli.integer("--seeds", seeds, 1, 10000, "seeds 1..N of each jitter > 0");
     cli.flag("--no-graded", no_graded, "leave out the graded layout (finer near both ends; once per method and kernel)");
-    cli.real("--h-ratio", h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 5/support (five spacings)");
+    cli.real("--h-ratio", h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");
     cli.flag("--quick", quick, "a small sweep of a few seconds: n = 101, seeds 2, jitter 0,0.3,0.45 (flags given win)");
     cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");

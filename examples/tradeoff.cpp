@@ -17,7 +17,7 @@
 //             to round-off (the summary checks it), so it runs only where it is affordable,
 //             n ≤ 201 (bar) and n ≤ 101 (rod) by default (--literal-max-bar, --literal-max-rod).
 // fd has no smoothing length: its rows carry h_ratio = nan. sbp2 needs three neighbours on each
-// side: it runs at its own h (methods::sbp2_h_ratio, a support of five spacings) and at those of
+// side: it runs at its own h (methods::sbp2_h_ratio: 2.5 Δx, quintic 2) and at those of
 // --h-ratios above it. The rod runs cspm, fd, and sbp and sbp2 applied twice.
 // --pulse smooth (p0 sin²(πt/T)) replaces the paper's square pulse, on which every method
 // converges at order ½ or below, by one on which each shows its order; its targets default to
@@ -427,7 +427,7 @@ int main(int argc, char** argv) {
     cli.integer("--literal-max-rod", literal_max_rod, 0, 10000000, "rod: run literal only for n up to this");
     cli.integer("--repeats", repeats, 1, 1000, "timings per run; the median is kept");
     cli.real("--long", long_s, 0, 1e6, "a run longer than this [s] is timed once");
-    cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary (default 0.3,0.15; smooth pulse: 0.01,0.001)", true);
+    cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary (default 0.3,0.15; smooth pulse: 0.01,0.001, with --quick 0.1,0.03)", true);
     cli.reals("--rod-targets", rod_targets, 0, 1e6, "rod: target errors of the summary", true);
     cli.flag("--quick", quick, "a small sweep of a few seconds (n <= 101 bar, <= 41 rod; one timing each); "
              "other flags still apply on top of it");
@@ -441,7 +441,10 @@ int main(int argc, char** argv) {
         literal_max_bar = 51, literal_max_rod = 21, repeats = 1;
       }
     cli.parse(argc, argv);
-    if (bar_targets.empty()) bar_targets = pulse == "smooth" ? std::vector<double>{1e-2, 1e-3} : std::vector<double>{0.3, 0.15};
+    // (--quick's n ≤ 101 reach neither smooth-pulse target: its own pair, 0.1 and 0.03, shows a ranking)
+    if (bar_targets.empty())
+      bar_targets = pulse == "smooth" ? (quick ? std::vector<double>{0.1, 0.03} : std::vector<double>{1e-2, 1e-3})
+                                      : std::vector<double>{0.3, 0.15};
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
     const std::vector<std::size_t> bar_sizes = sizes(cli, "--bar-n", bar_n), rod_sizes = sizes(cli, "--rod-n", rod_n);
     const std::vector<NamedLayout> all_layouts = layouts(cli, layout_list, unsigned(seed));
@@ -604,7 +607,8 @@ int main(int argc, char** argv) {
     //    the uniform layout cspm = fd).
     std::FILE* o = out.report();
     std::fprintf(o, "tradeoff: %zu runs in %.1f s (median of up to %ld timings each; runs over %g s timed once); "
-                 "%s kernel, %s ends\n", rows.size(), sweep_s, repeats, long_s, kernel.name, boundary_list.c_str());
+                 "%s kernel, %s ends (sbp, sbp2: their own)\n", rows.size(), sweep_s, repeats, long_s, kernel.name,
+                 boundary_list.c_str());
     auto table = [&](const std::string& sc, const std::vector<std::string>& ms, const std::vector<double>& targets,
                      const char* what) {
       std::size_t count = 0;

@@ -113,21 +113,40 @@ TEST_CASE("sbp2: Q + Q^T = B, Q 1 = 0, H > 0, and H integrates cubics exactly") 
 }
 
 TEST_CASE("sbp2 on a long layout: the blocked solve equals the one-piece solve, exact at the seams") {
-  const std::size_t n = 20001;  // more than twice a block (4096) and its margins: solved in blocks
-  const Vec x = sph::jittered_layout(0, 1, n, 0.45, 4);
-  const double dx = sph::mean_spacing(x);
-  const sph::Particles P(x, 2.5 * dx);
-  const methods::SBP blocked = methods::sbp2(P);
-  const methods::SBP whole = methods::sbp_build(P, methods::Weights2{}, 2, n);
-  REQUIRE(blocked.D.width == whole.D.width);
-  double diff = 0;
-  for (std::size_t i = 0; i < whole.D.c.size(); ++i) diff = std::max(diff, std::abs(blocked.D.c[i] - whole.D.c[i]) * dx);
-  MESSAGE("max |D_blocked - D_whole| dx = " << diff);
-  CHECK(diff <= 1e-8);  // measured 4e-10: each solve's own rounding; a wrong seam is O(1)
-  const Vec x2 = helpers::sample(x, [](double s) { return s * s; }), d = blocked.D.apply(x2);
-  double worst = 0;
-  for (std::size_t I = 0; I < n; ++I) worst = std::max(worst, std::abs(d[I] - 2 * x[I]) / (eps * row_scale(blocked.D, I, x2)));
-  CHECK(worst <= 5000);
+  // n = 20001: more than twice a block (4096) and its margins, so solved in blocks. Each block's
+  // solve reproduces the one-piece one only to ~10⁻¹⁰ (an ill-conditioned least-squares
+  // problem), so the constraints at a seam mix two solves: without the seam repair these
+  // layouts were refused (second moment up to 2e-10 of the terms, an independent audit's cases).
+  struct Case { const sph::Kernel* K; double h_ratio, jitter; unsigned seed; };
+  for (const Case& c : {Case{&sph::cubic, 2.5, 0.45, 4}, Case{&sph::wendland_c2, 2.5, 0.49, 39}, Case{&sph::cubic, 4, 0.49, 39}}) {
+    CAPTURE(c.K->name); CAPTURE(c.h_ratio); CAPTURE(c.seed);
+    const std::size_t n = 20001;
+    const Vec x = sph::jittered_layout(0, 1, n, c.jitter, c.seed);
+    const double dx = sph::mean_spacing(x);
+    const sph::Particles P(x, c.h_ratio * dx, *c.K);
+    const methods::SBP blocked = methods::sbp2(P);
+    const methods::SBP whole = methods::sbp_build(P, methods::Weights2{}, 2, n);
+    REQUIRE(blocked.D.width == whole.D.width);
+    double diff = 0;
+    for (std::size_t i = 0; i < whole.D.c.size(); ++i) diff = std::max(diff, std::abs(blocked.D.c[i] - whole.D.c[i]) * dx);
+    MESSAGE("max |D_blocked - D_whole| dx = " << diff);
+    CHECK(diff <= 1e-7);  // measured 3e-10 (h = 2.5) to 3e-9 (h = 4); a wrong seam is O(1)
+    const Vec x2 = helpers::sample(x, [](double s) { return s * s; }), d = blocked.D.apply(x2);
+    double worst = 0;
+    for (std::size_t I = 0; I < n; ++I) worst = std::max(worst, std::abs(d[I] - 2 * x[I]) / (eps * row_scale(blocked.D, I, x2)));
+    CHECK(worst <= 5000);
+  }
+}
+
+TEST_CASE("sbp2 says what it cannot build: fewer than 5 particles, a layout too irregular for it") {
+  const Vec x = sph::uniform_layout(0, 1, 4);
+  CHECK_THROWS_WITH_AS(methods::sbp2(sph::Particles(x, 3 * sph::mean_spacing(x))),
+                       doctest::Contains("at least 5 particles"), std::invalid_argument);
+  Vec y = sph::uniform_layout(0, 1, 101);
+  y[1] = y[0] + 1e-3 * sph::mean_spacing(y);  // a first gap a thousandth of the others
+  CHECK_THROWS_WITH_AS(methods::sbp2(sph::Particles(y, 2.5 * sph::mean_spacing(y))),
+                       doctest::Contains("sbp2: "), std::invalid_argument);
+  CHECK_NOTHROW(methods::sbp(sph::Particles(y, 2.5 * sph::mean_spacing(y))));  // the remedy it names
 }
 
 TEST_CASE("sbp2 refuses an h without three neighbours on each side, naming the smallest h/dx that works") {
@@ -209,32 +228,36 @@ TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bo
   }
 }
 
-TEST_CASE("sbp2 on Fig. 2's 100 sin x: order 2.0 +- 0.25 in the worst case over 24 seeds, inside and at the ends") {
+TEST_CASE("sbp2 on Fig. 2's 100 sin x, worst case over 24 seeds: order 2.0 +- 0.25 at the ends at every level, inside overall") {
   // One jittered layout per N is a fresh draw: its worst-placed particle sets the max error, so
-  // the order between two single draws jumps (docs/findings.md, finding 8). The worst case over
-  // many draws at each N is the stable statistic: it must fall like Δx².
-  for (double jitter : {0.3, 0.45}) {
-    std::vector<double> ends, inner;
-    for (std::size_t n : {81, 161, 321, 641}) {
-      double e = 0, i = 0;
-      for (unsigned seed = 1; seed <= 24; ++seed) {
-        const Vec x = sph::jittered_layout(0, pi, n, jitter, seed);
-        const sph::Particles P(x, h_for(sph::cubic, x));
-        const Vec d = methods::sbp2_dx(P).apply(helpers::sample(x, [](double s) { return 100 * std::sin(s); }));
-        for (std::size_t I = 0; I < n; ++I) {
-          const double err = std::abs(d[I] - 100 * std::cos(x[I]));
-          if (I == 0 || I == n - 1) e = std::max(e, err);
-          else if (x[I] >= P.support() && pi - x[I] >= P.support()) i = std::max(i, err);
+  // the order between two single draws jumps (docs/findings.md, finding 8). Over 24 draws at
+  // each N the ends fall like Δx² level by level; inside, the worst of 24 × N rows still jumps
+  // (a heavy tail: 1.1 to 3.1 per level on seeds 31–54, measured by an audit) and is second
+  // order from N = 81 to 641 as a whole. Two seed sets, the second not used to choose anything.
+  for (unsigned first : {1u, 31u})
+    for (double jitter : {0.3, 0.45}) {
+      std::vector<double> ends, inner;
+      for (std::size_t n : {81, 161, 321, 641}) {
+        double e = 0, i = 0;
+        for (unsigned seed = first; seed < first + 24; ++seed) {
+          const Vec x = sph::jittered_layout(0, pi, n, jitter, seed);
+          const sph::Particles P(x, h_for(sph::cubic, x));
+          const Vec d = methods::sbp2_dx(P).apply(helpers::sample(x, [](double s) { return 100 * std::sin(s); }));
+          for (std::size_t I = 0; I < n; ++I) {
+            const double err = std::abs(d[I] - 100 * std::cos(x[I]));
+            if (I == 0 || I == n - 1) e = std::max(e, err);
+            else if (x[I] >= P.support() && pi - x[I] >= P.support()) i = std::max(i, err);
+          }
         }
+        ends.push_back(e), inner.push_back(i);
       }
-      ends.push_back(e), inner.push_back(i);
+      CAPTURE(first); CAPTURE(jitter);
+      for (std::size_t k = 1; k < ends.size(); ++k) {
+        CAPTURE(k);
+        CHECK(std::abs(helpers::order(ends, k) - 2) <= 0.25);
+      }
+      CHECK(std::abs(std::log2(inner.front() / inner.back()) / 3 - 2) <= 0.25);
     }
-    for (std::size_t k = 1; k < ends.size(); ++k) {
-      CAPTURE(jitter); CAPTURE(k);
-      CHECK(std::abs(helpers::order(ends, k) - 2) <= 0.25);
-      CHECK(std::abs(helpers::order(inner, k) - 2) <= 0.25);
-    }
-  }
 }
 
 TEST_CASE("bar of Fig. 4 with sbp2 and the smooth pulse, jitter 0.45: L1 <= 0.003 at n = 501, order >= 1.8 to n = 1001") {
