@@ -64,7 +64,7 @@ class Cli {
     }, true, accepts);
   }
   static bool to_integer(const std::string& s, long& x) {
-    if (s.empty()) return false;
+    if (!decimal(s)) return false;  // the one number rule (to_real's): no spaces, no hex
     char* end = nullptr;
     errno = 0;
     const long i = std::strtol(s.c_str(), &end, 10);
@@ -94,15 +94,14 @@ class Cli {
     std::string def;
     for (double x : v) def += (def.empty() ? "" : ",") + fmt(x, 6);
     add(name, "LIST", help, def, [&v, lo, hi, lo_open](const std::string& s) {
+      std::vector<std::string> items;
+      if (!list_items(s, items)) return false;
       std::vector<double> out;
-      std::stringstream ss(s);
-      std::string item;
-      while (std::getline(ss, item, ',')) {
+      for (const std::string& item : items) {
         double x;
         if (!to_real(item, x) || x < lo || x > hi || (lo_open && x == lo)) return false;
-        out.push_back(x);
+        if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);  // 1 and 1.0: once
       }
-      if (out.empty() || s.back() == ',') return false;
       v = out;
       return true;
     }, true, accepts);
@@ -168,12 +167,44 @@ class Cli {
   std::string program_, usage_;
   std::vector<Opt> opts_;
 
+ public:
+  // One rule for every number of every flag: decimal, [+-]digits[.digits][e[+-]digits], no
+  // spaces, no hex (strtod alone would take "0x1.8p0" and " 1.5"), finite.
+  static bool decimal(const std::string& s) {
+    std::size_t i = 0, digits = 0;
+    const auto run = [&] { std::size_t k = 0; while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++k; return k; };
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    digits += run();
+    if (i < s.size() && s[i] == '.') ++i, digits += run();
+    if (digits == 0) return false;
+    if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+      ++i;
+      if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+      if (run() == 0) return false;
+    }
+    return i == s.size();
+  }
   static bool to_real(const std::string& s, double& x) {
+    if (!decimal(s)) return false;
     char* end = nullptr;
     errno = 0;
     x = std::strtod(s.c_str(), &end);
-    return !s.empty() && !*end && !errno && std::isfinite(x);
+    return !*end && !errno && std::isfinite(x);
   }
+  // A comma-separated list: no empty item (a trailing comma is a mistake), each item once, in
+  // the order given (a repeated value would run twice and be counted twice).
+  static bool list_items(const std::string& s, std::vector<std::string>& items) {
+    items.clear();
+    if (s.empty() || s.back() == ',') return false;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (item.empty()) return false;
+      if (std::find(items.begin(), items.end(), item) == items.end()) items.push_back(item);
+    }
+    return !items.empty();
+  }
+
+ private:
   void add(const std::string& name, const std::string& meta, const std::string& help, const std::string& def,
            std::function<bool(const std::string&)> set, bool takes_value, const std::string& accepts = "",
            const std::string& alias = "") {

@@ -312,10 +312,11 @@ const char* name(sph::Integrator i) {
   return i == sph::Integrator::euler ? "euler" : i == sph::Integrator::symplectic ? "symplectic" : "leapfrog";
 }
 
-std::vector<std::string> split(const std::string& s) {
+// A word list of a flag, by the programs' one rule (ex::Cli::list_items: no empty item, each once).
+std::vector<std::string> split(const ex::Cli& cli, const std::string& flag, const std::string& s) {
   std::vector<std::string> items;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) items.push_back(item);
+  if (!ex::Cli::list_items(s, items))
+    cli.error(flag + " expects a comma-separated list without empty items, got '" + s + "'");
   return items;
 }
 
@@ -335,16 +336,13 @@ struct NamedLayout {
 };
 std::vector<NamedLayout> layouts(const ex::Cli& cli, const std::string& list, unsigned seed) {
   std::vector<NamedLayout> out;
-  for (const std::string& s : split(list)) {
+  for (const std::string& s : split(cli, "--layouts", list)) {
     NamedLayout L{s, {}};
     L.layout.seed = seed;
     double J = 0;
     if (s == "graded") L.layout.graded = true;
     else if (s.rfind("jitter", 0) == 0) {
-      char* end = nullptr;
-      const std::string v = s.substr(6);
-      J = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(J > 0 && J < 0.5))
+      if (!ex::Cli::to_real(s.substr(6), J) || !(J > 0 && J < 0.5))  // the one number rule: no hex, no spaces
         cli.error("--layouts: '" + s + "' is not a layout: jitterJ needs 0 < J < 0.5 (e.g. jitter0.2)");
       L.layout.jitter = J;
     } else if (s != "uniform") {
@@ -358,7 +356,7 @@ std::vector<NamedLayout> layouts(const ex::Cli& cli, const std::string& list, un
 
 std::vector<sph::Integrator> integrators(const ex::Cli& cli, const std::string& flag, const std::string& list) {
   std::vector<sph::Integrator> out;
-  for (const std::string& s : split(list)) {
+  for (const std::string& s : split(cli, flag, list)) {
     if (s == "euler") out.push_back(sph::Integrator::euler);
     else if (s == "symplectic") out.push_back(sph::Integrator::symplectic);
     else if (s == "leapfrog") out.push_back(sph::Integrator::leapfrog);
@@ -450,7 +448,7 @@ int main(int argc, char** argv) {
     const std::vector<NamedLayout> all_layouts = layouts(cli, layout_list, unsigned(seed));
     const std::vector<sph::Integrator> bar_ints = integrators(cli, "--bar-integrators", bar_integrator_list),
                                        rod_ints = integrators(cli, "--rod-integrators", rod_integrator_list);
-    std::vector<std::string> boundaries = split(boundary_list);
+    std::vector<std::string> boundaries = split(cli, "--boundaries", boundary_list);
     for (const std::string& b : boundaries)
       if (b != "ghost" && b != "paper") cli.error("--boundaries expects a comma-separated list of ghost, paper, got '" + b + "'");
     if (boundaries.empty()) cli.error("--boundaries needs at least one boundary");
