@@ -65,6 +65,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <functional>
 #include <memory>
@@ -229,8 +230,9 @@ struct Child {
   std::size_t steps = 0;   // as the program reported them
   double peak_bytes = 0;   // ru_maxrss of the children so far, bytes
 };
-// Runs command (a figure program writing its CSV to a file), returns its wall time, the steps it
-// reports ("N steps to t = ...") and the peak resident memory of all children so far.
+// Runs command (a figure program writing its CSV to standard output, its summary to standard
+// error, both read here), returns its wall time, the steps it reports ("N steps to t = ...") and
+// the peak resident memory of all children so far. The CSV's rows are read and dropped.
 Child run_child(const std::string& command) {
   Child c;
   const auto t0 = Clock::now();
@@ -238,7 +240,12 @@ Child run_child(const std::string& command) {
   if (!p) throw std::runtime_error("cannot start: " + command);
   std::string text;
   char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) text += buf;
+  for (bool row_start = true; std::fgets(buf, sizeof buf, p);) {
+    const bool row = row_start && (std::isdigit(static_cast<unsigned char>(buf[0])) || buf[0] == '-' ||
+                                   std::strncmp(buf, "t_us,", 5) == 0);
+    if (!row) text += buf;
+    row_start = std::strchr(buf, '\n') != nullptr;  // a long line comes in pieces
+  }
   const int status = ::pclose(p);
   c.seconds = seconds_since(t0);
   if (status != 0) throw std::runtime_error("'" + command + "' failed (status " + std::to_string(status) + "):\n" + text);
@@ -363,16 +370,12 @@ int main(int argc, char** argv) {
     std::vector<double> whole_ns_ps(whole_ns.size(), NAN), whole_bytes(whole_ns.size(), NAN), whole_wall(whole_ns.size(), NAN);
     std::vector<std::size_t> whole_steps(whole_ns.size(), 0), whole_timings(whole_ns.size(), 0);
     if (!no_whole) {
-      char tmpl[] = "/tmp/bench_fig4_XXXXXX";
-      const int fd = ::mkstemp(tmpl);
-      if (fd < 0) throw std::runtime_error("cannot create a temporary file in /tmp");
-      ::close(fd);
-      const std::string tmp = tmpl;
-      try {
+      // The child writes its CSV to standard output, read here through the pipe (and dropped):
+      // no file of its own, so an interrupt, which ends the child too (a broken pipe), leaves none.
+      {
         for (std::size_t w = 0; w < whole_runs.size(); ++w) {
           const std::size_t n = whole_runs[w].n, steps = whole_runs[w].steps;
-          const std::string command =
-              quoted(program) + " --n " + std::to_string(n) + " --t-end " + whole_runs[w].t_end + " -o " + quoted(tmp);
+          const std::string command = quoted(program) + " --n " + std::to_string(n) + " --t-end " + whole_runs[w].t_end + " -o -";
           std::vector<double> walls;
           Child ch;
           for (long k = 0; k < repeats; ++k) {
@@ -391,11 +394,7 @@ int main(int argc, char** argv) {
           whole_bytes[w] = ch.peak_bytes / double(n);
           whole_steps[w] = steps, whole_timings[w] = walls.size(), whole_wall[w] = wall;
         }
-      } catch (...) {
-        std::remove(tmp.c_str());
-        throw;
       }
-      std::remove(tmp.c_str());
     }
 
     // 3. The march: every size built first, then every size and variant timed in turn per repeat.

@@ -624,19 +624,27 @@ class Output {
     }
   }
  public:
-  // What the signal handler does, callable for a test: unlink every live temporary and rmdir
-  // the directories created for it, deepest first. Async-signal-safe.
+  // What the signal handler does, callable for a test: unlink every live temporary, then rmdir
+  // the directories created for them, deepest first. Async-signal-safe. Every temporary goes
+  // before any directory (one output's new directory may hold another's temporary), and the
+  // directories are tried twice (two outputs' new directories may nest: d1/d2 and d1/d3, where
+  // d1 empties only once the other's d1/d3 is gone). Truncating a path at its cuts is what
+  // rmdir's each prefix; on the second pass the path is its shortest prefix already.
   static void remove_all_temporaries() {
     for (std::size_t k = 0; k < max_slots; ++k) {
       Slot& s = slots()[k];
-      if (!s.used) continue;
-      if (s.tmp[0]) ::unlink(s.tmp);
-      for (std::size_t i = std::size_t(s.ncut); i-- > 0;) {
-        s.dirs[s.cut[i]] = 0;
-        ::rmdir(s.dirs);
-      }
-      s.tmp[0] = 0, s.ncut = 0;
+      if (s.used && s.tmp[0]) ::unlink(s.tmp), s.tmp[0] = 0;
     }
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t k = 0; k < max_slots; ++k) {
+        Slot& s = slots()[k];
+        if (!s.used) continue;
+        for (std::size_t i = std::size_t(s.ncut); i-- > 0;) {
+          s.dirs[s.cut[i]] = 0;
+          ::rmdir(s.dirs);
+        }
+      }
+    for (std::size_t k = 0; k < max_slots; ++k) slots()[k].ncut = 0;
   }
 
  private:

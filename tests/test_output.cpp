@@ -301,6 +301,15 @@ TEST_CASE("what a signal removes: the temporaries and created directories of eve
     CHECK(temporaries(d.path) == 0);
     CHECK_FALSE(exists(d / "s1"));
   }
+  {  // two outputs in one new directory, and in two new directories of one new parent: the
+     // first output's directories are not empty until the second's temporary is gone
+    ex::Output a(d / "new/o.csv"), b(d / "new/f.csv");
+    ex::Output c(d / "d1/d2/o.csv"), e(d / "d1/d3/f.csv");
+    ex::Output::remove_all_temporaries();
+    CHECK(temporaries(d.path) == 0);
+    CHECK_FALSE(exists(d / "new"));
+    CHECK_FALSE(exists(d / "d1"));
+  }
   // A real signal in a child: SIGUSR1 (not one the test framework handles) kills it and cleans.
   std::fflush(nullptr);
   const pid_t pid = ::fork();
