@@ -22,26 +22,47 @@ double p4(double a) { return p2(p2(a)); }
 double p5(double a) { return p4(a) * a; }
 
 // ---- Eq. 4: the cubic spline and its first two derivatives in s -------------------------
-double cubic_f(double s, int) { return s < 1 ? 2.0 / 3 - s * s + 0.5 * s * s * s : s < 2 ? p3(2 - s) / 6 : 0; }
-double cubic_fs(double s, int) { return s < 1 ? -2 * s + 1.5 * s * s : s < 2 ? -0.5 * p2(2 - s) : 0; }
+double cubic_f(double s, int) {
+  return s < 1 ? 2.0 / 3 - s * s + 0.5 * s * s * s : s < 2 ? p3(2 - s) / 6 : 0;
+}
+double cubic_fs(double s, int) {
+  return s < 1 ? -2 * s + 1.5 * s * s : s < 2 ? -0.5 * p2(2 - s) : 0;
+}
 double cubic_fss(double s, int) { return s < 1 ? -2 + 3 * s : s < 2 ? 2 - s : 0; }
 
 // Schoenberg's quintic spline (support 3h): f = (3 − s)₊⁵ − 6(2 − s)₊⁵ + 15(1 − s)₊⁵.
-double quintic_f(double s, int) { return p5(pos(3 - s)) - 6 * p5(pos(2 - s)) + 15 * p5(pos(1 - s)); }
-double quintic_fs(double s, int) { return -5 * (p4(pos(3 - s)) - 6 * p4(pos(2 - s)) + 15 * p4(pos(1 - s))); }
-double quintic_fss(double s, int) { return 20 * (p3(pos(3 - s)) - 6 * p3(pos(2 - s)) + 15 * p3(pos(1 - s))); }
+double quintic_f(double s, int) {
+  return p5(pos(3 - s)) - 6 * p5(pos(2 - s)) + 15 * p5(pos(1 - s));
+}
+double quintic_fs(double s, int) {
+  return -5 * (p4(pos(3 - s)) - 6 * p4(pos(2 - s)) + 15 * p4(pos(1 - s)));
+}
+double quintic_fss(double s, int) {
+  return 20 * (p3(pos(3 - s)) - 6 * p3(pos(2 - s)) + 15 * p3(pos(1 - s)));
+}
 
 // Wendland's C2 function (support 2h), q = s/2: in 1D (1 − q)₊³(3q + 1), in 2D and 3D
 // (1 − q)₊⁴(4q + 1). Derivatives in s: d/ds = (1/2) d/dq.
-double wendland_f(double s, int d) { const double q = s / 2, a = pos(1 - q); return d == 1 ? p3(a) * (3 * q + 1) : p4(a) * (4 * q + 1); }
+double wendland_f(double s, int d) {
+  const double q = s / 2, a = pos(1 - q);
+  return d == 1 ? p3(a) * (3 * q + 1) : p4(a) * (4 * q + 1);
+}
 // f_s: 1D −6q(1 − q)², 2D/3D −10q(1 − q)³;  f_ss: 1D −3(1 − q)(1 − 3q), 2D/3D −5(1 − q)²(1 − 4q)
-double wendland_fs(double s, int d) { const double q = s / 2, a = pos(1 - q); return d == 1 ? -6 * q * p2(a) : -10 * q * p3(a); }
-double wendland_fss(double s, int d) { const double q = s / 2, a = pos(1 - q); return d == 1 ? -3 * a * (1 - 3 * q) : -5 * p2(a) * (1 - 4 * q); }
+double wendland_fs(double s, int d) {
+  const double q = s / 2, a = pos(1 - q);
+  return d == 1 ? -6 * q * p2(a) : -10 * q * p3(a);
+}
+double wendland_fss(double s, int d) {
+  const double q = s / 2, a = pos(1 - q);
+  return d == 1 ? -3 * a * (1 - 3 * q) : -5 * p2(a) * (1 - 4 * q);
+}
 }  // namespace
 
 const Kernel cubic = {"cubic", 2, cubic_f, cubic_fs, cubic_fss, {1, 15 / (7 * pi), 3 / (2 * pi)}};
-const Kernel quintic = {"quintic", 3, quintic_f, quintic_fs, quintic_fss, {1.0 / 120, 7 / (478 * pi), 1 / (120 * pi)}};
-const Kernel wendland_c2 = {"wendland_c2", 2, wendland_f, wendland_fs, wendland_fss, {5.0 / 8, 7 / (4 * pi), 21 / (16 * pi)}};
+const Kernel quintic = {"quintic", 3, quintic_f, quintic_fs, quintic_fss,
+                        {1.0 / 120, 7 / (478 * pi), 1 / (120 * pi)}};
+const Kernel wendland_c2 = {"wendland_c2", 2, wendland_f, wendland_fs, wendland_fss,
+                            {5.0 / 8, 7 / (4 * pi), 21 / (16 * pi)}};
 
 const std::vector<const Kernel*>& kernels() {
   static const std::vector<const Kernel*> all = {&cubic, &quintic, &wendland_c2};
@@ -60,21 +81,30 @@ double Kernel::alpha(int d, double h) const {
   if (d < 1 || d > 3) fail("dimension d = " + std::to_string(d) + " is not 1, 2 or 3");
   return alpha_h[d - 1] / (d == 1 ? h : d == 2 ? h * h : h * h * h);
 }
-double Kernel::w(double s, double h, int d) const { return s < support ? alpha(d, h) * f(s, d) : 0; }
-double Kernel::dw_ds(double s, double h, int d) const { return s < support ? alpha(d, h) * f_s(s, d) : 0; }
-double Kernel::d2w_ds2(double s, double h, int d) const { return s < support ? alpha(d, h) * f_ss(s, d) : 0; }
+double Kernel::w(double s, double h, int d) const {
+  return s < support ? alpha(d, h) * f(s, d) : 0;
+}
+double Kernel::dw_ds(double s, double h, int d) const {
+  return s < support ? alpha(d, h) * f_s(s, d) : 0;
+}
+double Kernel::d2w_ds2(double s, double h, int d) const {
+  return s < support ? alpha(d, h) * f_ss(s, d) : 0;
+}
 
 // ---- Particles and cells ----------------------------------------------------------------
-Particles::Particles(Vec positions, double h_, const Kernel& K_) : x(std::move(positions)), h(h_), K(K_) {
+Particles::Particles(Vec positions, double h_, const Kernel& K_)
+    : x(std::move(positions)), h(h_), K(K_) {
   const std::size_t N = x.size();
   if (N < 2) fail("need at least two particles, got " + std::to_string(N));
   for (std::size_t J = 0; J < N; ++J) {
-    if (!std::isfinite(x[J])) fail("position x[" + std::to_string(J) + "] = " + num(x[J]) + " is not finite");
+    if (!std::isfinite(x[J]))
+      fail("position x[" + std::to_string(J) + "] = " + num(x[J]) + " is not finite");
     if (J > 0 && !(x[J] > x[J - 1]))
-      fail("positions must be strictly increasing, but x[" + std::to_string(J) + "] = " + num(x[J]) +
-           " does not exceed x[" + std::to_string(J - 1) + "] = " + num(x[J - 1]));
+      fail("positions must be strictly increasing, but x[" + std::to_string(J) + "] = " +
+           num(x[J]) + " does not exceed x[" + std::to_string(J - 1) + "] = " + num(x[J - 1]));
   }
-  if (!(std::isfinite(h) && h > 0)) fail("smoothing length h = " + num(h) + " must be finite and > 0");
+  if (!(std::isfinite(h) && h > 0))
+    fail("smoothing length h = " + num(h) + " must be finite and > 0");
   // Δx_J: the average distance to the points on either side (Eq. 3); half cells at the ends.
   dx.resize(N);
   dx[0] = (x[1] - x[0]) / 2;
@@ -90,7 +120,8 @@ std::pair<std::size_t, std::size_t> Particles::near(double x0) const {
   const double r = support();
   const auto inside = [&](std::size_t J) { return std::abs(x[J] - x0) / h < K.support; };
   std::size_t first = std::size_t(std::upper_bound(x.begin(), x.end(), x0 - r) - x.begin());
-  std::size_t last = std::size_t(std::lower_bound(x.begin() + long(first), x.end(), x0 + r) - x.begin());
+  std::size_t last =
+      std::size_t(std::lower_bound(x.begin() + long(first), x.end(), x0 + r) - x.begin());
   while (first > 0 && inside(first - 1)) --first;
   while (first < last && !inside(first)) ++first;
   while (last < x.size() && inside(last)) ++last;
@@ -142,10 +173,12 @@ namespace {
 // evaluation stays O(neighbours).
 void check_values(const Particles& P, const Vec& u, std::size_t first, std::size_t last) {
   if (u.size() != P.size())
-    fail("got " + std::to_string(u.size()) + " values for " + std::to_string(P.size()) + " particles");
+    fail("got " + std::to_string(u.size()) + " values for " + std::to_string(P.size()) +
+         " particles");
   for (std::size_t J = first; J < last; ++J)
     if (!std::isfinite(u[J]))
-      fail("value u[" + std::to_string(J) + "] = " + num(u[J]) + " at x = " + num(P.x[J]) + " is not finite");
+      fail("value u[" + std::to_string(J) + "] = " + num(u[J]) + " at x = " + num(P.x[J]) +
+           " is not finite");
 }
 }  // namespace
 
@@ -166,7 +199,8 @@ double cspm_value(const Particles& P, const Vec& u, double x0) {
     den += P.w(x0, J) * P.dx[J];
   }
   if (den == 0)
-    fail("no particle within the support " + num(P.support()) + " of x = " + num(x0) + " (Eq. 5 divides by zero); use a larger h");
+    fail("no particle within the support " + num(P.support()) + " of x = " + num(x0) +
+         " (Eq. 5 divides by zero); use a larger h");
   return num_ / den;
 }
 
@@ -195,9 +229,11 @@ void Operator::apply_add(const Vec& u, Vec& out, double a, double gL, double gR)
 }
 Vec Operator::apply(const Vec& u, double gL, double gR) const {
   const std::size_t cols = rows() ? first.back() + width : 0;
-  if (u.size() < cols) fail("operator reads " + std::to_string(cols) + " values, got " + std::to_string(u.size()));
+  if (u.size() < cols)
+    fail("operator reads " + std::to_string(cols) + " values, got " + std::to_string(u.size()));
   for (std::size_t J = 0; J < u.size(); ++J)
-    if (!std::isfinite(u[J])) fail("value u[" + std::to_string(J) + "] = " + num(u[J]) + " is not finite");
+    if (!std::isfinite(u[J]))
+      fail("value u[" + std::to_string(J) + "] = " + num(u[J]) + " is not finite");
   Vec out;
   apply(u, out, gL, gR);
   return out;
@@ -231,17 +267,19 @@ void need_neighbour(const Particles& P, std::size_t I, std::size_t first, std::s
     if (I + k < P.size()) d.push_back(P.x[I + k] - P.x[I]);
   }
   std::sort(d.begin(), d.end());
-  const std::string need = d.size() >= count ? "; use a larger h: the support must exceed " + num(d[count - 1]) +
-                                                   (count == 1 ? ", the distance to its nearest particle"
-                                                               : ", the distance to its second-nearest particle")
-                                             : "; there are too few particles for it";
-  fail("particle " + std::to_string(I) + " at x = " + num(P.x[I]) + " has " + std::to_string(last - first - 1) +
-       " neighbour(s) within the support " + num(P.support()) + " (" + P.K.name + " kernel) but " + eq + " needs " +
-       std::to_string(count) + need);
+  const std::string need = d.size() >= count
+                               ? "; use a larger h: the support must exceed " + num(d[count - 1]) +
+                                     (count == 1 ? ", the distance to its nearest particle"
+                                                 : ", the distance to its second-nearest particle")
+                               : "; there are too few particles for it";
+  fail("particle " + std::to_string(I) + " at x = " + num(P.x[I]) + " has " +
+       std::to_string(last - first - 1) + " neighbour(s) within the support " + num(P.support()) +
+       " (" + P.K.name + " kernel) but " + eq + " needs " + std::to_string(count) + need);
 }
 
 // Eq. 10's coefficients for row I, e_J for J in [first, last): u_x,I = Σ_J e_J u_J with
-//   e_J = W_J Δx_J / D (J ≠ I), e_I = −Σ_J W_J Δx_J / D, D = Σ_J (x_J − x_I) W_J Δx_J, W = ∂w_IJ/∂x.
+//   e_J = W_J Δx_J / D (J ≠ I), e_I = −Σ_J W_J Δx_J / D,
+//   D = Σ_J (x_J − x_I) W_J Δx_J, W = ∂w_IJ/∂x.
 void cspm_dx_row(const Particles& P, std::size_t I, std::size_t first, std::size_t last, Vec& e) {
   need_neighbour(P, I, first, last, 1, "Eq. 10");
   e.assign(last - first, 0);
@@ -263,7 +301,8 @@ Operator sph_dx(const Particles& P) {
   Operator D = neighbour_operator(P);
   for (std::size_t I = 0; I < P.size(); ++I) {
     const auto [first, last] = P.neighbours(I);
-    for (std::size_t J = first; J < last; ++J) D.at(I, J) = -P.dw_dx(I, J) * P.dx[J];  // ∂w_II/∂x = 0
+    for (std::size_t J = first; J < last; ++J)
+      D.at(I, J) = -P.dw_dx(I, J) * P.dx[J];  // ∂w_II/∂x = 0
   }
   return D;
 }
@@ -323,7 +362,8 @@ Operator cspm_dxx(const Particles& P, Weight weight, End left, End right) {
     } else {
       cspm_dx_row(P, I, first, last, e);
     }
-    for (std::size_t J = first; J < last; ++J) D.at(I, J) = (a[J - first] - B * e[J - first]) / (C / 2);
+    for (std::size_t J = first; J < last; ++J)
+      D.at(I, J) = (a[J - first] - B * e[J - first]) / (C / 2);
   }
   return D;
 }
@@ -331,7 +371,8 @@ Operator cspm_dxx(const Particles& P, Weight weight, End left, End right) {
 // ---- The remedies ------------------------------------------------------------------------------
 Vec with_virtual(const Vec& x, std::size_t k) {
   const std::size_t N = x.size();
-  if (N < 2) fail("virtual points continue the end spacing: need n >= 2 points, got " + std::to_string(N));
+  if (N < 2)
+    fail("virtual points continue the end spacing: need n >= 2 points, got " + std::to_string(N));
   const double dL = x[1] - x[0], dR = x[N - 1] - x[N - 2];
   Vec e;
   e.reserve(N + 2 * k);
@@ -374,8 +415,8 @@ std::pair<Operator, Operator> msph_dx_dxx(const Particles& P) {
     a1[I - first] -= s1, a2[I - first] -= s2;
     const double det = (B1 * C2 - B2 * C1) / 2;
     if (!(std::abs(det) > 1e-12 * (std::abs(B1 * C2) + std::abs(B2 * C1)) / 2))
-      fail("MSPH's 2x2 system is singular at particle " + std::to_string(I) + " (x = " + num(P.x[I]) +
-           "); use a larger h");
+      fail("MSPH's 2x2 system is singular at particle " + std::to_string(I) +
+           " (x = " + num(P.x[I]) + "); use a larger h");
     for (std::size_t J = first; J < last; ++J) {
       const double A1 = a1[J - first], A2 = a2[J - first];
       Dx.at(I, J) = (A1 * C2 - A2 * C1) / (2 * det);
@@ -391,16 +432,19 @@ std::size_t ghosts_needed(const Vec& x, double support, bool left) {
   // One reflection covers at most the length of the layout: a support beyond that would
   // need mirrors of mirrors, and cutting it short breaks the scheme's energy identity.
   if (!(support <= x[N - 1] - x[0]))
-    fail("the kernel's support " + num(support) + " is longer than the layout (" + num(x[N - 1] - x[0]) +
-         "): mirror particles cannot cover it; use a smaller h");
-  std::size_t k = 0;  // mirrors closer than the support to the end, plus one so the outermost
+    fail("the kernel's support " + num(support) + " is longer than the layout (" +
+         num(x[N - 1] - x[0]) + "): mirror particles cannot cover it; use a smaller h");
+  // The mirrors closer than the support to the end, plus one, so that the outermost ghost's half
+  // cell lies outside the support of every real particle.
+  std::size_t k = 0;
   while (k + 1 < N && (left ? x[k + 1] - x[0] : x[N - 1] - x[N - 2 - k]) < support) ++k;
-  return std::min(k + 1, N - 1);  // ghost's half cell lies outside the support of every real particle
+  return std::min(k + 1, N - 1);
 }
 
 Vec mirrored(const Vec& x, std::size_t kL, std::size_t kR) {
   const std::size_t N = x.size();
-  if (kL > N - 1 || kR > N - 1) fail("cannot mirror more than N - 1 = " + std::to_string(N - 1) + " particles");
+  if (kL > N - 1 || kR > N - 1)
+    fail("cannot mirror more than N - 1 = " + std::to_string(N - 1) + " particles");
   Vec e;
   e.reserve(N + kL + kR);
   for (std::size_t m = kL; m >= 1; --m) e.push_back(2 * x[0] - x[m]);
@@ -430,7 +474,8 @@ void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflec
         if (left == Reflect::odd) bL.resize(std::max(bL.size(), I + 1)), bL[I] += 2 * c, c = -c;
       } else if (j >= kL + N) {  // right ghost mirrors real particle N − 2 − (j − kL − N)
         col[k] = N - 2 - (j - kL - N);
-        if (right == Reflect::odd) bR.resize(std::max(bR.size(), N - I)), bR[N - 1 - I] += 2 * c, c = -c;
+        if (right == Reflect::odd)
+          bR.resize(std::max(bR.size(), N - I)), bR[N - 1 - I] += 2 * c, c = -c;
       } else {
         col[k] = j - kL;
       }
@@ -439,7 +484,7 @@ void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflec
     }
     const std::size_t fn = lo > hi ? std::min(I, N - Wn) : std::min(lo, N - Wn);
     if (lo <= hi && hi >= fn + Wn) fail("fold_ghosts: a folded row does not fit its window");
-    std::fill(D.c.begin() + long(I * Wn), D.c.begin() + long((I + 1) * Wn), 0.0);  // row I's new place
+    std::fill(D.c.begin() + long(I * Wn), D.c.begin() + long((I + 1) * Wn), 0.0);  // its new place
     for (std::size_t k = 0; k < W; ++k)
       if (row[k] != 0) D.c[I * Wn + (col[k] - fn)] += row[k];
     D.first[I] = fn;
@@ -459,14 +504,15 @@ namespace {
 Particles with_mirrors(const Vec& x, double h, const Kernel& K, std::size_t& kL, std::size_t& kR) {
   const double r = K.support * h, length = x.back() - x.front();
   if (!(r <= length))
-    fail("the support " + num(r) + " of the " + K.name + " kernel is longer than the layout (" + num(length) +
-         "): mirror particles cannot cover it; use h <= " + num(length / K.support));
+    fail("the support " + num(r) + " of the " + K.name + " kernel is longer than the layout (" +
+         num(length) + "): mirror particles cannot cover it; use h <= " + num(length / K.support));
   kL = ghosts_needed(x, r, true), kR = ghosts_needed(x, r, false);
   return Particles(mirrored(x, kL, kR), h, K);
 }
 }  // namespace
 
-Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Reflect left, Reflect right) {
+Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Reflect left,
+                  Reflect right) {
   std::size_t kL, kR;
   Operator E = build(with_mirrors(x, h, K, kL, kR));
   return fold_ghosts(std::move(E), kL, kR, left, right);
@@ -500,7 +546,8 @@ void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Ve
   }
 }
 
-std::size_t march(Integrator method, const TwoFields& S, double t0, double dt, std::size_t steps, Vec& p, Vec& q,
+std::size_t march(Integrator method, const TwoFields& S, double t0, double dt, std::size_t steps,
+                  Vec& p, Vec& q,
                   const std::function<bool(std::size_t, double, const Vec&, const Vec&)>& level) {
   const auto t = [&](std::size_t n) { return t0 + double(n) * dt; };
   if (method != Integrator::leapfrog || steps == 0) {
@@ -549,7 +596,8 @@ double gershgorin_bound(const Operator& D) {
   return bound;
 }
 
-double spectral_radius(const std::function<void(const Vec&, Vec&)>& A, std::size_t n, int iterations) {
+double spectral_radius(const std::function<void(const Vec&, Vec&)>& A, std::size_t n,
+                       int iterations) {
   Vec x(n), y, z;
   for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(1.0 + 12.9898 * double(i));  // no symmetry
   double log_growth = 0;

@@ -39,19 +39,19 @@ using Vec = std::vector<double>;
 // (a)₊ = max(a, 0). Swapping the kernel of every estimate is one argument of Particles.
 struct Kernel {
   const char* name;
-  double support;                 // κ in units of h (w = 0 for s ≥ κ)
-  double (*f)(double s, int d);   // the shape, f(s)
+  double support;                   // κ in units of h (w = 0 for s ≥ κ)
+  double (*f)(double s, int d);     // the shape, f(s)
   double (*f_s)(double s, int d);   // df/ds
   double (*f_ss)(double s, int d);  // d²f/ds²
-  double alpha_h[3];              // α_d · h^d for d = 1, 2, 3
+  double alpha_h[3];                // α_d · h^d for d = 1, 2, 3
 
-  double alpha(int d, double h) const;                   // α_d
+  double alpha(int d, double h) const;                  // α_d
   double w(double s, double h, int d = 1) const;        // α_d f(s)
   double dw_ds(double s, double h, int d = 1) const;    // α_d f'(s)
   double d2w_ds2(double s, double h, int d = 1) const;  // α_d f''(s)
 };
 extern const Kernel cubic, quintic, wendland_c2;
-const std::vector<const Kernel*>& kernels();  // every kernel above: the tests loop over it
+const std::vector<const Kernel*>& kernels();          // every kernel above: the tests loop over it
 const Kernel& kernel_named(const std::string& name);  // throws naming the known names
 
 // ---------------------------------------------------------------------------------------
@@ -59,10 +59,10 @@ const Kernel& kernel_named(const std::string& name);  // throws naming the known
 // The constructor throws naming the bad value: fewer than two particles, a non-finite
 // position, positions not strictly increasing, h ≤ 0 or non-finite.
 struct Particles {
-  Vec x;      // positions x_J, strictly increasing
-  Vec dx;     // cells Δx_J; they tile [x_1, x_N] exactly
-  double h;   // smoothing length
-  Kernel K;   // the kernel of every sum (Eq. 4's cubic spline unless chosen otherwise)
+  Vec x;     // positions x_J, strictly increasing
+  Vec dx;    // cells Δx_J; they tile [x_1, x_N] exactly
+  double h;  // smoothing length
+  Kernel K;  // the kernel of every sum (Eq. 4's cubic spline unless chosen otherwise)
 
   Particles(Vec positions, double h, const Kernel& K = cubic);
   std::size_t size() const { return x.size(); }
@@ -70,10 +70,11 @@ struct Particles {
   // The particles J with |x_J − x0| < support, as the index range [first, last) of the
   // sorted x: the paper's sums run over all J, but only these contribute.
   std::pair<std::size_t, std::size_t> near(double x0) const;
-  std::pair<std::size_t, std::size_t> neighbours(std::size_t I) const;  // near(x_I), found from I outwards
-  double w(double x0, std::size_t J) const;               // w(x0 − x_J)
-  double dw_dx(std::size_t I, std::size_t J) const;       // ∂w_IJ/∂x   (Eq. 7)
-  double d2w_dx2(std::size_t I, std::size_t J) const;     // ∂²w_IJ/∂x²
+  // near(x_I), found from I outwards
+  std::pair<std::size_t, std::size_t> neighbours(std::size_t I) const;
+  double w(double x0, std::size_t J) const;            // w(x0 − x_J)
+  double dw_dx(std::size_t I, std::size_t J) const;    // ∂w_IJ/∂x   (Eq. 7)
+  double d2w_dx2(std::size_t I, std::size_t J) const;  // ∂²w_IJ/∂x²
 };
 
 double mean_spacing(const Vec& x);  // Δx = (x_N − x_1)/(N − 1): h is given as h/Δx of this
@@ -110,7 +111,8 @@ struct Operator {
   double& at(std::size_t I, std::size_t J);  // c_IJ; J must lie in row I's window
   Vec apply(const Vec& u, double gL = 0, double gR = 0) const;             // D u, checks u
   void apply(const Vec& u, Vec& out, double gL = 0, double gR = 0) const;  // out = D u
-  void apply_add(const Vec& u, Vec& out, double a, double gL = 0, double gR = 0) const;  // out += a·D u
+  // out += a·D u
+  void apply_add(const Vec& u, Vec& out, double a, double gL = 0, double gR = 0) const;
   Operator& scale(double s);  // every coefficient and boundary weight times s
 };
 // One row of an operator on P for each particle, wide enough for the neighbours of any.
@@ -131,8 +133,8 @@ enum class End {
   slope  // the prescribed slope (boundary datum gL or gR) enters Eq. 12 as (∂u/∂x)_I (Eq. 17)
 };
 Operator sph_dxx(const Particles& P);  // Eq. 11
-Operator cspm_dxx(const Particles& P, Weight weight = Weight::absgrad,
-                  End left = End::free, End right = End::free);  // Eq. 12 (Eq. 17)
+Operator cspm_dxx(const Particles& P, Weight weight = Weight::absgrad, End left = End::free,
+                  End right = End::free);  // Eq. 12 (Eq. 17)
 
 // ---------------------------------------------------------------------------------------
 // The remedies of Sec. 4 for the ends, and the reference the paper compares with.
@@ -160,7 +162,8 @@ Operator fold_ghosts(Operator D_ext, std::size_t kL, std::size_t kR, Reflect lef
 // An estimate (any builder above, or one of a scene's own) on the layout x, with mirror
 // particles at both ends folded in: what a scene with ghost boundaries needs in one call.
 using Builder = std::function<Operator(const Particles&)>;
-Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Reflect left, Reflect right);
+Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Reflect left,
+                  Reflect right);
 
 // ---------------------------------------------------------------------------------------
 // Explicit time updates for two fields, ṗ = P(t, q), q̇ = Q(t, p) (the bar of Eq. 13: p = v,
@@ -185,8 +188,9 @@ void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Ve
 // opening one are done as one kick (the staggered form, as a hand-written loop does), so at a
 // level n ≥ 1 its p is p^{n−1/2}, half a kick behind: p^n is the mean of p^{n−1/2} and the next
 // level's p^{n+1/2}. The last half kick comes after the last level (not after a stop).
-std::size_t march(Integrator method, const TwoFields& S, double t0, double dt, std::size_t steps, Vec& p, Vec& q,
-                  const std::function<bool(std::size_t n, double t, const Vec& p, const Vec& q)>& level);
+std::size_t march(
+    Integrator method, const TwoFields& S, double t0, double dt, std::size_t steps, Vec& p, Vec& q,
+    const std::function<bool(std::size_t n, double t, const Vec& p, const Vec& q)>& level);
 
 // One field, u̇ = F(t, u) (heat, Eq. 16). euler and symplectic are both forward Euler here
 // (there is no second field to update first); stable while Δt·|λ_max| ≤ 2 for real λ ≤ 0.
