@@ -15,7 +15,7 @@ CXXFLAGS ?= -O2 -g
 WARN     := -std=c++17 -Wall -Wextra -pedantic
 FLAGS     = $(WARN) $(CXXFLAGS)
 
-EXAMPLES := $(filter-out examples/pages,$(patsubst %.cpp,%,$(wildcard examples/*.cpp)))
+EXAMPLES := $(filter-out examples/pages examples/methods,$(patsubst %.cpp,%,$(wildcard examples/*.cpp)))
 TEST_SRC := $(wildcard tests/*.cpp)
 TEST_OBJ := $(TEST_SRC:.cpp=.o)
 FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4_stress_wave fig5_heat
@@ -26,12 +26,16 @@ all: $(EXAMPLES) tests/run_tests
 sph.o: sph.cpp sph.hpp
 	$(CXX) $(FLAGS) -c $< -o $@
 
-# Every program also links examples/pages.o: large blocks on huge pages (see that file).
+# Every program also links examples/pages.o (large blocks on huge pages, see that file) and
+# examples/methods.o (the summation-by-parts construction, compiled once, not in every program).
 examples/pages.o: examples/pages.cpp
 	$(CXX) $(FLAGS) -c $< -o $@
 
-examples/%: examples/%.cpp sph.o examples/pages.o sph.hpp $(wildcard examples/*.hpp)
-	$(CXX) $(FLAGS) -I. $< sph.o examples/pages.o -o $@
+examples/methods.o: examples/methods.cpp examples/methods.hpp sph.hpp
+	$(CXX) $(FLAGS) -I. -c $< -o $@
+
+examples/%: examples/%.cpp sph.o examples/pages.o examples/methods.o sph.hpp $(wildcard examples/*.hpp)
+	$(CXX) $(FLAGS) -I. $< sph.o examples/pages.o examples/methods.o -o $@
 
 # doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
 doctest:
@@ -40,7 +44,7 @@ doctest:
 tests/%.o: tests/%.cpp sph.hpp $(wildcard examples/*.hpp) | doctest
 	$(CXX) $(FLAGS) -I. -c $< -o $@
 
-tests/run_tests: $(TEST_OBJ) sph.o
+tests/run_tests: $(TEST_OBJ) sph.o examples/methods.o
 	$(CXX) $(FLAGS) $^ -o $@
 
 run: $(EXAMPLES)
@@ -70,12 +74,13 @@ SAN_ENV := UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_
 sanitize: | doctest
 	mkdir -p build-san/examples
 	$(CXX) $(WARN) $(SAN) -c sph.cpp -o build-san/sph.o
+	$(CXX) $(WARN) $(SAN) -I. -c examples/methods.cpp -o build-san/methods.o
 	printf '%s\n' $(EXAMPLES) | xargs -P "$$(nproc 2>/dev/null || echo 2)" -I{} \
-	  $(CXX) $(WARN) $(SAN) -I. -Iexamples {}.cpp build-san/sph.o -o build-san/{}
-	$(CXX) $(WARN) $(SAN) -I. $(TEST_SRC) build-san/sph.o -o build-san/run_tests
+	  $(CXX) $(WARN) $(SAN) -I. -Iexamples {}.cpp build-san/sph.o build-san/methods.o -o build-san/{}
+	$(CXX) $(WARN) $(SAN) -I. $(TEST_SRC) build-san/sph.o build-san/methods.o -o build-san/run_tests
 	$(SAN_ENV) ./build-san/run_tests
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o examples/pages.o $(TEST_OBJ) tests/run_tests $(EXAMPLES)
+	rm -f sph.o examples/pages.o examples/methods.o $(TEST_OBJ) tests/run_tests $(EXAMPLES)
 	rm -rf out build-san plots

@@ -1,0 +1,336 @@
+// methods.cpp — the construction of the summation-by-parts operators sbp and sbp2 declared and
+// explained in methods.hpp (steps 1–6 there), compiled once rather than in every program.
+#include "methods.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace methods {
+
+namespace {
+
+// Factors a symmetric positive definite band matrix K of size M, half bandwidth w, stored
+// K(i, i − k) at band[i·(w + 1) + k], in place: K = G·diag(d)·Gᵀ, G unit lower triangular; O(M w²).
+// Throws when a pivot is not positive. band_back then solves K y = r in place, O(M w) a time.
+void band_factor(Vec& band, std::size_t M, std::size_t w) {
+  const std::size_t W = w + 1;
+  for (std::size_t i = 0; i < M; ++i) {
+    double* Gi = &band[i * W];  // Gi[k] = G(i, i − k)
+    for (std::size_t k = std::min(w, i); k >= 1; --k) {  // G(i, j), j = i − k, left to right
+      const double* Gj = &band[(i - k) * W];
+      double s = Gi[k];
+      for (std::size_t m = k + 1; m <= std::min(w, i); ++m) s -= Gi[m] * band[(i - m) * W] * Gj[m - k];  // l = i − m: G(i,l) d_l G(j,l)
+      Gi[k] = s / Gj[0];
+    }
+    double d = Gi[0];
+    for (std::size_t k = 1; k <= std::min(w, i); ++k) d -= Gi[k] * Gi[k] * band[(i - k) * W];
+    if (!(d > 0)) throw std::invalid_argument("the correction's least-squares system is singular at unknown " + std::to_string(i));
+    Gi[0] = d;
+  }
+}
+void band_back(const Vec& band, std::size_t M, std::size_t w, Vec& r) {
+  const std::size_t W = w + 1;
+  for (std::size_t i = 0; i < M; ++i)  // G z = r, then y = G⁻ᵀ (z / d)
+    for (std::size_t k = 1; k <= std::min(w, i); ++k) r[i] -= band[i * W + k] * r[i - k];
+  for (std::size_t i = M; i-- > 0;) {
+    r[i] /= band[i * W];
+    for (std::size_t k = 1; k <= w && i + k < M; ++k) r[i] -= band[(i + k) * W + k] * r[i + k];
+  }
+}
+
+// Step 2 on the particles P alone: the pair values S_KJ (K < J < last[K], the neighbours to the
+// right), put(K, J, S_KJ) called for each. sbp_build calls it on the whole layout or on blocks.
+template <class Put>
+void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put& put) {
+  const std::size_t N = P.size(), reach = degree == 2 ? 3 : 1;
+  std::vector<std::size_t> last(N);
+  std::size_t b = 1;  // neighbours on one side
+  for (std::size_t I = 0; I < N; ++I) last[I] = P.near(P.x[I]).second, b = std::max(b, last[I] - 1 - I);
+  // 2. Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the
+  //    flux across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are
+  //    the values z of the pairs that skip a particle (J ≥ I + 2), and each nearest pair carries
+  //    the rest of its gap's flux, S_{I,I+1} = ½ − Σ_{pairs skipping over gap I} z. The weighed
+  //    conditions and Σ (S − S⁰)²/a are then a least-squares problem in z with no constraint
+  //    left, whose normal matrix is banded and well conditioned (no graph Laplacian: the
+  //    coefficients keep their digits at any N, so a uniform layout's interior rows come out
+  //    identical to round-off). Each term of the objective is ω (g·z − c)², g sparse.
+  const double weight[4] = {0, mu.cell, degree == 2 ? 0 : mu.quadratic, mu.cubic};
+  std::vector<std::size_t> offset(N + 1, 0);  // z index of pair (K, J), J ≥ K + 2: offset[K] + J − K − 2
+  for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
+  const std::size_t Z = offset[N];
+  const auto pair_value = [&](std::size_t K, std::size_t J, std::vector<std::pair<std::size_t, double>>& g) {
+    if (J >= K + 2) { g.push_back({offset[K] + J - K - 2, 1.0}); return 0.0; }  // S_KJ = z
+    for (std::size_t L = K + 1 > b ? K + 1 - b : 0; L <= K; ++L)                  // S_{K,K+1} = ½ − Σ z
+      for (std::size_t M = std::max(K + 1, L + 2); M < last[L]; ++M) g.push_back({offset[L] + M - L - 2, -1.0});
+    return 0.5;
+  };
+  std::vector<std::pair<std::size_t, double>> g;
+  // g with each unknown once (a nearest pair lists every pair skipping its gap, and neighbouring
+  // pairs share them): the outer products below cost |g|².
+  const auto compact = [](std::vector<std::pair<std::size_t, double>>& gg) {
+    std::sort(gg.begin(), gg.end(), [](const auto& e, const auto& f) { return e.first < f.first; });
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < gg.size(); ++q)
+      if (k > 0 && gg[k - 1].first == gg[q].first) gg[k - 1].second += gg[q].second;
+      else gg[k++] = gg[q];
+    gg.resize(k);
+  };
+  const double a_min = degree == 2 ? 1e-3 * P.h * P.K.w(0, P.h) : 1e-300;
+  // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective.
+  const auto terms = [&](const auto& term) {
+    for (std::size_t K = 0; K + 1 < N; ++K)  // Σ (S_KJ − S⁰_KJ)² / a_KJ, over every pair
+      for (std::size_t J = K + 1; J < last[K]; ++J) {
+        g.clear();
+        const double p = pair_value(K, J, g), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
+        // (a pair at the support's very edge, w → 0, is held at S⁰ ≈ 0; w = 0 would divide by
+        // zero; sbp2 needs its pairs up to the third neighbour, so it holds those at most as
+        // firmly as a pair with 10⁻³ of the kernel's central value)
+        const double a = P.h * P.w(P.x[K], J);
+        compact(g);
+        term(g, s0 - p, 1 / std::max(a, J <= K + reach ? a_min : 1e-300));
+        if (mu.size > 0) term(g, -p, mu.size);
+      }
+    for (std::size_t I = 0; I < N; ++I)  // μ_k R_Ik², R_Ik = Σ_J S_IJ (d/Δx_I)^k − target
+      for (int k = 1; k < 4; ++k) {
+        if (!(weight[k] > 0)) continue;
+        g.clear();
+        double c = k == 1 ? 1 : 0;
+        const std::size_t lo = I + 1 > b + 1 ? I - b : 0, hi = last[I];
+        for (std::size_t J = lo; J < hi; ++J) {
+          if (J == I || (J < I && last[J] <= I)) continue;  // not a neighbour
+          const double r = (P.x[J] - P.x[I]) / P.dx[I], m = k == 1 ? r : k == 2 ? r * r : r * r * r;
+          const double sign = J > I ? 1 : -1;  // S_IJ = ±(pair)
+          const std::size_t from = g.size();
+          const double p = J > I ? pair_value(I, J, g) : pair_value(J, I, g);
+          for (std::size_t q = from; q < g.size(); ++q) g[q].second *= sign * m;
+          c -= sign * m * p;
+        }
+        compact(g);
+        term(g, c, weight[k]);
+      }
+  };
+  // sbp2's constraints, one per gap (x_I, x_{I+1}): G_I = Σ_{K ≤ I < J} S_KJ (x_J − x_K)² = 0,
+  // with S_{I,I+1} = ½ − Σ z: Σ_{z crossing I} z ((x_J − x_K)² − d²) = −½ d², d = x_{I+1} − x_I.
+  const double dx_mean = sph::mean_spacing(P.x);
+  const auto constraints = [&](const auto& row) {
+    if (degree != 2) return;
+    for (std::size_t I = 0; I + 1 < N; ++I) {
+      g.clear();
+      const double d = (P.x[I + 1] - P.x[I]) / dx_mean;  // in mean spacings: every row of the same scale
+      for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
+        for (std::size_t J = std::max(I + 1, K + 2); J < last[K]; ++J) {
+          const double r = (P.x[J] - P.x[K]) / dx_mean;
+          g.push_back({offset[K] + J - K - 2, r * r - d * d});
+        }
+      row(I, g, -0.5 * d * d);
+    }
+  };
+  std::size_t w = 0;  // half bandwidth of the normal matrix
+  const auto widen = [&](const auto& gg) {
+    std::size_t lo = Z, hi = 0;
+    for (const auto& e : gg) lo = std::min(lo, e.first), hi = std::max(hi, e.first);
+    if (hi > lo) w = std::max(w, hi - lo);
+  };
+  terms([&](const auto& gg, double, double) { widen(gg); });
+  constraints([&](std::size_t, const auto& gg, double) { widen(gg); });
+  Vec band(Z * (w + 1), 0), rhs(Z, 0), z(Z, 0);
+  const auto add = [&](const auto& gg, double c, double omega) {
+    for (const auto& e : gg) {
+      rhs[e.first] += omega * c * e.second;
+      for (const auto& f : gg)
+        if (f.first <= e.first) band[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
+    }
+  };
+  terms(add);
+  // The constraints by the method of multipliers (augmented Lagrangian): the objective plus
+  // ω Σ (G_I − target)², whose minimum misses the constraints by O(1/ω), is solved again with the
+  // targets moved by the multipliers λ_I += ω (G_I − target) until the constraints hold to
+  // round-off; the banded factors are made once and each pass is one back-substitution.
+  const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;
+  constraints([&](std::size_t, const auto& gg, double c) { add(gg, c, omega); });
+  if (Z > 0) band_factor(band, Z, w);
+  std::vector<std::size_t> row_start = {0}, col;  // the constraints, kept as rows (index, coefficient)
+  Vec coef, target;
+  constraints([&](std::size_t, const auto& gg, double c) {
+    for (const auto& e : gg) col.push_back(e.first), coef.push_back(e.second);
+    row_start.push_back(col.size()), target.push_back(c);
+  });
+  Vec lambda(target.size(), 0);
+  int passes = 0;
+  Vec best;  // the pass that missed the constraints least (the last may be a little worse)
+  double best_miss = INFINITY;
+  for (double before = INFINITY; Z > 0;) {
+    z = rhs;
+    for (std::size_t I = 0; I < target.size(); ++I)
+      for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) z[col[q]] -= lambda[I] * coef[q];
+    band_back(band, Z, w, z);
+    double miss = 0;
+    for (std::size_t I = 0; I < target.size(); ++I) {
+      double G = -target[I];
+      for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) G += coef[q] * z[col[q]];
+      lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
+    }
+    if (miss < best_miss) best_miss = miss, best = z;
+    // held, at the rounding floor (~10⁻¹⁴), or no longer falling; at most 500 passes
+    if (!(miss > 1e-15 && miss < 0.9 * before) || ++passes == 500) break;
+    before = miss;
+  }
+  if (!best.empty()) z = best;
+  for (std::size_t K = 0; K + 1 < N; ++K)
+    for (std::size_t J = K + 1; J < last[K]; ++J) {
+      g.clear();
+      double s = pair_value(K, J, g);
+      for (const auto& e : g) s += e.second * z[e.first];
+      put(K, J, s);
+    }
+}
+
+}  // namespace
+
+SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core) {
+  const std::size_t N = P.size();
+  const auto where = [&](std::size_t I) { return "particle " + std::to_string(I) + " at x = " + std::to_string(P.x[I]); };
+  const char* name = degree == 2 ? "sbp2" : "sbp";
+  SBP out{sph::neighbour_operator(P), Vec(N, 0)};
+  sph::Operator& D = out.D;
+  // The graph: particle I's neighbours to its right are I + 1 … last[I] − 1; consecutive
+  // particles must be neighbours, or no flux can cross the gap between them (sbp2: every
+  // particle must reach its third neighbour on each side, see sbp2).
+  std::vector<std::size_t> last(N);
+  std::size_t b = 1;  // neighbours on one side
+  const std::size_t reach = degree == 2 ? 3 : 1;
+  if (degree == 2 && N < 5)
+    throw std::invalid_argument("sbp2 needs at least 5 particles (three neighbours on each side of the middle one), got " +
+                                std::to_string(N));
+  double widest = 0;  // the widest span of `reach` consecutive gaps
+  for (std::size_t I = 0; I < N; ++I) {
+    last[I] = P.near(P.x[I]).second;
+    b = std::max(b, last[I] - 1 - I);
+    if (I + std::min(reach, N - 1) < N) widest = std::max(widest, P.x[I + std::min(reach, N - 1)] - P.x[I]);
+  }
+  for (std::size_t I = 0; I + 1 < N; ++I) {
+    const std::size_t J = std::min(I + reach, N - 1);
+    // (sbp2 decides by the distances, not by the rounding of a particle at the support's edge)
+    if (degree == 2 ? P.x[J] - P.x[I] < P.support() * (1 - 1e-12) : last[I] > J) continue;
+    const double dx = sph::mean_spacing(P.x), need = std::floor(widest / (P.K.support * dx) * 100 + 1e-9) / 100 + 0.01;
+    if (degree == 2)
+      throw std::invalid_argument("sbp2: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
+                                  std::to_string(P.x[J]) + " are not within the support " +
+                                  std::to_string(P.support()) + " (h = " + short_number(P.h / dx) +
+                                  " dx): exactness for quadratics needs three neighbours on each side; use a larger "
+                                  "h, h/dx >= " + two_decimals(need) + " on this layout" +
+                                  (sbp2_h_ratio(P.K) > need ? " (" + short_number(sbp2_h_ratio(P.K)) +
+                                                                  ", a support of five or six spacings, is what the studies use)"
+                                                            : std::string()));
+    throw std::invalid_argument("sbp: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
+                                std::to_string(P.x[J]) + " are farther apart than the support " +
+                                std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
+  }
+  // 2. The pairs (sbp_pairs). The correction's influence decays fast along the layout (about
+  //    10⁻² every ten particles at h/Δx = 2.5, measured; slower at a larger h), so a long layout
+  //    is solved in overlapping blocks, each as if it were the whole layout, keeping the pairs
+  //    that start in the block's core: the result equals the one-piece solve to that solve's own
+  //    reproducibility (10⁻¹¹ to 10⁻⁹ of the coefficients: the least-squares problem is
+  //    ill-conditioned), and the band matrix is a block's, not the layout's (memory O(block)).
+  //    sbp2's constraints G = 0 at a seam mix two solves, so they are met again there (below).
+  const std::size_t margin = std::max<std::size_t>(256, 64 * b);
+  const auto put = [&](std::size_t K, std::size_t J, double s) { D.at(K, J) = s, D.at(J, K) = -s; };
+  try {  // (band_factor's error, said for this operator)
+  if (N / 2 <= core + margin) {
+    sbp_pairs(P, mu, degree, put);
+  } else {  // the blocks on every core: each writes the pairs of its own core, no two the same
+    parallel_for((N + core - 1) / core, [&](std::size_t k) {
+      const std::size_t c0 = k * core, c1 = std::min(N, c0 + core);
+      const std::size_t e0 = c0 > margin ? c0 - margin : 0, e1 = std::min(N, c1 + margin);
+      const sph::Particles block(Vec(P.x.begin() + long(e0), P.x.begin() + long(e1)), P.h, P.K);
+      sbp_pairs(block, mu, degree, [&](std::size_t K, std::size_t J, double s) {
+        if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
+      });
+    });
+    // sbp2 at each seam c0: the gaps [c0 − 2b, c0 + 2b) get the smallest change δ of the pairs
+    // that skip a particle and lie inside them (each nearest pair changed by minus the δ of the
+    // pairs skipping its gap, so the fluxes F stay ½) that makes their G zero again:
+    // δ = −Cᵀ(CCᵀ)⁻¹ G, C the constraints' rows there (a few dozen: a dense solve).
+    for (std::size_t c0 = core; degree == 2 && c0 < N; c0 += core) {
+      const double dx = sph::mean_spacing(P.x);
+      const std::size_t g0 = c0 > 2 * b ? c0 - 2 * b : 0, g1 = std::min(N - 1, c0 + 2 * b);
+      std::vector<std::pair<std::size_t, std::size_t>> z;  // the pairs (K, J) moved
+      for (std::size_t K = g0; K < g1; ++K)
+        for (std::size_t J = K + 2; J < last[K] && J <= g1; ++J) z.push_back({K, J});
+      const std::size_t m = g1 - g0;
+      Vec C(m * z.size(), 0), G(m, 0);  // C(g, q) = ∂G_g/∂z_q, G_g in mean spacings²
+      for (std::size_t g = g0; g < g1; ++g) {
+        const double d = (P.x[g + 1] - P.x[g]) / dx;
+        for (std::size_t K = g + 1 > b ? g + 1 - b : 0; K <= g; ++K)
+          for (std::size_t J = g + 1; J < last[K]; ++J) {
+            const double r = (P.x[J] - P.x[K]) / dx;
+            G[g - g0] += D.at(K, J) * r * r;
+          }
+        for (std::size_t q = 0; q < z.size(); ++q)
+          if (z[q].first <= g && g < z[q].second) {
+            const double r = (P.x[z[q].second] - P.x[z[q].first]) / dx;
+            C[(g - g0) * z.size() + q] = r * r - d * d;
+          }
+      }
+      Vec band(m * m, 0);  // CCᵀ as a band of half width m − 1 (band_factor's storage)
+      for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t k = 0; k <= i; ++k)
+          for (std::size_t q = 0; q < z.size(); ++q) band[i * m + k] += C[i * z.size() + q] * C[(i - k) * z.size() + q];
+      band_factor(band, m, m - 1);
+      band_back(band, m, m - 1, G);  // y = (CCᵀ)⁻¹ G
+      for (std::size_t q = 0; q < z.size(); ++q) {
+        double delta = 0;
+        for (std::size_t i = 0; i < m; ++i) delta -= C[i * z.size() + q] * G[i];
+        const auto [K, J] = z[q];
+        D.at(K, J) += delta, D.at(J, K) -= delta;
+        for (std::size_t g = K; g < J; ++g) D.at(g, g + 1) -= delta, D.at(g + 1, g) += delta;
+      }
+    }
+  }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(name) + ": " + e.what() + ": the layout is too irregular for this construction" +
+                                (degree == 2 ? " (sbp, exact for linears, builds on it)" : ""));
+  }
+  // 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
+  // whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
+  // pair (I, I + 1), the one pair that crosses only that gap, so nothing accumulates along N.
+  for (std::size_t I = 0; I + 1 < N; ++I) {
+    double F = 0;
+    for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
+      for (std::size_t J = I + 1; J < last[K]; ++J) F += D.at(K, J);
+    D.at(I, I + 1) += 0.5 - F, D.at(I + 1, I) -= 0.5 - F;
+  }
+  // 4. Q = S + B/2, 5. H = Q x (as Σ_J Q_IJ (x_J − x_I)), 6. D = H⁻¹ Q.
+  D.at(0, 0) -= 0.5, D.at(N - 1, N - 1) += 0.5;
+  for (std::size_t I = 0; I < N; ++I) {
+    double H = 0;
+    for (std::size_t k = 0; k < D.width; ++k) H += D.c[I * D.width + k] * (P.x[D.first[I] + k] - P.x[I]);
+    if (!(H > 0))
+      throw std::invalid_argument(std::string(name) + ": the norm H_I = " + std::to_string(H / P.dx[I]) + " dx_I of " + where(I) +
+                                  " is not positive: the layout is too irregular for h = " +
+                                  std::to_string(P.h / sph::mean_spacing(P.x)) + " dx");
+    out.H[I] = H;
+    for (std::size_t k = 0; k < D.width; ++k) D.c[I * D.width + k] /= H;
+  }
+  // sbp2: what the constraints promise, checked row by row (a layout with too few particles for
+  // the stencil can leave them unmet): Σ_J D_IJ (x_J − x_I)² = 0 to round-off of its terms.
+  for (std::size_t I = 0; degree == 2 && I < N; ++I) {
+    double m2 = 0, scale = 0;
+    for (std::size_t k = 0; k < D.width; ++k) {
+      const double d = P.x[D.first[I] + k] - P.x[I], t = D.c[I * D.width + k] * d * d;
+      m2 += t, scale += std::abs(t);
+    }
+    if (!(std::abs(m2) <= 1e-10 * scale))
+      throw std::invalid_argument("sbp2: cannot be exact for quadratics at " + where(I) + " (second moment " +
+                                  short_number(m2 / scale) + " of its terms: the multipliers stalled); the layout is "
+                                  "too irregular there for this construction (sbp, exact for linears, builds on it)");
+  }
+  return out;
+}
+
+}  // namespace methods
