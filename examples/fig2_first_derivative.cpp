@@ -159,12 +159,13 @@ int main(int argc, char** argv) {
     // sbp2 (exact for quadratics) needs three neighbours on each side: below that it is built at
     // its own h (methods::sbp2_h_ratio), and its row in the table says so.
     double h2 = h;
+    sph::Vec d_sbp2;
     try {
-      methods::sbp2_dx(P);
+      d_sbp2 = methods::sbp2_dx(P).apply(u);
     } catch (const std::invalid_argument&) {
       h2 = std::max(h, methods::sbp2_h_ratio(kernel) * sph::mean_spacing(x));
+      d_sbp2 = or_nan("sbp2", [&] { return methods::sbp2_dx(sph::Particles(x, h2, kernel)); });
     }
-    const sph::Vec d_sbp2 = or_nan("sbp2", [&] { return methods::sbp2_dx(sph::Particles(x, h2, kernel)); });
 
     // 4. The paper's virtual points: K more particles beyond each end, continuing the end
     //    spacing. Their u comes from the formula, which is possible only because u is known
