@@ -543,6 +543,8 @@ void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Ve
       S.drift(t + dt / 2, p, dt, q), S.fix_q(t + dt, q);
       S.kick(t + dt, q, dt / 2, p), S.fix_p(t + dt, p);
       break;
+    case Integrator::heun:
+      throw std::invalid_argument("heun is a one-field update (heat); the bar uses euler, symplectic or leapfrog");
   }
 }
 
@@ -578,6 +580,13 @@ void step(Integrator method, const OneField& S, double t, double dt, Vec& u, Vec
       u_prev[i] = u[i];
       u[i] = next;
     }
+  } else if (method == Integrator::heun) {  // u^{n+1} = ½ (u + u* + Δt F(u*)), u* = u + Δt F(u)
+    thread_local Vec u_star, u_star_dot;
+    u_star = u;
+    axpy(u_star, dt, u_dot);
+    S.fix(t + dt, u_star);
+    S.F(t + dt, u_star, u_star_dot);
+    for (std::size_t i = 0; i < u.size(); ++i) u[i] = 0.5 * (u[i] + u_star[i] + dt * u_star_dot[i]);
   } else {
     if (method == Integrator::leapfrog) u_prev = u;
     axpy(u, dt, u_dot);

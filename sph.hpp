@@ -175,7 +175,8 @@ Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K,
 //                a wave while Δt·ω_max ≤ 2.
 //   leapfrog   — kick–drift–kick (Störmer–Verlet): half kick, drift, half kick; 2nd order,
 //                the same limit Δt·ω_max ≤ 2.
-enum class Integrator { euler, symplectic, leapfrog };
+//   heun       — one field only (below): Euler's step, then the mean of the two rates; 2nd order.
+enum class Integrator { euler, symplectic, leapfrog, heun };
 struct TwoFields {
   std::function<void(double t, const Vec& q, double a, Vec& p)> kick;   // p += a·P(t, q)
   std::function<void(double t, const Vec& p, double a, Vec& q)> drift;  // q += a·Q(t, p)
@@ -196,6 +197,8 @@ std::size_t march(
 // (there is no second field to update first); stable while Δt·|λ_max| ≤ 2 for real λ ≤ 0.
 // leapfrog is the two-step u^{n+1} = u^{n−1} + 2Δt F(u^n) (Richardson's scheme): its stability
 // region is a piece of the imaginary axis only, so it grows on diffusion for every Δt.
+// heun is u* = u + Δt F(u), u^{n+1} = u + ½Δt (F(u) + F(u*)) (explicit trapezoidal rule): the
+// same stable interval Δt·|λ| ≤ 2 as Euler on real λ ≤ 0, but its error is O(Δt²), not O(Δt).
 // u_prev holds u^{n−1}; pass it empty on the first step (which then takes an Euler step).
 struct OneField {
   std::function<void(double t, const Vec& u, Vec& u_dot)> F;

@@ -30,7 +30,9 @@
 //     converges at about order 2 even on a jittered layout.
 //   Fig. 5 (rod, from N = 11, both cases, ghost and paper ends, and sbp and sbp2 applied twice,
 //     fig5_heat --method sbp|sbp2): the largest |T − T_exact| at t = 2 ms near the ends (within the
-//     support) and in the interior. Expect 2, except the paper's one-sided insulated end: order
+//     support) and in the interior, marched with heun (--rod-integrator: forward Euler's O(Δt)
+//     error, Δt ∝ Δx², is itself about 1e-5 at n = 161, as large as sbp2's error in space, and it
+//     varies with the layout's stable step). Expect 2, except the paper's one-sided insulated end: order
 //     1 (Eq. 10's O(h) slope error, times Eq. 12's O(1/h), is an O(1) error in T_xx next to an
 //     end where nothing pins T).
 // --kernel and the layout flags (--graded, --jitter/--seed) apply to every study: each level
@@ -117,6 +119,7 @@ struct Setup {
   sph::Kernel kernel = sph::cubic;
   methods::Layout layout;
   long seeds = 1;  // Figs. 2–3 on a jittered layout: the worst over seeds seed … seed + seeds − 1
+  sph::Integrator rod_integrator = sph::Integrator::heun;  // Fig. 5's march (--rod-integrator)
 };
 
 // The errors of one run, by region.
@@ -165,7 +168,7 @@ Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, co
 Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const char* method) {
   rod::Config cfg;
   cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3}, cfg.method = method;
-  cfg.kernel = setup.kernel, cfg.layout = setup.layout;
+  cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.integrator = setup.rod_integrator;
   if (cfg.method == std::string("sbp2")) cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
   const rod::Result R = rod::run(cfg);
   if (R.blew_up) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
@@ -204,11 +207,16 @@ int main(int argc, char** argv) {
     cli.integer("--seeds", seeds, 1, 10000,
                 "Figs. 2-3 on a jittered layout: the largest error over seeds --seed ... --seed + N - 1 at each N "
                 "(one draw's worst particle makes single-layout orders jump)");
+    std::string rod_integrator = "heun";
+    cli.choice("--rod-integrator", rod_integrator, {"heun", "euler"},
+               "Fig. 5's time update: heun (second order in time, so that the orders are those of space) or "
+               "euler (fig5_heat's default: its O(dt) error is about 1e-5 at n = 161, as large as sbp2's in space)");
     bool progress = false;
     cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
-    const Setup setup{est.K(), est.layout(cli), seeds};
+    const Setup setup{est.K(), est.layout(cli), seeds,
+                      rod_integrator == "euler" ? sph::Integrator::euler : sph::Integrator::heun};
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
 
     // 2. Every study: an estimate of Figs. 2–3 or a scene of Figs. 4–5, with its errors by
@@ -248,7 +256,7 @@ int main(int argc, char** argv) {
           cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
           cfg.kernel = setup.kernel, cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
           const double steps = std::ceil(cfg.times.back() / (cfg.dt_factor * rod::dt_safe(rod::System(cfg))));
-          return double(n) * (steps + 500);
+          return double(n) * ((setup.rod_integrator == sph::Integrator::heun ? 2 : 1) * steps + 500);
         };
       };
       const auto bar_cost = [](std::size_t n) {

@@ -63,8 +63,9 @@ int main(int argc, char** argv) {
     cli.real("--h-ratio", h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
     cli.reals("--times", times, 0, 1e6, "output times [s], in any order; duplicates are written once", true);
     cli.real("--dt-factor", dt_factor, 0, 100, "dt as a fraction of the largest stable Euler step 2/rho(kappa D2)", true);
-    cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog"},
-               "forward Euler; symplectic = forward Euler for one field; leapfrog = Richardson's two-step scheme");
+    cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog", "heun"},
+               "forward Euler; symplectic = forward Euler for one field; leapfrog = Richardson's two-step scheme; "
+               "heun = Euler then the mean of the two rates (second order in time, the same stable dt, two rates a step)");
     cli.choice("--boundary", boundary, {"paper", "ghost"},
                "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp and sbp2 close their ends themselves)");
     cli.choice("--weight", weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
@@ -79,7 +80,8 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
 
     cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.times = times, cfg.dt_factor = dt_factor;
-    cfg.integrator = integrator == "leapfrog" ? sph::Integrator::leapfrog
+    cfg.integrator = integrator == "heun"       ? sph::Integrator::heun
+                     : integrator == "leapfrog" ? sph::Integrator::leapfrog
                      : integrator == "symplectic" ? sph::Integrator::symplectic
                                                   : sph::Integrator::euler;
     cfg.boundary = boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
@@ -132,7 +134,8 @@ int main(int argc, char** argv) {
     ex::Work work;
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const double N = double(cfg.n), W = double(systems[k]->K.width), T = double(distinct.size());
-      work.particle_steps += N * (steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
+      const double rates = cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
+      work.particle_steps += N * (rates * steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
       work.rows += N * T;
       work.memory += ex::operator_bytes(N, W) + N * T * 24;  // κ D2, the profiles (T, T_exact)
     }
@@ -146,7 +149,7 @@ int main(int argc, char** argv) {
     //    (--dt-factor > 1) or the integrator is Richardson's leapfrog, which has no stable step.
     if (cfg.integrator == sph::Integrator::leapfrog)
       std::fprintf(stderr, "fig5_heat: warning: leapfrog (Richardson's two-step scheme) grows on diffusion for every "
-                           "dt, so --dt-factor %g will too; use --integrator euler\n", cfg.dt_factor);
+                           "dt, so --dt-factor %g will too; use --integrator euler or heun\n", cfg.dt_factor);
     double total = 0;
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const std::string& name = cases[k].first;

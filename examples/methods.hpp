@@ -252,8 +252,28 @@ inline sph::Operator sbp2_dx(const sph::Particles& P) { return sbp2(P).D; }
 // the outer D). With the end values imposed strongly, ½ TᵀHT then only decreases:
 // d/dt ½ TᵀHT = Tᵀ Q (Z D T) = [T (Z D T)] at the ends − (D T)ᵀ H Z (D T) ≤ 0, and the boundary
 // term vanishes (T_1 and a hot T_N held, or the insulated flux zero). Width about 2w − 1.
-inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right, int degree = 1) {
-  const sph::Operator D = degree == 2 ? sbp2_dx(P) : sbp_dx(P);
+//
+// sbp2 (degree 2) adds a damping of the modes D·D cannot see:
+//   D2 = D·Z·D − ε H⁻¹ Σ_g t_g t_gᵀ / Δx,   t_g·u = Δx³ · 6 u[x_g, x_{g+1}, x_{g+2}, x_{g+3}],
+// t_g the third divided difference over four consecutive particles in units of the mean
+// spacing Δx (on a uniform layout the undivided difference (−1, 3, −3, 1)). Why: D is central,
+// so a mode that alternates from particle to particle is nearly in its null space and D·D
+// damps it hardly at all. On a uniform layout no error feeds such a mode; on a jittered one the
+// truncation error does, and it stays: Fig. 5 on jitter 0.3 showed an error alternating in sign
+// next to two close particles near the hot end, 7.8e-6 at n = 161 (seed 1, both ends hot),
+// and an order of 1.4 from n = 41 to 161 with the end insulated (docs/findings.md, finding 9).
+// The term costs nothing in exactness or stability: t_g vanishes on 1, x, x² on any layout
+// (D2 stays exact for quadratics), Σ t_g t_gᵀ is symmetric positive semi-definite (½ TᵀHT still
+// only decreases, by ε Σ (t_g·T)²/Δx more), and its size on a smooth T is ε Δx³ u''' a row.
+// ε = sbp2_damping: 10⁻³ cut that error to 9.4e-7 and changed the stable step by 0.4 %; 10⁻²
+// cuts it no further and costs up to 80 % of the step at jitter 0.45 (close particles make t_g
+// large). A three-point operator (fd) needs none: its odd-even mode has the largest eigenvalue.
+constexpr double sbp2_damping = 1e-3;
+// (damping: ε, sbp2's only; 0 gives D·Z·D alone, the control in tests/test_sbp2.cpp)
+inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right, int degree = 1,
+                             double damping = sbp2_damping) {
+  const SBP S = degree == 2 ? sbp2(P) : sbp(P);
+  const sph::Operator& D = S.D;
   const std::size_t N = D.rows(), w = D.width;
   std::vector<std::size_t> first(N);
   std::size_t W = 1;  // the widest span of columns a row of D·D reaches
@@ -269,6 +289,18 @@ inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right, int 
       if (insulated_right && K == N - 1) continue;  // (D T)_N = 0
       for (std::size_t j = 0; j < w; ++j) D2.at(I, D.first[K] + j) += D.c[I * w + k] * D.c[K * w + j];
     }
+  const double dx = sph::mean_spacing(P.x);
+  for (std::size_t g = 0; degree == 2 && damping > 0 && g + 3 < N; ++g) {  // − ε H⁻¹ t_g t_gᵀ / Δx
+    double t[4];
+    for (std::size_t k = 0; k < 4; ++k) {  // 6 Δx³ / Π_{j ≠ k} (x_k − x_j)
+      double p = 1;
+      for (std::size_t j = 0; j < 4; ++j)
+        if (j != k) p *= (P.x[g + k] - P.x[g + j]) / dx;
+      t[k] = 6 / p;
+    }
+    for (std::size_t k = 0; k < 4; ++k)
+      for (std::size_t j = 0; j < 4; ++j) D2.at(g + k, g + j) -= damping / dx * t[k] * t[j] / S.H[g + k];
+  }
   return D2;
 }
 

@@ -149,7 +149,10 @@ void bisect(const std::function<Run(double)>& run, double g, double smallest, do
 }
 
 const char* name(sph::Integrator i) {
-  return i == sph::Integrator::euler ? "euler" : i == sph::Integrator::symplectic ? "symplectic" : "leapfrog";
+  return i == sph::Integrator::euler        ? "euler"
+         : i == sph::Integrator::symplectic ? "symplectic"
+         : i == sph::Integrator::heun       ? "heun"
+                                            : "leapfrog";
 }
 const char* name(bar::Boundary b) { return b == bar::Boundary::ghost ? "ghost" : "paper"; }
 

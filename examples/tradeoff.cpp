@@ -309,7 +309,10 @@ Result timed(const Run& run, int repeats, double long_s, double& wall, int& done
 }
 
 const char* name(sph::Integrator i) {
-  return i == sph::Integrator::euler ? "euler" : i == sph::Integrator::symplectic ? "symplectic" : "leapfrog";
+  return i == sph::Integrator::euler        ? "euler"
+         : i == sph::Integrator::symplectic ? "symplectic"
+         : i == sph::Integrator::heun       ? "heun"
+                                            : "leapfrog";
 }
 
 // A word list of a flag, by the programs' one rule (ex::Cli::list_items: no empty item, each once).
@@ -354,13 +357,17 @@ std::vector<NamedLayout> layouts(const ex::Cli& cli, const std::string& list, un
   return out;
 }
 
-std::vector<sph::Integrator> integrators(const ex::Cli& cli, const std::string& flag, const std::string& list) {
+// heun only for one field (the rod).
+std::vector<sph::Integrator> integrators(const ex::Cli& cli, const std::string& flag, const std::string& list,
+                                         bool one_field) {
   std::vector<sph::Integrator> out;
   for (const std::string& s : split(cli, flag, list)) {
     if (s == "euler") out.push_back(sph::Integrator::euler);
     else if (s == "symplectic") out.push_back(sph::Integrator::symplectic);
     else if (s == "leapfrog") out.push_back(sph::Integrator::leapfrog);
-    else cli.error(flag + " expects a comma-separated list of euler, symplectic, leapfrog, got '" + s + "'");
+    else if (s == "heun" && one_field) out.push_back(sph::Integrator::heun);
+    else cli.error(flag + " expects a comma-separated list of euler, symplectic, leapfrog" +
+                   (one_field ? ", heun" : "") + ", got '" + s + "'");
   }
   if (out.empty()) cli.error(flag + " needs at least one integrator");
   return out;
@@ -391,7 +398,7 @@ int main(int argc, char** argv) {
     double rod_t = 5e-4;                                               // rod: time of the error [s]
     std::string rod_case = "both-hot";                                 // rod: Fig. 5a or 5b
     std::string boundary_list = "ghost";                               // ghost and/or paper
-    std::string bar_integrator_list = "leapfrog", rod_integrator_list = "euler";
+    std::string bar_integrator_list = "leapfrog", rod_integrator_list = "euler,heun";
     long literal_max_bar = 201, literal_max_rod = 101;                 // literal only up to these n
     long repeats = 3;                                                  // timings per run (median)
     double long_s = 0.3;                                               // runs longer than this [s]: timed once
@@ -420,7 +427,8 @@ int main(int argc, char** argv) {
     cli.text("--boundaries", boundary_list, "LIST", "ends: comma-separated ghost (mirror particles), paper (one-sided)");
     cli.text("--bar-integrators", bar_integrator_list, "LIST", "bar: comma-separated euler, symplectic, leapfrog");
     cli.text("--rod-integrators", rod_integrator_list, "LIST",
-             "rod: comma-separated euler, symplectic (forward Euler too, for one field), leapfrog");
+             "rod: comma-separated euler, symplectic (forward Euler too, for one field), leapfrog, heun "
+             "(second order in time, two rates a step)");
     cli.integer("--literal-max-bar", literal_max_bar, 0, 10000000, "bar: run literal only for n up to this");
     cli.integer("--literal-max-rod", literal_max_rod, 0, 10000000, "rod: run literal only for n up to this");
     cli.integer("--repeats", repeats, 1, 1000, "timings per run; the median is kept");
@@ -446,8 +454,8 @@ int main(int argc, char** argv) {
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
     const std::vector<std::size_t> bar_sizes = sizes(cli, "--bar-n", bar_n), rod_sizes = sizes(cli, "--rod-n", rod_n);
     const std::vector<NamedLayout> all_layouts = layouts(cli, layout_list, unsigned(seed));
-    const std::vector<sph::Integrator> bar_ints = integrators(cli, "--bar-integrators", bar_integrator_list),
-                                       rod_ints = integrators(cli, "--rod-integrators", rod_integrator_list);
+    const std::vector<sph::Integrator> bar_ints = integrators(cli, "--bar-integrators", bar_integrator_list, false),
+                                       rod_ints = integrators(cli, "--rod-integrators", rod_integrator_list, true);
     std::vector<std::string> boundaries = split(cli, "--boundaries", boundary_list);
     for (const std::string& b : boundaries)
       if (b != "ghost" && b != "paper") cli.error("--boundaries expects a comma-separated list of ghost, paper, got '" + b + "'");
@@ -549,7 +557,8 @@ int main(int argc, char** argv) {
         const rod::System S(j.rod_cfg);
         const double dt = j.rod_cfg.dt_factor * rod::dt_safe(S);
         const double steps = rod_t >= dt ? double(ex::step_count(rod_t, dt, "--rod-t / --rod-n")) + 1 : 1;
-        j.units = double(j.row.n) * (steps * (j.row.method == "literal" ? double(j.row.n) : 1) + 500);
+        const double rates = j.rod_cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
+        j.units = double(j.row.n) * (rates * steps * (j.row.method == "literal" ? double(j.row.n) : 1) + 500);
       }
       work.particle_steps += j.units * (j.units * work.ns * 1e-9 > long_s ? 1 : double(repeats));
     }

@@ -35,6 +35,7 @@
 #include "examples/methods.hpp"
 #include "examples/rod.hpp"
 #include "examples/spectrum.hpp"
+#include "examples/spectrum.hpp"
 #include "helpers.hpp"
 #include "sph.hpp"
 
@@ -297,6 +298,17 @@ TEST_CASE("rod of Fig. 5 with sbp2 twice: H (D Z D) symmetric and non-positive, 
           big = std::max(big, std::abs(a)), asym = std::max(asym, std::abs(a - b));
         }
       CHECK(asym <= 1e-11 * big);
+      // Exact for quadratics, damping included (its third differences vanish on them): T = x²
+      // gives T_,xx = 2 in every row with both ends hot (the insulated end's zeroed flux is a
+      // datum x² does not meet).
+      if (!insulated) {
+        Vec x2(n), r2;
+        for (std::size_t I = 0; I < n; ++I) x2[I] = L.x[I] * L.x[I];
+        D2.apply(x2, r2);
+        double miss = 0;
+        for (double v : r2) miss = std::max(miss, std::abs(v - 2));
+        CHECK(miss <= 1e-9);
+      }
       // Forward Euler from a random state, the end values held at 0, at half the Gershgorin step:
       // ½ TᵀHT must fall at every step (a symmetric non-positive operator, a step inside its limit).
       std::mt19937 gen(11);
@@ -316,21 +328,34 @@ TEST_CASE("rod of Fig. 5 with sbp2 twice: H (D Z D) symmetric and non-positive, 
       }
       CHECK(fell);
     }
-  // Accuracy, Fig. 5 on jitter 0.3 (seed 1) at t = 2 ms: the largest error falls at about second
-  // order from n = 41 to 161 in both cases (measured: 2.4 and 1.8; Eq. 12 does not converge there).
-  for (rod::Case ends : {rod::Case::both_hot, rod::Case::insulated}) {
-    std::vector<double> e;
-    for (std::size_t n : {41, 161}) {
-      rod::Config cfg;
-      cfg.n = n, cfg.ends = ends, cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.times = {2e-3};
-      cfg.layout.jitter = 0.3, cfg.layout.seed = 1;
-      const rod::Result R = rod::run(cfg);
-      REQUIRE_FALSE(R.blew_up);
-      e.push_back(R.profiles.back().max_error);
-    }
-    const double order = std::log2(e[0] / e[1]) / 2;  // N − 1 grew 4 times
-    CAPTURE(e[0]); CAPTURE(e[1]);
-    CHECK(order >= 1.7);
-    CHECK(e[1] <= 1e-5);
-  }
+  // Accuracy, Fig. 5 on jitter 0.3 at t = 2 ms, marched with heun (forward Euler's own error at
+  // the scene's Δt is about 1e-5 at n = 161): the largest error ≤ 1e-5 at n = 161 and falling at
+  // order ≥ 1.8 from n = 41, both cases, seeds 1 and 2 (measured: orders 2.9–3.3, 6e-7 to 9e-7).
+  // The control, D·Z·D without its damping: seed 1 with the end insulated, order 1.40.
+  for (unsigned seed : {1u, 2u})
+    for (rod::Case ends : {rod::Case::both_hot, rod::Case::insulated})
+      for (double damping : {methods::sbp2_damping, 0.0}) {
+        if (damping == 0 && (seed != 1 || ends != rod::Case::insulated)) continue;
+        std::vector<double> e;
+        for (std::size_t n : {41, 161}) {
+          rod::Config cfg;
+          cfg.n = n, cfg.ends = ends, cfg.times = {2e-3}, cfg.integrator = sph::Integrator::heun;
+          cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.layout.jitter = 0.3, cfg.layout.seed = seed;
+          rod::System S(cfg);  // its κ T_,xx is sbp_dxx(P, insulated, 2), κ = 1
+          const sph::Particles P(S.x, cfg.h_ratio * rod::spacing(cfg));
+          REQUIRE(helpers::max_abs_diff(S.K.c, methods::sbp_dxx(P, ends == rod::Case::insulated, 2).c) == 0);
+          if (damping == 0) S.K = methods::sbp_dxx(P, ends == rod::Case::insulated, 2, 0);
+          const rod::Result R = rod::run(S, rod::dt_stable(S));
+          REQUIRE_FALSE(R.blew_up);
+          e.push_back(R.profiles.back().max_error);
+        }
+        const double order = std::log2(e[0] / e[1]) / 2;  // N − 1 grew 4 times
+        CAPTURE(seed); CAPTURE(int(ends)); CAPTURE(damping); CAPTURE(e[0]); CAPTURE(e[1]);
+        if (damping > 0) {
+          CHECK(order >= 1.8);
+          CHECK(e[1] <= 1e-5);
+        } else {
+          CHECK(order < 1.6);  // the odd-even error the damping removes
+        }
+      }
 }

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "sph.hpp"
 #include "helpers.hpp"
@@ -134,4 +135,42 @@ TEST_CASE("one field, u' = lambda u: Euler gives (1 + lambda dt)^n; Richardson's
   u = {1}, prev.clear();
   sph::step(sph::Integrator::euler, F, 0, dt, u, prev);
   CHECK(u[0] == 7);
+}
+
+TEST_CASE("one field, heun: (1 + z + z^2/2)^n on u' = lambda u, second order, Euler's stable interval, and not for two fields") {
+  // One step of u̇ = λu with z = λΔt: u* = (1 + z)u, u^{n+1} = ½(u + u* + z u*) = (1 + z + z²/2)u.
+  const double lambda = -3;
+  sph::OneField F;
+  F.F = [lambda](double, const Vec& u, Vec& u_dot) { u_dot = {lambda * u[0]}; };
+  Vec u = {1}, prev;
+  const double dt = 0.1, z = lambda * dt;
+  for (int k = 0; k < 20; ++k) sph::step(sph::Integrator::heun, F, k * dt, dt, u, prev);
+  CHECK(u[0] == doctest::Approx(std::pow(1 + z + z * z / 2, 20)).epsilon(1e-13));
+  // Second order: the error at t = 1 falls 4× when Δt halves (Euler's 2×, the control).
+  for (sph::Integrator I : {sph::Integrator::heun, sph::Integrator::euler}) {
+    double e[2];
+    for (int r = 0; r < 2; ++r) {
+      const int steps = 100 << r;
+      Vec v = {1}, p;
+      for (int k = 0; k < steps; ++k) sph::step(I, F, k * (1.0 / steps), 1.0 / steps, v, p);
+      e[r] = std::abs(v[0] - std::exp(lambda));
+    }
+    CHECK(e[0] / e[1] == doctest::Approx(I == sph::Integrator::heun ? 4 : 2).epsilon(0.03));
+  }
+  // Stable exactly while |λ|Δt ≤ 2: at 2 the factor is 1 − 2 + 2 = 1; at 2.1 it is 1.105.
+  for (double zz : {-2.0, -2.1}) {
+    Vec v = {1}, p;
+    for (int k = 0; k < 100; ++k) sph::step(sph::Integrator::heun, F, 0, zz / lambda, v, p);
+    if (zz == -2.0) CHECK(std::abs(v[0]) == doctest::Approx(1).epsilon(1e-12));
+    else CHECK(std::abs(v[0]) > 1e4);
+  }
+  // fix holds a prescribed value through the step
+  F.fix = [](double, Vec& v) { v[0] = 7; };
+  u = {7};
+  sph::step(sph::Integrator::heun, F, 0, dt, u, prev);
+  CHECK(u[0] == 7);
+  // the bar's two fields: refused (its wave would grow slowly under heun)
+  int kicks = 0;
+  Vec p = {1}, q = {0};
+  CHECK_THROWS_AS(sph::step(sph::Integrator::heun, oscillator(kicks), 0, 0.1, p, q), std::invalid_argument);
 }
