@@ -9,8 +9,13 @@
 //                                     Eq. 10 with virtual points;
 //   Fig. 3, u = (x − 0.5)⁴ on [0, 1]: Eq. 11 (sph), Eq. 12 with |∂w/∂x| (cspm, the paper's) and
 //                                     with w (cspm_kernel), MSPH, Eq. 12 with virtual points.
-// Two regions are reported apart: "ends" (the two end particles) and "interior" (the
-// particles whose support, κh for a kernel of support κ, does not reach an end). Taylor's
+// Two regions are reported apart: "ends" (the two end particles) and "interior" (particles
+// k … N − 1 − k, k = ⌈κh/Δx⌉ for a kernel of support κ: on a uniform layout those whose support
+// does not reach an end; chosen by index, so that both ends lose the same count whatever the
+// rounding of x_k against κh does), the largest error of each; "interior_rms" is the root mean
+// square over the same particles (and seeds): on a jittered layout the largest error is one
+// particle's, and its order jumps from level to level with the draw (docs/findings.md, finding
+// 8); the mean square is what a refinement shows when that noise is averaged out. Taylor's
 // argument predicts the orders: 2 in the interior for all on a uniform layout (the symmetric
 // sums cancel the odd terms); at the ends, Eq. 10 keeps ½u_xx Σ r²W / Σ r W = O(h) (order 1;
 // for 100 sin x, u_xx = 0 at both ends and that term vanishes), Eq. 12 is 0 or O(1) (order 0),
@@ -125,11 +130,13 @@ struct Setup {
 // The errors of one run, by region.
 using Errors = std::vector<std::pair<std::string, double>>;
 
-// Figs. 2–3: the largest error at the two end particles and in the interior (particles whose
-// support does not reach an end).
+// Figs. 2–3: the largest error at the two end particles and in the interior (the banner), and
+// the interior's root mean square.
 Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const Setup& setup) {
   const double a = 0, b = est.figure == "fig2" ? pi : 1;
   double ends = 0, interior = NAN;  // nan: no particle is that far from both ends (a wide support, small N)
+  double squares = 0, count = 0;
+  const std::size_t k = std::size_t(std::ceil(setup.kernel.support * h_ratio - 1e-9));  // interior: k … n − 1 − k
   methods::Layout layout = setup.layout;
   for (long s = 0; s < (layout.jitter > 0 ? setup.seeds : 1); ++s, ++layout.seed) {
     const sph::Vec x = layout.on(a, b, n);
@@ -138,10 +145,10 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
     for (std::size_t I = 0; I < n; ++I) {
       const double e = std::abs(got[I] - est.exact(x[I]));
       if (I == 0 || I == n - 1) ends = std::max(ends, e);
-      else if (x[I] - a >= P.support() && b - x[I] >= P.support()) interior = std::isnan(interior) ? e : std::max(interior, e);
+      if (I >= k && I + k < n) interior = std::isnan(interior) ? e : std::max(interior, e), squares += e * e, ++count;
     }
   }
-  return {{"ends", ends}, {"interior", interior}};
+  return {{"ends", ends}, {"interior", interior}, {"interior_rms", count > 0 ? std::sqrt(squares / count) : NAN}};
 }
 
 // Fig. 4: the bar with its defaults at n particles, σ_,x and v_,x by method (mirror ends for
@@ -165,20 +172,23 @@ Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, co
 }
 
 // Fig. 5: the rod at n particles, largest error at t = 2 ms near the ends and inside.
+// On a jittered layout, the worst over the seeds (as Figs. 2–3).
 Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const char* method) {
   rod::Config cfg;
   cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3}, cfg.method = method;
   cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.integrator = setup.rod_integrator;
   if (cfg.method == std::string("sbp2")) cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
-  const rod::Result R = rod::run(cfg);
-  if (R.blew_up) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
-  const rod::Profile& P = R.profiles.back();
-  const double support = cfg.kernel.support * cfg.h_ratio * rod::spacing(cfg);
   double near = 0, inner = NAN;  // nan: no particle is that far from both ends
-  for (std::size_t I = 0; I < n; ++I) {
-    const double e = std::abs(P.T[I] - P.T_exact[I]);
-    double& m = R.x[I] < support || cfg.L - R.x[I] < support ? near : inner;
-    m = std::isnan(m) ? e : std::max(m, e);
+  for (long s = 0; s < (cfg.layout.jitter > 0 ? setup.seeds : 1); ++s, ++cfg.layout.seed) {
+    const rod::Result R = rod::run(cfg);
+    if (R.blew_up) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
+    const rod::Profile& P = R.profiles.back();
+    const double support = cfg.kernel.support * cfg.h_ratio * rod::spacing(cfg);
+    for (std::size_t I = 0; I < n; ++I) {
+      const double e = std::abs(P.T[I] - P.T_exact[I]);
+      double& m = R.x[I] < support || cfg.L - R.x[I] < support ? near : inner;
+      m = std::isnan(m) ? e : std::max(m, e);
+    }
   }
   return {{"near_ends", near}, {"interior", inner}};
 }
@@ -205,8 +215,12 @@ int main(int argc, char** argv) {
     cli.integer("--scene-levels", scene_levels, 0, 8, "refinement levels for the scenes of Figs. 4-5 (0: skip them)");
     est.add(cli);
     cli.integer("--seeds", seeds, 1, 10000,
-                "Figs. 2-3 on a jittered layout: the largest error over seeds --seed ... --seed + N - 1 at each N "
-                "(one draw's worst particle makes single-layout orders jump)");
+                "Figs. 2-3 and the rod on a jittered layout: the largest error over seeds --seed ... --seed + N - 1 "
+                "at each N (one draw's worst particle makes single-layout orders jump; the bar takes --seed only)");
+    std::string figure_list = "fig2,fig3,fig4,fig4s,fig5a,fig5b";
+    cli.text("--figures", figure_list, "LIST",
+             "the studies to run, comma-separated: fig2, fig3 (the estimates), fig4, fig4s (the bar, square and smooth "
+             "pulse), fig5a, fig5b (the rod, both ends hot and insulated)");
     std::string rod_integrator = "heun";
     cli.choice("--rod-integrator", rod_integrator, {"heun", "euler"},
                "Fig. 5's time update: heun (second order in time, so that the orders are those of space) or "
@@ -215,6 +229,12 @@ int main(int argc, char** argv) {
     cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
+    std::vector<std::string> figures;
+    if (!ex::Cli::list_items(figure_list, figures) || figures.empty())
+      cli.error("--figures expects a comma-separated list without empty items, got '" + figure_list + "'");
+    for (const std::string& f : figures)
+      if (f != "fig2" && f != "fig3" && f != "fig4" && f != "fig4s" && f != "fig5a" && f != "fig5b")
+        cli.error("--figures: '" + f + "' is not a study: fig2, fig3, fig4, fig4s, fig5a or fig5b");
     const Setup setup{est.K(), est.layout(cli), seeds,
                       rod_integrator == "euler" ? sph::Integrator::euler : sph::Integrator::heun};
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
@@ -256,7 +276,8 @@ int main(int argc, char** argv) {
           cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
           cfg.kernel = setup.kernel, cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
           const double steps = std::ceil(cfg.times.back() / (cfg.dt_factor * rod::dt_safe(rod::System(cfg))));
-          return double(n) * ((setup.rod_integrator == sph::Integrator::heun ? 2 : 1) * steps + 500);
+          const double seeds = setup.layout.jitter > 0 ? double(setup.seeds) : 1;
+          return seeds * double(n) * ((setup.rod_integrator == sph::Integrator::heun ? 2 : 1) * steps + 500);
         };
       };
       const auto bar_cost = [](std::size_t n) {
@@ -280,12 +301,20 @@ int main(int argc, char** argv) {
       rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");
       rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper, "cspm");
       rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");    // sbp twice, its own ends
-      rod_study("fig5a", "sbp2", Case::both_hot, Boundary::ghost, "sbp2");  // sbp2 twice
+      rod_study("fig5a", "sbp2", Case::both_hot, Boundary::ghost, "sbp2");  // sbp2 twice, damped
+      rod_study("fig5a", "fd", Case::both_hot, Boundary::ghost, "fd");      // the mesh method, for reference
       rod_study("fig5b", "cspm_ghost", Case::insulated, Boundary::ghost, "cspm");
       rod_study("fig5b", "cspm_paper", Case::insulated, Boundary::paper, "cspm");
       rod_study("fig5b", "sbp", Case::insulated, Boundary::ghost, "sbp");
       rod_study("fig5b", "sbp2", Case::insulated, Boundary::ghost, "sbp2");
+      rod_study("fig5b", "fd", Case::insulated, Boundary::ghost, "fd");
     }
+    // --figures: only the studies named.
+    studies.erase(std::remove_if(studies.begin(), studies.end(),
+                                 [&](const Study& st) {
+                                   return std::find(figures.begin(), figures.end(), st.figure) == figures.end();
+                                 }),
+                  studies.end());
 
     // 3. The work, estimated before the first level: the sum of every level's cost; the CSV's
     //    rows (one per study, region and level); the memory of the finest level of Figs. 2–3,
@@ -324,12 +353,15 @@ int main(int argc, char** argv) {
     } closer{rep, table};
     std::fprintf(rep, "kernel %s, %s layout, h = %g dx for Figs. 2-3 (sbp2: %g dx everywhere)%s\n", setup.kernel.name,
                  setup.layout.describe().c_str(), h_ratio, methods::sbp2_h_ratio(setup.kernel),
-                 sl > 0 ? "; fig4 the square pulse, fig4s the smooth one" : " (scenes of Figs. 4-5 skipped)");
+                 sl == 0 ? " (scenes of Figs. 4-5 skipped)"
+                 : std::count(figures.begin(), figures.end(), "fig4") + std::count(figures.begin(), figures.end(), "fig4s") > 0
+                     ? "; fig4 the square pulse, fig4s the smooth one"
+                     : "");
     if (seeds > 1 && setup.layout.jitter > 0)
-      std::fprintf(rep, "Figs. 2-3: the largest error over seeds %u to %lu at each N\n", setup.layout.seed,
+      std::fprintf(rep, "Figs. 2-3 and 5: the largest error over seeds %u to %lu at each N\n", setup.layout.seed,
                    (unsigned long)(setup.layout.seed + seeds - 1));
     std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
-    std::fprintf(rep, "%-5s %-13s %-9s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
+    std::fprintf(rep, "%-5s %-13s %-12s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
                  "method", "region", "N", "error", "N", "error");
     ex::Progress shown(work.particle_steps, progress);
     double done = 0;
@@ -352,7 +384,7 @@ int main(int argc, char** argv) {
         }
       }
       for (const auto& [region, errs] : rows) {
-        std::fprintf(rep, "%-5s %-13s %-9s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
+        std::fprintf(rep, "%-5s %-13s %-12s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
                      region.c_str(), st.n0, errs.front(), n_last, errs.back());
         std::size_t g = 0, n_grew = st.n0;  // the first level that grew, and its N
         while (g < errs.size() && !std::isinf(errs[g])) ++g, n_grew = 2 * n_grew - 1;

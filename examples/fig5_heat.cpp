@@ -20,15 +20,17 @@
 // Off the lattice (--jitter J --seed S) Eq. 12 stays stable but stops converging (its Eq. 10
 // slope error times O(1/h): docs/findings.md, finding 6); --method fd converges at order 2,
 // --method sbp (the summation-by-parts first derivative twice, energy-decreasing by
-// construction) at about order 1, --method sbp2 (the one exact for quadratics, twice; it needs
-// --h-ratio 2.5 or so) at about order 2 without a mesh (docs/findings.md, finding 8).
+// construction) at about order 1, --method sbp2 (the one exact for quadratics, twice, with a
+// damping of the odd-even modes; it needs --h-ratio 2.5 or so) at order 3 without a mesh, 6–7
+// times below fd at n = 161, once --integrator heun removes forward Euler's own O(dt) error,
+// which is about 1e-5 at n = 161 for every method (docs/findings.md, finding 8).
 //
 // Build and run:   make && ./examples/fig5_heat
 // Sample runs:     ./examples/fig5_heat --case insulated --boundary paper -o out/fig5_paper.csv
 //                  ./examples/fig5_heat --n 21 --times 0.001,0.01 -o -
 //                  ./examples/fig5_heat --dt-factor 1.05     (stops: exit status 3)
 //                  ./examples/fig5_heat --jitter 0.3 --seed 1 --method fd
-//                  ./examples/fig5_heat --jitter 0.3 --seed 1 --method sbp2 --h-ratio 2.5 --n 161
+//                  ./examples/fig5_heat --jitter 0.3 --seed 1 --method sbp2 --h-ratio 2.5 --n 161 --integrator heun
 // Writes CSV:      case,t,x,T,T_exact   (one row per case, output time and particle)
 #include <algorithm>
 #include <cmath>
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
     cli.choice("--weight", weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
     cli.choice("--method", method, {"cspm", "fd", "sbp", "sbp2"},
                "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp (sbp2) = the summation-by-parts "
-               "first derivative applied twice (sbp2: the one exact for quadratics; needs --h-ratio 2.5 or so)");
+               "first derivative applied twice (sbp2: the one exact for quadratics, damped; needs --h-ratio 2.5 or so)");
     ex::EstimateFlags est;
     est.add(cli);
     bool progress = false;

@@ -261,12 +261,12 @@ inline sph::Operator sbp2_dx(const sph::Particles& P) { return sbp2(P).D; }
 // damps it hardly at all. On a uniform layout no error feeds such a mode; on a jittered one the
 // truncation error does, and it stays: Fig. 5 on jitter 0.3 showed an error alternating in sign
 // next to two close particles near the hot end, 7.8e-6 at n = 161 (seed 1, both ends hot),
-// and an order of 1.4 from n = 41 to 161 with the end insulated (docs/findings.md, finding 9).
+// and an order of 1.4 from n = 41 to 161 with the end insulated (docs/findings.md, finding 8).
 // The term costs nothing in exactness or stability: t_g vanishes on 1, x, x² on any layout
 // (D2 stays exact for quadratics), Σ t_g t_gᵀ is symmetric positive semi-definite (½ TᵀHT still
 // only decreases, by ε Σ (t_g·T)²/Δx more), and its size on a smooth T is ε Δx³ u''' a row.
 // ε = sbp2_damping: 10⁻³ cut that error to 9.4e-7 and changed the stable step by 0.4 %; 10⁻²
-// cuts it no further and costs up to 80 % of the step at jitter 0.45 (close particles make t_g
+// cuts it no further and costs up to 85 % of the step at jitter 0.45 (close particles make t_g
 // large). A three-point operator (fd) needs none: its odd-even mode has the largest eigenvalue.
 constexpr double sbp2_damping = 1e-3;
 // (damping: ε, sbp2's only; 0 gives D·Z·D alone, the control in tests/test_sbp2.cpp)
