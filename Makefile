@@ -1,9 +1,9 @@
 # make          build the module, every example and the test runner
 # make run      run every figure program with its defaults (the paper's parameters) into out/
 # make test     the doctest suite, then every example once on small inputs (make check: same)
-# make plots    render out/*.csv to PNG with gnuplot (make run first)
+# make plots    run the figure programs (quick settings) into out/, then render plots/*.png with gnuplot
 # make bench    the speed ratios (a few minutes)
-# make results  regenerates the README's Results tables into out/RESULTS.md
+# make results  re-run the timed studies into docs/results-generated.md, refresh docs' checked blocks
 # make sanitize the suite and every example built with AddressSanitizer and UBSan, and run
 # make clean
 #

@@ -138,10 +138,14 @@ inline void parallel_for(std::size_t count, const std::function<void(std::size_t
 //        R_I0 = Σ_J S_IJ − t_I,  t = (+½, 0, …, 0, −½)       exact: Q·1 = 0 below (hard);
 //        R_I1 = Σ_J S_IJ d/Δx_I − 1                          H_I = Δx_I, the cell (μ_1);
 //        R_I2 = Σ_J S_IJ d²/Δx_I²                            exact for quadratics (μ_2);
-//        R_I3 = Σ_J S_IJ d³/Δx_I³                            the cubic term (μ_3): zero makes
-//                                         a uniform interior fourth order, (−1, 8, 0, −8, 1)/12Δx.
+//        R_I3 = Σ_J S_IJ d³/Δx_I³                            the cubic term (μ_3): zero would
+//                                         make a uniform interior fourth order, (−1, 8, 0, −8, 1)/12Δx;
+//                                         weighed, it comes out 0.16, 0.046, 0.011 (× Δx² in
+//                                         Σ_J D_IJ d³) at h/Δx = 1.2, 1.5, 2 against the central
+//                                         difference's 1: second order, with a small constant.
 //      Why these three (docs/findings.md, finding 6): with the row sums alone (μ = 0), H is
-//      whatever the correction leaves, as low as 0.28 Δx_I at jitter 0.49, and such a "light"
+//      whatever the correction leaves, as low as 0.23 Δx_I (h/Δx = 1.2, jitter 0.49; 0.19 at
+//      h/Δx = 1: sbp(P, Weights{0, 0, 0, 0}) over 24 seeds at n = 501), and such a "light"
 //      particle rattles as the pulse passes, so a probe next to it reads a larger error (0.37–0.40
 //      against 0.30–0.33 at jitter 0.45); the cubic term removes most of the dispersion of the
 //      wide SPH stencil (the ringing behind a front); the quadratic term aims at the first-order
@@ -171,7 +175,8 @@ inline void parallel_for(std::size_t count, const std::function<void(std::size_t
 // Throws std::invalid_argument naming the particles when two consecutive ones are not
 // neighbours (the graph is cut: h too small for the largest gap) and when some H_I ≤ 0.
 // Accuracy: exact for constants and linears at every particle, ends included; on a uniform
-// layout fourth order inside where the graph allows (h/Δx ≥ 1), about second at the ends.
+// layout second order inside with a small constant (the cubic term above; observed 1.98–1.99),
+// about second at the ends.
 //
 // How a scene uses it (tests/test_sbp.cpp checks this): on the REAL particles only, no mirrors,
 // D_σ = D_v = D, the end values imposed strongly (σ_1 = p(t), v_N = 0 set after each update,

@@ -17,10 +17,12 @@
 //   ghost — mirror particles: T odd about 1 at a hot end (consistent: T_,t = 0 there, so
 //           T_,xx = 0), even at the insulated end (T_,x = 0 and T_,xxx = T_,tx/κ = 0).
 // The default, ghost, gives on the unknowns an operator H⁻¹·(symmetric), H the cells (½ at the
-// insulated end), with non-negative off-diagonal entries and row sums ≤ 0 (checked for
-// h/Δx = 1, 1.5, 2 and both weights in tests/test_dynamics.cpp): its eigenvalues are real and
-// ≤ 0 (similar to a symmetric matrix; Gershgorin), and forward Euler is stable exactly for
-// Δt ≤ 2/ρ(κ D2). The paper's one-sided rows are not symmetrisable; at h/Δx ≥ 1.5 with
+// insulated end): similar to a symmetric matrix, so its eigenvalues are real. Up to h/Δx ≈ 3
+// its off-diagonal entries are also non-negative with row sums ≤ 0, so by Gershgorin they are
+// ≤ 0 (tests/test_rod.cpp checks this at h/Δx = 1.4); from h/Δx = 3.05 (cubic spline), 2.55
+// (quintic), 2.90 (Wendland C2) some entries are negative (n = 101, steps of 0.05) and that
+// argument no longer applies, though the spectrum measured stays real and ≤ 0. Forward Euler is
+// then stable exactly for Δt ≤ 2/ρ(κ D2). The paper's one-sided rows are not symmetrisable; at h/Δx ≥ 1.5 with
 // |∂w/∂x| a few eigenvalues are complex (found with numpy; real parts still < 0).
 #pragma once
 #include <algorithm>

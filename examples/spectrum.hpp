@@ -12,8 +12,10 @@
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "bar.hpp"
+#include "eigen.hpp"
 #include "rod.hpp"
 #include "sph.hpp"
 
@@ -75,6 +77,26 @@ inline double max_growth_rate(Config cfg, double transits = 10) {
   };
   const int iterations = int(std::ceil(transits * cfg.L / (2 * S.dt * S.c)));  // M twice per iteration
   return std::log(sph::spectral_radius(M, 2 * N, std::max(iterations, 10))) / S.dt;
+}
+
+// max Re λ [1/s] exactly (to round-off), from every eigenvalue of the assembled 2n × 2n
+// operator (eigen::eigenvalues, about 80 n³ operations and 32 n² bytes): no run length to choose,
+// so a slow growth is seen as surely as a fast one. The map uses it up to n = max_exact_n.
+constexpr std::size_t max_exact_n = 600;
+inline double max_growth_rate_exact(Config cfg) {
+  cfg.p0 = 0, cfg.integrator = sph::Integrator::leapfrog;
+  const System S(cfg);
+  const std::size_t m = 2 * cfg.n;
+  const auto A = linear_rhs(S);
+  std::vector<double> dense(m * m);
+  Vec e(m, 0), column;
+  for (std::size_t j = 0; j < m; ++j) {  // column j of A is A e_j
+    e[j] = 1;
+    A(e, column);
+    e[j] = 0;
+    for (std::size_t i = 0; i < m; ++i) dense[i * m + j] = column[i];
+  }
+  return eigen::max_real_part(dense, m);
 }
 
 // The likely reason a run grew, in words a user can act on.

@@ -167,9 +167,9 @@ struct LimitsOptions {
 void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
   const int converged_factor = 50;  // converged: this many times sph::spectral_radius's 500 iterations
   const double smallest = 0.1;      // a row predicted 0 is run at this fraction of the ghost limit
-  // max Re λ·L/c (over 10 transits, bar::max_growth_rate's default) above this: predicted 0. It
-  // lies well above the noise of that measurement (--map prints the noise floor) and well below
-  // the growth of the paper's ends for h/Δx > 1.
+  // max Re λ·L/c (from every eigenvalue up to n = bar::max_exact_n, by power iteration over 10
+  // transits above) above this: predicted 0. It lies well above the noise of either (--map
+  // prints the noise floor) and well below the growth of the paper's ends for h/Δx > 1.
   const double unstable = 0.05;
   std::vector<Row> rows;
 
@@ -245,7 +245,8 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
         bar::Config cfg = base;
         cfg.boundary = boundary, cfg.integrator = sph::Integrator::leapfrog;
         // Predicted: 2c/(ω_max Δx) if every eigenvalue is imaginary (max Re λ below the noise), else 0.
-        const double max_re = bar::max_growth_rate(cfg) * transit, limit = bar::stable_cfl(cfg);
+        const double max_re = (cfg.n <= bar::max_exact_n ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg)) * transit;
+        const double limit = bar::stable_cfl(cfg);
         double predicted = 0, converged = 0;
         if (max_re < unstable) {
           predicted = limit;
@@ -327,8 +328,9 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
                o.tol, o.transits, o.ends.c_str(), o.t_end);
   std::fprintf(f, "  %-5s %-10s %-5s %5s %6s %10s %10s %10s %9s %7s %10s\n", "scene", "integrator", "ends", "h/dx",
                "n", "predicted", "converged", "measured", "ratio", "steps", "ReL*L/c");
-  std::fprintf(f, "  (ratio = predicted/measured; ReL*L/c = max Re lambda per transit, bar: above %g no dt is stable)\n",
-               unstable);
+  std::fprintf(f, "  (ratio = predicted/measured; ReL*L/c = max Re lambda per transit, from every eigenvalue up to n = %zu,\n"
+               "  by power iteration above; bar: above %g no dt is stable)\n",
+               bar::max_exact_n, unstable);
   for (const Row& r : rows) {
     char ratio[32] = "-", re[32] = "";
     if (r.predicted > 0 && r.measured > 0) std::snprintf(ratio, sizeof ratio, "%.5f", r.predicted / r.measured);
@@ -377,6 +379,7 @@ struct MapOptions {
   std::vector<double> h_ratios, jitters;
   std::vector<unsigned> seeds;
   long n;
+  bool exact;       // --rates qr: every eigenvalue (bar::max_growth_rate_exact); power: over --transits
   double transits;
   sph::Kernel kernel;
   std::string output;
@@ -410,7 +413,9 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   base.n = std::size_t(o.n), base.modes = 0, base.kernel = o.kernel;
   const double transit = base.L / bar::wave_speed(base);
 
-  // The work, estimated before any row runs (ex::Work): bar::max_growth_rate iterates leapfrog's
+  // The work, estimated before any row runs (ex::Work). --rates qr: the QR algorithm on the
+  // 2n × 2n operator, about 80 n³ operations, counted as 4 n³ units of ~10 ns (measured: 0.01 s
+  // at n = 101), and 32 n² bytes a thread. --rates power: bar::max_growth_rate iterates leapfrog's
   // step over --transits L/c at a quarter of the stable step, 4·transits·(n − 1)/(c·Δt/Δx at the
   // limit) steps, after 500 power iterations for that limit. The limit is counted with the
   // Gershgorin bound (bar::safe_cfl, never above it) of the uniform cspm layout with mirrors at
@@ -430,24 +435,26 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
                                  " steps a row, more than the " + ex::human_count(ex::max_steps) + " a run may take");
       double count = 0;
       for (const MapRow& r : rows) count += r.h_ratio == h_ratio;
-      work.particle_steps += 2 * N * steps * count;
+      work.particle_steps += (o.exact ? 4 * N * N * N : 2 * N * steps) * count;
       width = std::max(width, double(ex::band_width(cfg.layout, cfg.n, h_ratio, cfg.kernel)));
     }
     work.rows = double(rows.size());
     work.bytes = ex::Work::csv_bytes(work.rows, 9);
-    work.memory = double(ex::worker_threads()) * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N);  // a row per thread
+    work.memory = double(ex::worker_threads()) * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N +
+                                                  (o.exact ? 32 * N * N : 0));  // a row per thread
     work.ns = 10 / double(ex::worker_threads());
-    work.note = "on " + std::to_string(ex::worker_threads()) + " threads; rows re-measured over 4 x --transits come on top";
+    work.note = "on " + std::to_string(ex::worker_threads()) + " threads" +
+                (o.exact ? std::string() : "; rows re-measured over 4 x --transits come on top");
     work.check("stability", o.output);
   }
   ex::Progress shown(double(rows.size()), progress);
 
-  // 2. max Re λ per row (bar::max_growth_rate returns 1/s; times L/c: per transit).
+  // 2. max Re λ per row (in 1/s; times L/c: per transit).
   auto growth = [&](const MapRow& r, double transits) {
     bar::Config cfg = base;
     cfg.method = r.method, cfg.boundary = r.boundary, cfg.h_ratio = r.h_ratio, cfg.layout = r.layout;
     try {
-      return bar::max_growth_rate(cfg, transits) * transit;
+      return (o.exact ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg, transits)) * transit;
     } catch (const std::invalid_argument& e) {  // sbp2 below three neighbours a side: n/a, not a failure
       if (r.method == "sbp2" && std::string(e.what()).find("three neighbours") != std::string::npos) return double(NAN);
       throw std::runtime_error(std::string(e.what()) + " [method " + r.method + ", boundary " + name(r.boundary) +
@@ -462,14 +469,19 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   shown.tick(double(rows.size()));
 
   // 3. The noise floor: mirrors on a uniform layout conserve energy, so their max Re λ is zero and
-  //    what cspm shows there is the error of the measurement. A marked row whose amplitude did not
-  //    already grow by e^decisive over the second half of the run (rate·T/2) is measured again.
+  //    what cspm shows there is the error of the measurement (round-off with qr: a marked row
+  //    grows). With power iteration, a marked row whose amplitude did not already grow by
+  //    e^decisive over the second half of the run (rate·T/2) is measured again.
   double floor = 0;
   for (const MapRow& r : rows)
     if (r.floor_row()) floor = std::max(floor, std::abs(r.rate));
-  const double threshold = marked * floor;
+  // qr: and never below resolvable (10⁻⁸ per transit, a growth by e in 10⁸ transits): a
+  // non-normal operator's eigenvalues carry round-off times their condition number (fd on
+  // jitter 0.1 shows 1e-11 where cspm's uniform floor is 2e-14).
+  const double resolvable = 1e-8;
+  const double threshold = o.exact ? std::max(marked * floor, resolvable) : marked * floor;
   std::vector<std::size_t> recheck;
-  for (std::size_t i = 0; i < rows.size(); ++i)
+  for (std::size_t i = 0; i < rows.size() && !o.exact; ++i)
     if (rows[i].rate > threshold && rows[i].rate * o.transits / 2 <= decisive) recheck.push_back(i);
   ex::parallel_for(recheck.size(), [&](std::size_t k) {
     MapRow& r = rows[recheck[k]];
@@ -479,7 +491,7 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   // more than the shorter (spectral_radius averages over the second half of each run).
   auto verdict = [&](const MapRow& r) -> char {
     if (!(r.rate > threshold)) return ' ';
-    if (r.rate * o.transits / 2 > decisive) return '+';
+    if (o.exact || r.rate * o.transits / 2 > decisive) return '+';
     return (r.rate4 * confirm * o.transits - r.rate * o.transits) / 2 > decisive ? '+' : '?';
   };
 
@@ -500,15 +512,27 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   for (unsigned s : o.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
   std::fprintf(f, "Stability map of the bar (Eq. 13), n = %ld, kernel %s: max Re lambda in c/L (growth per transit L/c)\n",
                o.n, o.kernel.name);
-  std::fprintf(f, "by power iteration on leapfrog's step over %g transits (bar::max_growth_rate); largest over seeds %s.\n",
-               o.transits, seeds.c_str());
-  std::fprintf(f, "noise floor %.2e: the largest |max Re lambda| of cspm with mirror particles on the uniform layout,\n"
-               "  zero in theory (energy is conserved); it falls ~1/transits.%s\n",
-               floor, uniform_written ? "" : " (measured for it; not in the CSV: --jitter has no 0)");
-  std::fprintf(f, "marked above %g x floor = %.2e: '+' growth (amplitude up by e^%g over the run's second half, or by\n"
-               "  e^%g more in a run %g x as long), '?' not confirmed (a transient of the irregular layout: it falls\n"
-               "  ~1/transits; a longer --transits decides)\n",
-               marked, threshold, decisive, decisive, confirm);
+  if (o.exact) {
+    std::fprintf(f, "from every eigenvalue of the 2n x 2n operator (QR algorithm, bar::max_growth_rate_exact); largest over "
+                 "seeds %s.\n", seeds.c_str());
+    std::fprintf(f, "noise floor %.2e: the largest |max Re lambda| of cspm with mirror particles on the uniform layout,\n"
+                 "  zero in theory (energy is conserved): round-off.%s\n",
+                 floor, uniform_written ? "" : " (measured for it; not in the CSV: --jitter has no 0)");
+    std::fprintf(f, "marked above %.2e (%g x floor, and at least %g: round-off times the eigenvalues' condition): '+'\n"
+                 "  growth (an eigenvalue with that real part: however slow, the run grows)\n",
+                 threshold, marked, resolvable);
+  } else {
+    std::fprintf(f, "by power iteration on leapfrog's step over %g transits (bar::max_growth_rate); largest over seeds %s.\n",
+                 o.transits, seeds.c_str());
+    std::fprintf(f, "noise floor %.2e: the largest |max Re lambda| of cspm with mirror particles on the uniform layout,\n"
+                 "  zero in theory (energy is conserved); it falls as the run grows.%s\n",
+                 floor, uniform_written ? "" : " (measured for it; not in the CSV: --jitter has no 0)");
+    std::fprintf(f, "marked above %g x floor = %.2e: '+' growth (amplitude up by e^%g over the run's second half, or by\n"
+                 "  e^%g more in a run %g x as long), '?' not confirmed (a transient of the irregular layout: it falls\n"
+                 "  ~1/transits; a longer --transits decides). Not resolved: rates below about (3 + ln 2n)/transits =\n"
+                 "  %.2g per transit, which need longer to outgrow a random start (they read as bounded: use --rates qr)\n",
+                 marked, threshold, decisive, decisive, confirm, (3 + std::log(2.0 * double(o.n))) / o.transits);
+  }
   std::string head = "  method boundary  h/dx";
   std::vector<double> columns;  // the jitters in the order given, 0 first if given
   for (double j : o.jitters)
@@ -548,8 +572,8 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
         largest(0, true);
         std::fprintf(f, "%s\n", line.c_str());
       }
-  std::fprintf(f, "%zu rows: %zu within %g x floor, %zu growth ('+'), %zu not confirmed ('?')",
-               counts[0] + counts[1] + counts[2] + counts[3], counts[0], marked, counts[1], counts[2]);
+  std::fprintf(f, "%zu rows: %zu below the mark, %zu growth ('+'), %zu not confirmed ('?')",
+               counts[0] + counts[1] + counts[2] + counts[3], counts[0], counts[1], counts[2]);
   if (counts[3] > 0) std::fprintf(f, ", %zu n/a (sbp2 needs three neighbours on each side: a larger h/dx)", counts[3]);
   std::fprintf(f, "\n");
   if (path != "-") std::printf("wrote %s\n", path.c_str());
@@ -584,8 +608,12 @@ int main(int argc, char** argv) {
               "smoothing lengths h/dx (default 1,1.1,...,2; --map: 1,1.2,1.5,2)", true);
     cli.integer("--n", n, 0, 1000000, "particles on [0, L], at least 3; 0: 101 for the bar, 41 for the rod (--map: 101)");
     cli.real("--transits", transits, 0, 1000,
-             "how long to watch [L/c]; 0: 20 (limits: a bar run must stay bounded this long), 40 (--map: the power "
-             "iteration's length; its noise falls ~1/transits)");
+             "how long to watch [L/c]; 0: 20 (limits: a bar run must stay bounded this long), 40 (--map --rates power: "
+             "the power iteration's length; it resolves rates above about (3 + ln 2n)/transits)");
+    std::string rates = "qr";
+    cli.choice("--rates", rates, {"qr", "power"},
+               "--map: max Re lambda from every eigenvalue of the operator (qr: exact to round-off, n <= 600) or by "
+               "power iteration on leapfrog's step over --transits (power: any n, misses slow growth)");
     est.add(cli, false);
     cli.choice("--scene", scene, {"bar", "rod", "both"}, "limits: the stress wave, the heated rod, or both");
     cli.real("--t-end", t_end, 0, 10, "limits: a rod run counts as stable if bounded up to this time [s]", true);
@@ -602,7 +630,7 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
     if (n == 1 || n == 2) cli.error("--n expects 0 or an integer from 3 to 1000000, got '" + std::to_string(n) + "'");
     for (const char* flag : map_mode ? std::vector<const char*>{"--scene", "--t-end", "--tol", "--case"}
-                                     : std::vector<const char*>{"--jitter", "--seeds"})
+                                     : std::vector<const char*>{"--jitter", "--seeds", "--rates"})
       if (ex::given(argc, argv, flag))
         cli.error(std::string(flag) + (map_mode ? " sets the limits, not the map (drop --map or " + std::string(flag) + ")"
                                                 : " sets the map: add --map"));
@@ -630,7 +658,14 @@ int main(int argc, char** argv) {
       o.jitters = jitters.empty() ? std::vector<double>{0, 0.1, 0.2, 0.3, 0.45} : jitters;
       o.seeds = seed_list.empty() ? std::vector<unsigned>{1, 2, 3} : seed_list;
       o.n = n ? n : 101, o.transits = transits > 0 ? transits : 40, o.kernel = est.K();
-      o.output = output;
+      o.output = output, o.exact = rates == "qr";
+      if (o.exact && ex::given(argc, argv, "--transits"))
+        cli.error("--transits sets the power iteration's run (--rates power); --rates qr takes every eigenvalue and "
+                  "needs none (drop --transits, or add --rates power)");
+      if (o.exact && o.n > long(bar::max_exact_n))
+        cli.error("--n " + std::to_string(o.n) + ": --rates qr holds the dense 2n x 2n operator and takes about 80 n^3 "
+                  "operations a row, so it is offered up to n = " + std::to_string(bar::max_exact_n) +
+                  "; use --rates power for a larger n (it misses slow growth)");
       // A growth rate is read from the run's second half: shorter than a transit, no wave has
       // crossed the bar and the rate would be noise, printed as if it were a measurement.
       if (o.transits < 1)

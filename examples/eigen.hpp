@@ -1,0 +1,204 @@
+// eigen.hpp — every eigenvalue of a small dense real matrix, for the stability map
+// (examples/stability.cpp): the largest growth rate max Re λ of a scene's operator without
+// running it, so that a slow growth is seen however long a run would take to show it.
+//
+// The textbook method, in three steps (Golub and Van Loan, Matrix Computations, §7.4–7.5):
+//   0. Balancing (Parlett and Reinsch): a diagonal similarity D⁻¹ A D, D of powers of 2 (exact
+//      in floating point), that makes each row and its column of about the same norm. The
+//      backward error below is ε times the norm of the balanced matrix, which can be far
+//      smaller: an operator whose blocks differ by 10¹⁵ (the bar's σ rows E/Δx, v rows 1/(ρΔx))
+//      loses every digit of its eigenvalues unbalanced.
+//   1. Householder reflections P_k = I − 2 u uᵀ/uᵀu bring A to upper Hessenberg form
+//      H = Qᵀ A Q (zero below the first subdiagonal), the same eigenvalues; O(m³).
+//   2. Francis's double-shift QR iteration on H: each step is an implicit QR step with the two
+//      eigenvalues of the trailing 2 × 2 block as shifts, so complex pairs are found in real
+//      arithmetic; a subdiagonal entry below ε times its neighbours is set to zero, which splits
+//      off one eigenvalue (a 1 × 1 block) or a pair (2 × 2) at the bottom. About 10 m³ in all.
+// Accuracy: backward stable, each eigenvalue that of a matrix within a few ε·‖A‖ of A; an
+// isolated eigenvalue is then accurate to about ε·‖A‖ times its condition number (a defective
+// one, of a Jordan block of size k, only to (ε·‖A‖)^(1/k)). tests/test_eigen.cpp checks it on
+// matrices whose spectrum is known by hand.
+#pragma once
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace eigen {
+
+using Complex = std::complex<double>;
+
+// The eigenvalues of the m × m matrix A, stored by rows (A[i·m + j]); in no particular order.
+// Throws std::runtime_error if the QR iteration does not converge (60 iterations for one
+// eigenvalue or pair, with exceptional shifts at 10 and 20: not seen on the scenes' operators).
+inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
+  if (A.size() != m * m) throw std::invalid_argument("eigen::eigenvalues: A has " + std::to_string(A.size()) + " entries, not m*m");
+  const auto a = [&](std::size_t i, std::size_t j) -> double& { return A[i * m + j]; };
+  // 0. Balancing: row i times 1/f and column i times f, f a power of 2 chosen so that the two
+  //    off-diagonal sums, c·f and r/f, are within a factor 2 of each other; kept when it lowers
+  //    their total by 5 %, and swept again until no row changes.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < m; ++i) {
+      double c = 0, r = 0;
+      for (std::size_t j = 0; j < m; ++j)
+        if (j != i) c += std::abs(a(j, i)), r += std::abs(a(i, j));
+      if (c == 0 || r == 0) continue;
+      const double total = c + r;
+      double f = 1, cf2 = c;  // cf2 = c·f², compared with r
+      while (cf2 < r / 2) f *= 2, cf2 *= 4;
+      while (cf2 > r * 2) f /= 2, cf2 /= 4;
+      if ((cf2 + r) / f < 0.95 * total) {  // c·f + r/f
+        changed = true;
+        for (std::size_t j = 0; j < m; ++j) a(i, j) /= f;
+        for (std::size_t j = 0; j < m; ++j) a(j, i) *= f;
+      }
+    }
+  }
+  // 1. Hessenberg form: for each column k the reflection that zeroes a(k+2.., k).
+  std::vector<double> u(m);
+  for (std::size_t k = 0; k + 2 < m; ++k) {
+    double norm = 0;
+    for (std::size_t i = k + 1; i < m; ++i) norm += a(i, k) * a(i, k);
+    norm = std::sqrt(norm);
+    if (norm == 0) continue;
+    const double alpha = a(k + 1, k) > 0 ? -norm : norm;  // the sign that avoids cancellation
+    for (std::size_t i = k + 1; i < m; ++i) u[i] = a(i, k);
+    u[k + 1] -= alpha;  // u = x − α e_1, P x = α e_1
+    double uu = 0;
+    for (std::size_t i = k + 1; i < m; ++i) uu += u[i] * u[i];
+    if (uu == 0) continue;
+    for (std::size_t j = 0; j < m; ++j) {  // A ← P A: rows k+1..m−1
+      double s = 0;
+      for (std::size_t i = k + 1; i < m; ++i) s += u[i] * a(i, j);
+      s *= 2 / uu;
+      for (std::size_t i = k + 1; i < m; ++i) a(i, j) -= s * u[i];
+    }
+    for (std::size_t i = 0; i < m; ++i) {  // A ← A P: columns k+1..m−1
+      double s = 0;
+      for (std::size_t j = k + 1; j < m; ++j) s += a(i, j) * u[j];
+      s *= 2 / uu;
+      for (std::size_t j = k + 1; j < m; ++j) a(i, j) -= s * u[j];
+    }
+    for (std::size_t i = k + 2; i < m; ++i) a(i, k) = 0;  // zero by construction (round-off)
+  }
+  // 2. Francis's double-shift QR on rows/columns l..n (the active block), deflating at the bottom.
+  std::vector<Complex> lambda(m);
+  const double eps = 2.220446049250313e-16;
+  double norm = 0;
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t j = i > 0 ? i - 1 : 0; j < m; ++j) norm += std::abs(a(i, j));
+  long n = long(m) - 1;  // the last row of the active block
+  double shift = 0;      // the exceptional shifts accumulated (subtracted from the diagonal)
+  while (n >= 0) {
+    int its = 0;
+    long l;
+    do {
+      for (l = n; l > 0; --l) {  // a negligible subdiagonal entry splits the block at l
+        double s = std::abs(a(l - 1, l - 1)) + std::abs(a(l, l));
+        if (s == 0) s = norm;
+        if (std::abs(a(l, l - 1)) <= eps * s) {
+          a(l, l - 1) = 0;
+          break;
+        }
+      }
+      double x = a(n, n);
+      if (l == n) {  // one eigenvalue
+        lambda[n] = x + shift;
+        --n;
+      } else {
+        double y = a(n - 1, n - 1), w = a(n, n - 1) * a(n - 1, n);
+        if (l == n - 1) {  // a pair, from the trailing 2 × 2 block
+          const double p = 0.5 * (y - x), q = p * p + w, z = std::sqrt(std::abs(q));
+          x += shift;
+          if (q >= 0) {  // real: the root of larger modulus first, the other from the product
+            const double zz = p + (p >= 0 ? z : -z);
+            lambda[n - 1] = lambda[n] = x + zz;
+            if (zz != 0) lambda[n] = x - w / zz;
+          } else {
+            lambda[n - 1] = Complex(x + p, z), lambda[n] = Complex(x + p, -z);
+          }
+          n -= 2;
+        } else {  // a double-shift QR step on the block l..n
+          if (its == 60) throw std::runtime_error("eigen::eigenvalues: the QR iteration did not converge");
+          if (its == 10 || its == 20) {  // an exceptional shift, to break a cycle
+            shift += x;
+            for (long i = 0; i <= n; ++i) a(i, i) -= x;
+            const double s = std::abs(a(n, n - 1)) + std::abs(a(n - 1, n - 2));
+            y = x = 0.75 * s, w = -0.4375 * s * s;
+          }
+          ++its;
+          // The first column of (H − s1)(H − s2), s1 s2 the shifts, from the row m where the
+          // step can start (two small subdiagonal entries in a row make it decouple there).
+          long mm;
+          double p = 0, q = 0, r = 0, z = 0;
+          for (mm = n - 2; mm >= l; --mm) {
+            z = a(mm, mm);
+            r = x - z;
+            const double s0 = y - z;
+            p = (r * s0 - w) / a(mm + 1, mm) + a(mm, mm + 1);
+            q = a(mm + 1, mm + 1) - z - r - s0;
+            r = a(mm + 2, mm + 1);
+            const double s = std::abs(p) + std::abs(q) + std::abs(r);
+            p /= s, q /= s, r /= s;
+            if (mm == l) break;
+            const double u1 = std::abs(a(mm, mm - 1)) * (std::abs(q) + std::abs(r));
+            const double v1 = std::abs(p) * (std::abs(a(mm - 1, mm - 1)) + std::abs(z) + std::abs(a(mm + 1, mm + 1)));
+            if (u1 <= eps * v1) break;
+          }
+          for (long i = mm + 2; i <= n; ++i) {
+            a(i, i - 2) = 0;
+            if (i != mm + 2) a(i, i - 3) = 0;
+          }
+          // Chase the bulge: a 3 × 3 Householder reflection at each k from mm to n − 1.
+          for (long k = mm; k <= n - 1; ++k) {
+            if (k != mm) {
+              p = a(k, k - 1), q = a(k + 1, k - 1), r = k + 1 != n ? a(k + 2, k - 1) : 0;
+              x = std::abs(p) + std::abs(q) + std::abs(r);
+              if (x != 0) p /= x, q /= x, r /= x;
+            }
+            const double s = (p >= 0 ? 1 : -1) * std::sqrt(p * p + q * q + r * r);
+            if (s == 0) continue;
+            if (k == mm) {
+              if (l != mm) a(k, k - 1) = -a(k, k - 1);
+            } else {
+              a(k, k - 1) = -s * x;
+            }
+            p += s;
+            x = p / s, y = q / s, z = r / s, q /= p, r /= p;
+            for (long j = k; j <= n; ++j) {  // rows k, k+1, k+2
+              p = a(k, j) + q * a(k + 1, j);
+              if (k + 1 != n) {
+                p += r * a(k + 2, j);
+                a(k + 2, j) -= p * z;
+              }
+              a(k + 1, j) -= p * y;
+              a(k, j) -= p * x;
+            }
+            for (long i = l; i <= std::min(n, k + 3); ++i) {  // columns k, k+1, k+2
+              p = x * a(i, k) + y * a(i, k + 1);
+              if (k + 1 != n) {
+                p += z * a(i, k + 2);
+                a(i, k + 2) -= p * r;
+              }
+              a(i, k + 1) -= p * q;
+              a(i, k) -= p;
+            }
+          }
+        }
+      }
+    } while (n >= 0 && l + 1 < n);
+  }
+  return lambda;
+}
+
+// max Re λ over the eigenvalues of A (m × m, by rows).
+inline double max_real_part(const std::vector<double>& A, std::size_t m) {
+  double best = -INFINITY;
+  for (const Complex& z : eigenvalues(A, m)) best = std::max(best, z.real());
+  return best;
+}
+
+}  // namespace eigen
