@@ -14,6 +14,9 @@ CXX      ?= g++
 CXXFLAGS ?= -O2 -g
 WARN     := -std=c++17 -Wall -Wextra -pedantic
 FLAGS     = $(WARN) $(CXXFLAGS)
+# Each compile also writes which headers it read (-MMD -MP, into FILE.d beside its output), and
+# make reads those back: an edit rebuilds only what includes the file edited.
+DEP       = -MMD -MP -MF $@.d -MT $@
 
 EXAMPLES := $(filter-out examples/pages examples/methods,$(patsubst %.cpp,%,$(wildcard examples/*.cpp)))
 TEST_SRC := $(wildcard tests/*.cpp)
@@ -23,26 +26,26 @@ FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4
 .PHONY: all run test check plots bench results sanitize clean doctest
 all: $(EXAMPLES) tests/run_tests
 
-sph.o: sph.cpp sph.hpp
-	$(CXX) $(FLAGS) -c $< -o $@
+sph.o: sph.cpp
+	$(CXX) $(FLAGS) $(DEP) -c $< -o $@
 
 # Every program also links examples/pages.o (large blocks on huge pages, see that file) and
 # examples/methods.o (the summation-by-parts construction, compiled once, not in every program).
 examples/pages.o: examples/pages.cpp
-	$(CXX) $(FLAGS) -c $< -o $@
+	$(CXX) $(FLAGS) $(DEP) -c $< -o $@
 
-examples/methods.o: examples/methods.cpp examples/methods.hpp sph.hpp
-	$(CXX) $(FLAGS) -I. -c $< -o $@
+examples/methods.o: examples/methods.cpp
+	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
 
-examples/%: examples/%.cpp sph.o examples/pages.o examples/methods.o sph.hpp $(wildcard examples/*.hpp)
-	$(CXX) $(FLAGS) -I. $< sph.o examples/pages.o examples/methods.o -o $@
+examples/%: examples/%.cpp sph.o examples/pages.o examples/methods.o
+	$(CXX) $(FLAGS) $(DEP) -I. $< sph.o examples/pages.o examples/methods.o -o $@
 
 # doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
 doctest:
 	@scripts/need-doctest
 
-tests/%.o: tests/%.cpp sph.hpp $(wildcard examples/*.hpp) | doctest
-	$(CXX) $(FLAGS) -I. -c $< -o $@
+tests/%.o: tests/%.cpp | doctest
+	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
 
 tests/run_tests: $(TEST_OBJ) sph.o examples/methods.o
 	$(CXX) $(FLAGS) $^ -o $@
@@ -50,12 +53,9 @@ tests/run_tests: $(TEST_OBJ) sph.o examples/methods.o
 run: $(EXAMPLES)
 	@for f in $(FIGURES); do if [ -x examples/$$f ]; then echo "== examples/$$f"; ./examples/$$f || exit 1; fi; done
 
+# Every stage runs, whatever an earlier one gave; then the list of those that failed, if any.
 test check: tests/run_tests $(EXAMPLES)
-	./tests/run_tests
-	scripts/smoke
-	@if command -v gnuplot >/dev/null 2>&1; then scripts/plots --check; \
-	 else echo "gnuplot not found: plot scripts not checked (make plots installs it)"; fi
-	scripts/check-docs
+	@scripts/test-stages
 
 plots: $(EXAMPLES)
 	scripts/plots
@@ -82,5 +82,7 @@ sanitize: | doctest
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o examples/pages.o examples/methods.o $(TEST_OBJ) tests/run_tests $(EXAMPLES)
+	rm -f sph.o examples/pages.o examples/methods.o $(TEST_OBJ) tests/run_tests $(EXAMPLES) *.d examples/*.d tests/*.d
 	rm -rf out build-san plots
+
+-include $(wildcard *.d examples/*.d tests/*.d)

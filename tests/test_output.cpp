@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -74,6 +75,27 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+// What f writes on standard error (fd 2 sent to a file meanwhile): an announcement a test checks
+// rather than shows on a passing run.
+std::string stderr_of(const std::function<void()>& f) {
+  char name[] = "/tmp/sph_test_stderr_XXXXXX";
+  const int fd = ::mkstemp(name);
+  REQUIRE(fd >= 0);
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  ::dup2(fd, 2);
+  f();
+  std::fflush(stderr);
+  ::dup2(saved, 2);
+  ::close(saved);
+  std::string text;
+  char buf[4096];
+  ::lseek(fd, 0, SEEK_SET);
+  for (ssize_t k; (k = ::read(fd, buf, sizeof buf)) > 0;) text.append(buf, std::size_t(k));
+  ::close(fd);
+  ::unlink(name);
+  return text;
+}
 // Parses args with a Cli holding one integer flag; returns the status Cli throws, or 0.
 int parse_integer(const std::string& value, long& v) {
   ex::Cli cli("t", "usage");
@@ -425,7 +447,10 @@ TEST_CASE("Work::check refuses what cannot fit and announces long runs") {
   w.bytes = 1e30;
   CHECK(contains(error_of([&] { w.check("t", d / "a.csv"); }), "free on its file system"));
   CHECK(contains(error_of([&] { w.check("t", d / "new/dir/a.csv"); }), "free on its file system"));
-  CHECK(error_of([&] { w.check("t", "-"); }).empty());  // standard output: no limit known
+  std::string said;  // standard output: no limit known, so it is only announced (10³⁰ bytes to write)
+  CHECK(error_of([&] { said = stderr_of([&] { w.check("t", "-"); }); }).empty());
+  CHECK(contains(said, "t: about "));
+  CHECK(contains(said, "years of work"));
   // A second output is checked on its own file system; an estimate up to 12 times the free
   // space may still fit (its floor is 2 characters a number), so only beyond that is refused.
   w.bytes = 1e3;
@@ -434,7 +459,8 @@ TEST_CASE("Work::check refuses what cannot fit and announces long runs") {
   const double space = ex::free_bytes(d.path);
   REQUIRE(space > 0);
   w.other_outputs = {{d / "field.csv", 6 * space}};
-  CHECK(error_of([&] { w.check("t", d / "a.csv"); }).empty());
+  CHECK(error_of([&] { said = stderr_of([&] { w.check("t", d / "a.csv"); }); }).empty());
+  CHECK(contains(said, "of work"));  // writing 6 times the free space takes long: announced
   w.other_outputs = {{d / "field.csv", 13 * space}};
   CHECK_FALSE(error_of([&] { w.check("t", d / "a.csv"); }).empty());
   w.other_outputs.clear();
