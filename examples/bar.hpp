@@ -23,10 +23,12 @@
 #include <cstddef>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 #include "fast.hpp"
 #include "methods.hpp"
+#include "riemann.hpp"
 #include "sph.hpp"
 
 namespace bar {
@@ -56,7 +58,9 @@ struct Config {
   methods::Layout layout;     // where they sit (uniform)
   double h_ratio = 1.2;       // smoothing length h/Δx, Δx the mean spacing
   sph::Kernel kernel = sph::cubic;  // Eq. 4
-  std::string method = "cspm";      // σ_,x and v_,x: Eq. 10, or another of methods::dx_names()
+  std::string method = "cspm";      // σ_,x and v_,x: Eq. 10, another of methods::dx_names(), or "riemann"
+  std::string limiter = "mc";       // riemann: its slope limiter (riemann.hpp)
+  double viscosity = 0;             // α of the artificial viscosity (System::viscous_pairs); 0: none
   double cfl = 0.3;           // c·Δt/Δx (the paper's Δt = 0.3 Δx/c)
   double t_end = 150e-6;      // end of the run [s] (≈ 8 transits L/c)
   sph::Integrator integrator = sph::Integrator::leapfrog;  // bounded and 2nd order
@@ -173,17 +177,42 @@ inline std::pair<sph::Operator, sph::Operator> derivatives(const Config& cfg, co
 }
 
 // The assembled semi-discrete system of Eq. 13, built once (the particles do not move).
+inline bool is_riemann(const Config& cfg) { return cfg.method == "riemann"; }
+
+// Artificial viscosity (--viscosity α, Monaghan's idea for the linear bar on fixed particles):
+// the kick gains ν (v_,xx) over the pairs that approach each other, (v_J − v_I)(x_J − x_I) < 0,
+// ν = α h c / 6 (TrixiParticles' αhc/(2d + 4) in d = 1), v_,xx in the pair form of Eq. 12's
+// family, Σ_J 2 (v_J − v_I) |∂w_IJ/∂x| Δx_J / |x_J − x_I| (exact for quadratics on a uniform
+// interior). Each pair's term is symmetric with the cells as weights, so it only removes energy:
+// ν Σ_pairs 2|∂w/∂x| Δx_I Δx_J (v_J − v_I)²/r ≥ 0. Real particles only (no mirrors: no flux
+// through an end). With α = 0 none of it runs: the scheme is the one without, bit for bit.
+struct ViscousPair {
+  std::size_t I, J;
+  double k;  // ν · 2|∂w_IJ/∂x| / r_IJ, times Δx_J for I's rate and Δx_I for J's
+};
+
 class System {
  public:
   Config cfg;
   double c, dt;
   Vec x;                         // particle positions [m]
-  fast::Operator A_v, A_sigma;   // D_σ/ρ and E·D_v: the whole per-step work
-  double omega_bound;            // Gershgorin: every frequency ω ≤ √(‖D_σ/ρ‖∞ ‖E D_v‖∞)
+  fast::Operator A_v, A_sigma;   // D_σ/ρ and E·D_v: the whole per-step work (not for riemann)
+  double omega_bound = 0;        // Gershgorin: every frequency ω ≤ √(‖D_σ/ρ‖∞ ‖E D_v‖∞)
   mutable double sigma_max = 0;  // max |σ| as the last drift left it (nan if any is not finite)
+  std::vector<ViscousPair> viscous;  // --viscosity > 0 only
+  Vec cells;                          // Δx_I (the viscosity's weights)
+  std::unique_ptr<riemann::Acoustic> upwind;  // --method riemann
 
   explicit System(const Config& cfg_)
       : cfg(cfg_), c(wave_speed(cfg_)), dt(time_step(cfg_)), x(cfg_.layout.on(0, cfg_.L, cfg_.n)) {
+    if (cfg.viscosity > 0) viscous_pairs();
+    if (is_riemann(cfg)) {  // no operator: faces between neighbours (riemann.hpp)
+      const Config& C = cfg;
+      upwind = std::make_unique<riemann::Acoustic>(x, cfg.rho, cfg.E, riemann::limiter_named(cfg.limiter),
+                                                   [&C](double t) { return p(C, t); });
+      sigma_max = NAN;  // the level scans σ itself
+      return;
+    }
     // One operator at a time, each kept only in its fast form: at 10⁶ particles a full operator
     // is 48 MB, so the peak holds one of them, not two.
     sph::Operator D = derivative(cfg, x, Field::sigma);
@@ -198,11 +227,34 @@ class System {
   System(const System&) = delete;  // fields() refers to *this
   System& operator=(const System&) = delete;
 
+  void viscous_pairs() {
+    const sph::Particles P(x, cfg.h_ratio * spacing(cfg), cfg.kernel);
+    const double nu = cfg.viscosity * P.h * c / 6;
+    cells = P.dx;
+    for (std::size_t I = 0; I < x.size(); ++I)
+      for (std::size_t J = I + 1; J < P.neighbours(I).second; ++J)
+        viscous.push_back({I, J, nu * 2 * std::abs(P.dw_dx(I, J)) / (x[J] - x[I])});
+  }
+  // v += a ν v_,xx over the approaching pairs (from the v the kick starts with).
+  void viscous_kick(double a, Vec& v) const {
+    thread_local Vec dv;
+    dv.assign(v.size(), 0);
+    for (const ViscousPair& q : viscous) {
+      const double dvel = v[q.J] - v[q.I];
+      if (dvel >= 0) continue;  // x_J > x_I: approaching when v_J < v_I
+      dv[q.I] += q.k * cells[q.J] * dvel, dv[q.J] -= q.k * cells[q.I] * dvel;
+    }
+    for (std::size_t I = 0; I < v.size(); ++I) v[I] += a * dv[I];
+  }
+
   // Eq. 13 as sph::march takes it: p = v, q = σ; the kick v += a·σ_,x/ρ with σ(0) = p(t)
   // entering the mirrors, the drift σ += a·E v_,x; the end particles carry the data (Eq. 14–15).
   sph::TwoFields fields() const {
     sph::TwoFields S;
-    S.kick = [this](double t, const Vec& sigma, double a, Vec& v) { A_v.apply_add(sigma, v, a, p(cfg, t), 0); };
+    S.kick = [this](double t, const Vec& sigma, double a, Vec& v) {
+      if (!viscous.empty()) viscous_kick(a, v);
+      A_v.apply_add(sigma, v, a, p(cfg, t), 0);
+    };
     S.drift = [this](double, const Vec& v, double a, Vec& sigma) { sigma_max = A_sigma.apply_add_max(v, sigma, a, 0, 0); };
     S.fix_p = [](double, Vec& v) { v.back() = 0; };                     // fixed at x = L
     S.fix_q = [this](double t, Vec& sigma) { sigma[0] = p(cfg, t); };  // σ(0, t) = p(t)
@@ -233,7 +285,7 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
   const Config& cfg = S.cfg;  // 1. The state at rest (σ_1 = p(0): the pulse starts at t = 0).
   const std::size_t N = cfg.n;
   Vec v(N, 0), sigma(N, 0);
-  sigma[0] = p(cfg, 0);
+  if (!is_riemann(cfg)) sigma[0] = p(cfg, 0);  // riemann: p enters through the face at x = 0
   Result R;
   R.x = S.x, R.dt = S.dt;
   // 2. The probe: linear interpolation between the particles i and i + 1 around it.
@@ -244,7 +296,7 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
   for (double ts : cfg.snapshots) snap_steps.push_back(std::min(steps, std::size_t(std::llround(std::max(0.0, ts) / S.dt))));
   double err = 0, err_modal = 0, norm = 0, energy_after_pulse = 0;
   const double limit = cfg.blowup * std::abs(cfg.p0);
-  const bool staggered = cfg.integrator == sph::Integrator::leapfrog;
+  const bool staggered = cfg.integrator == sph::Integrator::leapfrog && !is_riemann(cfg);
   std::vector<Snapshot> pending;  // leapfrog: v^n is the mean of v^{n−1/2} and v^{n+1/2}
   // 3. March; at each level n = 0..steps check for growth, record the probe and the snapshots.
   const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_) {
@@ -280,7 +332,14 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
     if (on_level) on_level(n);
     return true;
   };
-  sph::march(cfg.integrator, S.fields(), 0, S.dt, steps, v, sigma, level);
+  if (S.upwind) {  // riemann: three-stage Runge–Kutta steps, each level after its step
+    for (std::size_t n = 0; level(n, double(n) * S.dt, v, sigma) && n < steps; ++n) {
+      S.upwind->step(double(n) * S.dt, S.dt, v, sigma);
+      if (!S.viscous.empty()) S.viscous_kick(S.dt, v);
+    }
+  } else {
+    sph::march(cfg.integrator, S.fields(), 0, S.dt, steps, v, sigma, level);
+  }
   if (!R.blew_up)
     for (Snapshot& s : pending) s.v = v, R.snapshots.push_back(std::move(s));  // the last level: v is complete
   R.l1 = norm > 0 ? err / norm : 0;

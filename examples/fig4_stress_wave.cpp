@@ -34,6 +34,7 @@
 //   --field FILE:  t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact   (the whole bar at t = T/2 + k·L/(2c),
 //                  T the pulse length, k = 0, 1, …: the step nearest each; v in m/s; with
 //                  --field-every K, every K-th step instead: one block of n rows per snapshot)
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <cstdio>
@@ -56,7 +57,8 @@ int main(int argc, char** argv) {
     double probe = cfg.probe;               // where the history is taken [m]
     long modes = cfg.modes;                 // fixed–free modes in the modal reference
     long every = 1;                         // write every K-th step
-    std::string integrator = "leapfrog", boundary = "ghost", method = "cspm", pulse = "square";
+    std::string integrator = "leapfrog", boundary = "ghost", method = "cspm", pulse = "square", limiter = cfg.limiter;
+    double viscosity = 0;
     std::string field, output = "out/fig4_stress_wave.csv";
     ex::Cli cli("fig4_stress_wave",
                 "Fig. 4: stress wave in an elastic bar (Eq. 13, Eq. 10), CSPM vs modal sum vs exact.\n"
@@ -72,9 +74,16 @@ int main(int argc, char** argv) {
                "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
     cli.choice("--boundary", boundary, {"paper", "ghost"},
                "ends: one-sided sums (paper) or mirror particles (sbp and sbp2 close their ends themselves and ignore this)");
-    cli.choice("--method", method, methods::dx_names(),
+    std::vector<std::string> method_names = methods::dx_names();
+    method_names.push_back("riemann");
+    cli.choice("--method", method, method_names,
                "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, "
-               "sbp2 = the same exact for quadratics (needs --h-ratio 2.5 or so)");
+               "sbp2 = the same exact for quadratics (needs --h-ratio 2.5 or so), riemann = the exact acoustic Riemann "
+               "flux between neighbours on a limited reconstruction (its own three-stage Runge-Kutta; no ringing)");
+    cli.choice("--limiter", limiter, {"minmod", "vanleer", "mc", "superbee", "none"},
+               "riemann: the slope limiter of its reconstruction (none: first order)");
+    cli.real("--viscosity", viscosity, 0, 100,
+             "alpha of an artificial viscosity nu = alpha h c / 6 on approaching pairs (0: none, the scheme bit for bit)");
     ex::EstimateFlags est;
     est.add(cli);
     cli.integer("--modes", modes, 0, 1000000, "fixed-free modes in the modal reference (0: none)");
@@ -96,6 +105,15 @@ int main(int argc, char** argv) {
                                                   : sph::Integrator::leapfrog;
     cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
     cfg.method = method, cfg.kernel = est.K(), cfg.layout = est.layout(cli);
+    cfg.limiter = limiter, cfg.viscosity = viscosity;
+    if (ex::given(argc, argv, "--limiter") && method != "riemann")
+      cli.error("--limiter is riemann's reconstruction: add --method riemann (or drop --limiter)");
+    if (method == "riemann")
+      for (const char* flag : {"--integrator", "--boundary"})
+        if (ex::given(argc, argv, flag))
+          cli.error(std::string(flag) + " does not apply to --method riemann (its own three-stage Runge-Kutta steps, "
+                    "its ends closed by their Riemann states): drop it");
+    if (method == "riemann") integrator = "ssp-rk3";
     const double c = bar::wave_speed(cfg), transit = cfg.L / c;
     if (field_every > 0 && field.empty()) cli.error("--field-every needs --field FILE");
     if (!field.empty() && field_every == 0)  // t = T/2 + k·L/(2c): the pulse whole, at mid-bar or overlapping an end
@@ -119,7 +137,9 @@ int main(int argc, char** argv) {
     const double N = double(cfg.n), levels = double(steps) + 1, snaps = double(cfg.snapshots.size());
     // The march, plus the modal reference at every level: about 25 ns a mode (square pulse; the
     // smooth one's closed form about 45), i.e. 3 or 5 of the estimate's 10-ns units.
-    work.particle_steps = N * double(steps) + (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
+    // (riemann: three stages of a few passes each, about 3 units a particle-step)
+    work.particle_steps = (cfg.method == "riemann" ? 3 : 1) * N * double(steps) +
+                          (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
     work.rows = levels / double(every) + snaps * N;
     work.bytes = ex::Work::csv_bytes(levels / double(every), 4);  // the history; the field on its own file system
     if (!field.empty()) work.other_outputs.push_back({field, ex::Work::csv_bytes(snaps * N, 6)});
@@ -131,7 +151,16 @@ int main(int argc, char** argv) {
     //    nothing and never over-estimates the limit; only a --cfl above it pays for the power
     //    iteration that finds the limit itself. Forward Euler has no stable step on a wave.
     const bar::System S(cfg);
-    if (cfg.integrator == sph::Integrator::euler) {
+    if (bar::is_riemann(cfg)) {
+      // SSP-RK3 with a limited reconstruction makes no new extrema while c·Δt ≤ ½ H_I in every
+      // reconstructed cell (its forward Euler step's bound, and the method's SSP coefficient is
+      // 1); the two end cells are not reconstructed (first order: c·Δt ≤ H there, always met).
+      const double smallest = *std::min_element(S.upwind->H.begin() + 1, S.upwind->H.end() - 1);
+      if (cfg.cfl * bar::spacing(cfg) > 0.5 * smallest * (1 + 1e-12))
+        std::fprintf(stderr, "fig4_stress_wave: note: c*dt = %.3g of the smallest cell (%.3g dx): above 1/2 the "
+                     "limiter's no-new-extrema bound may not hold there\n", cfg.cfl * bar::spacing(cfg) / smallest,
+                     smallest / bar::spacing(cfg));
+    } else if (cfg.integrator == sph::Integrator::euler) {
       std::fprintf(stderr, "fig4_stress_wave: warning: forward Euler grows on an undamped wave for every dt (its "
                            "stability region misses the imaginary axis), so --cfl %g will too; use --integrator "
                            "symplectic or leapfrog\n", cfg.cfl);
@@ -174,7 +203,9 @@ int main(int argc, char** argv) {
     std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx, %s kernel, c*dt/dx = %g "
                  "(dt = %.4g ns), %s, %s ends, %s\n", cfg.probe, pulse.c_str(), cfg.n, cfg.layout.describe().c_str(),
                  cfg.h_ratio, cfg.kernel.name, cfg.cfl, R.dt * 1e9, integrator.c_str(),
-                 methods::own_ends(method) ? "summation-by-parts" : boundary.c_str(), method.c_str());
+                 methods::own_ends(method) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : boundary.c_str(),
+                 (method + (method == "riemann" ? " (" + limiter + ")" : "") +
+                  (viscosity > 0 ? ", viscosity alpha = " + ex::fmt(viscosity, 6) : "")).c_str());
     std::fprintf(r, "  %zu steps to t = %.4g us (%.2f transits L/c)\n", R.steps, R.t.back() * 1e6,
                  R.t.back() / transit);
     std::fprintf(r, "  relative L1 error at the probe against the method of images (all steps):\n");
