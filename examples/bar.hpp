@@ -163,9 +163,16 @@ struct Modal {
 // operator for both.
 enum class Field { sigma, v };
 inline bool one_operator(const Config& cfg) { return cfg.boundary == Boundary::paper || methods::own_ends(cfg.method); }
-inline sph::Operator derivative(const Config& cfg, const Vec& x, Field f) {
+inline sph::Operator derivative(const Config& cfg, const Vec& x, Field f, Vec* norm = nullptr) {
   const sph::Builder D = methods::dx_builder(cfg.method);
   const double h = cfg.h_ratio * spacing(cfg);
+  if (methods::own_ends(cfg.method)) {  // the operator and its norm H, from one construction
+    const sph::Particles P(x, h, cfg.kernel);
+    methods::SBP S = cfg.method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);
+    if (norm) *norm = std::move(S.H);
+    return std::move(S.D);
+  }
+  if (norm) *norm = sph::Particles(x, h, cfg.kernel).dx;  // the cells
   if (one_operator(cfg)) return D(sph::Particles(x, h, cfg.kernel));
   using sph::Reflect;
   return f == Field::sigma ? methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, Reflect::odd, Reflect::even)
@@ -202,6 +209,10 @@ class System {
   std::vector<ViscousPair> viscous;  // --viscosity > 0 only
   Vec cells;                          // Δx_I (the viscosity's weights)
   std::unique_ptr<riemann::Acoustic> upwind;  // --method riemann
+  // The energy ledger (run): the norm of the energy ½ Σ H (ρv² + σ²/E) (sbp's H, the cells
+  // otherwise), and how p enters each row of the kick: its coefficient of σ_1 (= p) plus its
+  // datum weight bL (mirrors), row by row from the first.
+  Vec norm, p_weight;
 
   explicit System(const Config& cfg_)
       : cfg(cfg_), c(wave_speed(cfg_)), dt(time_step(cfg_)), x(cfg_.layout.on(0, cfg_.L, cfg_.n)) {
@@ -210,14 +221,19 @@ class System {
       const Config& C = cfg;
       upwind = std::make_unique<riemann::Acoustic>(x, cfg.rho, cfg.E, riemann::limiter_named(cfg.limiter),
                                                    [&C](double t) { return p(C, t); });
+      norm = upwind->H;
       sigma_max = NAN;  // the level scans σ itself
       return;
     }
     // One operator at a time, each kept only in its fast form: at 10⁶ particles a full operator
     // is 48 MB, so the peak holds one of them, not two.
-    sph::Operator D = derivative(cfg, x, Field::sigma);
+    sph::Operator D = derivative(cfg, x, Field::sigma, &norm);
     const double g_v = sph::gershgorin_bound(D.scale(1 / cfg.rho));
     A_v = fast::Operator(D);
+    // (the rows that can read σ_1 lie within a window's width of it; an end row's window may
+    // start past it, as when its coefficient of σ_1 vanishes)
+    for (std::size_t I = 0; I < std::min(D.rows(), 2 * D.width + D.bL.size()); ++I)
+      p_weight.push_back((D.first[I] == 0 ? D.c[I * D.width] : 0) + (I < D.bL.size() ? D.bL[I] : 0));
     if (!one_operator(cfg)) D = sph::Operator(), D = derivative(cfg, x, Field::v);  // the first freed before
     D.scale(one_operator(cfg) ? cfg.rho * cfg.E : cfg.E);                          // D_v·E
     const double g_sigma = sph::gershgorin_bound(D);
@@ -273,6 +289,11 @@ struct Result {
   double l1 = 0, l1_modal = 0;   // Σ|σ − σ_exact| / Σ|σ_exact| over the levels (modal: its own)
   double max_probe = 0;          // largest |σ| at the probe [Pa] (exact: |p0|)
   double max_bar = 0;            // largest |σ| anywhere on the bar [Pa] (exact: 2|p0|, fixed end)
+  // The energy ledger (leapfrog and riemann; docs/findings.md, finding 9), per unit area [J/m²]:
+  // energy at the start and the end, the work done on the bar through its ends, the energy the
+  // scheme removed (work − change), and the least removed in one step (< 0: the step made some).
+  bool ledger = false, energy_grew = false;  // energy_grew: stopped by the ledger's guard
+  double energy_start = 0, energy_end = 0, work = 0, dissipated = 0, least_step = INFINITY;
   bool blew_up = false;          // the run stopped at the first sign of growth
   std::size_t blowup_step = 0;   // the level at which |σ| > blowup·|p0| or not finite (forward
   double blowup_time = 0;        // Euler: or the energy 1.5 times its value after the pulse) [s]
@@ -298,6 +319,47 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
   const double limit = cfg.blowup * std::abs(cfg.p0);
   const bool staggered = cfg.integrator == sph::Integrator::leapfrog && !is_riemann(cfg);
   std::vector<Snapshot> pending;  // leapfrog: v^n is the mean of v^{n−1/2} and v^{n+1/2}
+  // The energy ledger. Leapfrog (staggered: at level n ≥ 1 v is v^{n−½}) changes the modified
+  // energy E^n = ρ/2 Σ H v^{n−½} v^{n+½} + Σ H (σ^n)²/(2E) by exactly the work of the datum,
+  //   E^{n+1} − E^n = Δt ρ/2 (p^n + p^{n+1}) Σ_I H_I w_I v_I^{n+½} + H_1 ((p^{n+1})² − (p^n)²)/(2E),
+  // w_I how p enters row I of the kick (its coefficient of σ_1 = p, plus the mirrors' datum
+  // weight), for any scheme whose rows are skew in H away from the data, ρ H A_v = −(H A_σ)ᵀ/E
+  // on the columns σ_2 … σ_N and the rows v_1 … v_{N−1} (summation by parts: sbp, sbp2 on any
+  // layout, the mirrors on a uniform one; σ_1's own row, replaced by p, cancels out of the sum).
+  // What the ledger calls dissipated is that work minus the change: zero to round-off for those
+  // schemes, > 0 for viscosity. For a scheme not skew in H (the paper's ends, cspm or fd off the
+  // lattice) the number is only the energy's departure from the work, of either sign: H is not
+  // what such a scheme keeps. A growth shows anyway, as an energy far beyond the work: every
+  // 32nd level (every level with viscosity or riemann) the run stops once the energy exceeds
+  // twice the energy at the start plus the work done so far (the guard of the square pulse
+  // with the paper's ends, which peaks at 8 GPa by 78 µs, below the 10 GPa amplitude test).
+  // riemann: E = ½ Σ H (ρv² + σ²/E) at each level and the work its own quadrature of p's power.
+  const bool ledger_lf = staggered, ledger_rk = is_riemann(cfg);
+  const bool per_step = ledger_rk || (ledger_lf && !S.viscous.empty());  // the least step's too
+  R.ledger = ledger_lf || ledger_rk;
+  double energy_prev = 0, step_work = 0;
+  Vec w;  // leapfrog: v^{n+½} from v^{n−½}
+  const double* H = S.norm.data();
+  const auto energy_leapfrog = [&](const Vec& v_half, const Vec& sig, double t) {
+    w = v_half;
+    if (!S.viscous.empty()) S.viscous_kick(S.dt, w);
+    S.A_v.apply_add(sig, w, S.dt, p(cfg, t), 0);
+    w.back() = 0;
+    double e = 0;
+    for (std::size_t I = 0; I < N; ++I) e += H[I] * (0.5 * cfg.rho * v_half[I] * w[I] + sig[I] * sig[I] / (2 * cfg.E));
+    return e;
+  };
+  const auto energy_plain = [&](const Vec& v_, const Vec& sig) {
+    double e = 0;
+    for (std::size_t I = 0; I < N; ++I) e += H[I] * (0.5 * cfg.rho * v_[I] * v_[I] + sig[I] * sig[I] / (2 * cfg.E));
+    return e;
+  };
+  const auto work_leapfrog = [&](const Vec& v_half, double t0, double t1) {  // the step t0 → t1
+    const double p0 = p(cfg, t0), p1 = p(cfg, t1);
+    double response = 0;
+    for (std::size_t I = 0; I < S.p_weight.size(); ++I) response += H[I] * S.p_weight[I] * v_half[I];
+    return S.dt * cfg.rho / 2 * (p0 + p1) * response + H[0] * (p1 * p1 - p0 * p0) / (2 * cfg.E);
+  };
   // 3. March; at each level n = 0..steps check for growth, record the probe and the snapshots.
   const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_) {
     for (Snapshot& s : pending) {  // leapfrog's v^n, now that v^{n+1/2} is here
@@ -320,6 +382,30 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
       grown = energy > 1.5 * energy_after_pulse;
     }
     if (grown) return R.blew_up = true, R.blowup_step = n, R.blowup_time = t, false;
+    if (R.ledger) {  // the energy ledger (above)
+      double energy = NAN, W = 0;
+      if (ledger_rk) {
+        energy = energy_plain(v_, sigma_), W = step_work, step_work = 0;
+      } else if (n == 0) {  // E⁰: v^{±½} = ±(Δt/2) g, g = A_v σ⁰ + bL p⁰ (v⁰ = 0)
+        Vec g(N, 0);
+        S.A_v.apply_add(sigma_, g, 1, p(cfg, t), 0);
+        g.back() = 0;
+        energy = 0;
+        for (std::size_t I = 0; I < N; ++I) energy += H[I] * (-0.5 * cfg.rho * S.dt * S.dt / 4 * g[I] * g[I] + sigma_[I] * sigma_[I] / (2 * cfg.E));
+      } else {
+        W = work_leapfrog(v_, t - S.dt, t);
+        if (per_step || n == steps || n % 32 == 0) energy = energy_leapfrog(v_, sigma_, t);
+      }
+      if (n == 0) R.energy_start = energy_prev = energy;
+      R.work += W;
+      if (n > 0 && energy == energy) {
+        if (per_step) R.least_step = std::min(R.least_step, W - (energy - energy_prev));
+        energy_prev = energy;
+        if (energy > 2 * (std::abs(R.energy_start) + std::max(R.work, 0.0)))
+          return R.blew_up = true, R.energy_grew = true, R.blowup_step = n, R.blowup_time = t, false;
+      }
+      if (n == steps) R.energy_end = energy, R.dissipated = R.work - (R.energy_end - R.energy_start);
+    }
     R.max_bar = std::max(R.max_bar, largest);
     const double s = (1 - theta) * sigma_[i] + theta * sigma_[i + 1], s_exact = sigma_images(cfg, cfg.probe, t);
     R.t.push_back(t), R.sigma.push_back(s), R.sigma_exact.push_back(s_exact);
@@ -334,7 +420,7 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
   };
   if (S.upwind) {  // riemann: three-stage Runge–Kutta steps, each level after its step
     for (std::size_t n = 0; level(n, double(n) * S.dt, v, sigma) && n < steps; ++n) {
-      S.upwind->step(double(n) * S.dt, S.dt, v, sigma);
+      S.upwind->step(double(n) * S.dt, S.dt, v, sigma, &step_work);
       if (!S.viscous.empty()) S.viscous_kick(S.dt, v);
     }
   } else {

@@ -176,9 +176,11 @@ int main(int argc, char** argv) {
     const bar::Result R = bar::run(S, steps, [&](std::size_t k) { shown.tick(double(k)); });
     if (R.blew_up) {
       std::fprintf(stderr,
-                   "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): |sigma| above %g GPa, "
-                   "not finite, or (forward Euler) the energy 1.5 times its value after the pulse.\nLikely cause: %s\n",
-                   R.blowup_step, R.blowup_time * 1e6, cfg.blowup * std::abs(cfg.p0) * 1e-9,
+                   "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): %s.\nLikely cause: %s\n",
+                   R.blowup_step, R.blowup_time * 1e6,
+                   R.energy_grew ? "the energy passed twice the work done on the bar (the energy ledger)"
+                                 : ("|sigma| above " + ex::fmt(cfg.blowup * std::abs(cfg.p0) * 1e-9, 6) +
+                                    " GPa, not finite, or (forward Euler) the energy 1.5 times its value after the pulse").c_str(),
                    bar::blowup_cause(cfg).c_str());
       throw ex::Exit{3};
     }
@@ -214,6 +216,15 @@ int main(int argc, char** argv) {
     std::fprintf(r, "  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
                  "at the fixed end)\n", R.max_probe * 1e-9, std::abs(cfg.p0) * 1e-9, R.max_bar * 1e-9,
                  2 * std::abs(cfg.p0) * 1e-9);
+    if (R.ledger) {  // the energy per unit area of the bar's section [J/m^2] (bar::run, finding 9)
+      const double scale = std::max({std::abs(R.work), R.energy_start, R.energy_end});
+      std::fprintf(r, "  energy [J/m^2]: %.6g at the start, %.6g at the end; work through the ends %.6g; dissipated "
+                   "(work - change) %.6g = %.3g of the work%s\n", R.energy_start, R.energy_end, R.work, R.dissipated,
+                   scale > 0 ? R.dissipated / scale : 0.0,
+                   R.least_step < INFINITY ? (", least in one step " + ex::fmt(R.least_step / scale, 3) + " of it").c_str() : "");
+    } else {
+      std::fprintf(r, "  energy ledger: leapfrog and riemann only (%s keeps no modified energy)\n", integrator.c_str());
+    }
     if (path != "-") std::fprintf(r, "wrote %s\n", path.c_str());
     if (!field_path.empty() && field_path != "-") std::fprintf(r, "wrote %s\n", field_path.c_str());
   });

@@ -116,19 +116,23 @@ struct Acoustic {
 
   // One step of the three-stage SSP Runge–Kutta method from t (Shu and Osher):
   //   u1 = u + Δt L(u, t),  u2 = ¾u + ¼(u1 + Δt L(u1, t + Δt)),  u = ⅓u + ⅔(u2 + Δt L(u2, t + Δt/2)).
-  void step(double t, double dt, Vec& v, Vec& sigma) const {
+  // work, when given, gains the work of p over the step by the method's own quadrature of the
+  // stages' powers, Δt (P_0 + P_1 + 4 P_2)/6.
+  void step(double t, double dt, Vec& v, Vec& sigma, double* work = nullptr) const {
     const std::size_t N = x.size();
     thread_local Vec v1, s1, v2, s2, dv, ds;
-    rates(t, v, sigma, dv, ds);
+    double P0 = 0, P1 = 0, P2 = 0;
+    rates(t, v, sigma, dv, ds, &P0);
     v1.resize(N), s1.resize(N);
     for (std::size_t I = 0; I < N; ++I) v1[I] = v[I] + dt * dv[I], s1[I] = sigma[I] + dt * ds[I];
-    rates(t + dt, v1, s1, dv, ds);
+    rates(t + dt, v1, s1, dv, ds, &P1);
     v2.resize(N), s2.resize(N);
     for (std::size_t I = 0; I < N; ++I)
       v2[I] = 0.75 * v[I] + 0.25 * (v1[I] + dt * dv[I]), s2[I] = 0.75 * sigma[I] + 0.25 * (s1[I] + dt * ds[I]);
-    rates(t + dt / 2, v2, s2, dv, ds);
+    rates(t + dt / 2, v2, s2, dv, ds, &P2);
     for (std::size_t I = 0; I < N; ++I)
       v[I] = (v[I] + 2 * (v2[I] + dt * dv[I])) / 3, sigma[I] = (sigma[I] + 2 * (s2[I] + dt * ds[I])) / 3;
+    if (work) *work += dt * (P0 + P1 + 4 * P2) / 6;
   }
 
   // The energy ½ Σ H (ρv² + σ²/E) [J per unit area].

@@ -117,3 +117,38 @@ TEST_CASE("artificial viscosity: only removes energy, none at alpha = 0, and the
   }
   CHECK(last < 1.005e9);  // α = 2: at most 0.5 % over
 }
+
+TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm over 20 transits, dissipation >= 0 at every step for viscosity and riemann, and the guard stops the paper's ends") {
+  struct Case { const char* method; double h, jitter; };
+  for (const Case& c : {Case{"sbp", 1.2, 0}, Case{"sbp", 1.2, 0.45}, Case{"sbp2", 2.5, 0.45}, Case{"cspm", 1.2, 0}, Case{"fd", 1.2, 0}}) {
+    bar::Config cfg;
+    cfg.method = c.method, cfg.h_ratio = c.h, cfg.layout.jitter = c.jitter, cfg.layout.seed = 3, cfg.modes = 0, cfg.n = 201;
+    cfg.t_end = 20 * cfg.L / bar::wave_speed(cfg);
+    const bar::Result R = bar::run(cfg);
+    CAPTURE(c.method); CAPTURE(c.jitter);
+    REQUIRE_FALSE(R.blew_up);
+    REQUIRE(R.ledger);
+    CHECK(std::abs(R.dissipated) <= 1e-10 * R.work);
+    CHECK(R.energy_end == doctest::Approx(R.energy_start + R.work).epsilon(1e-10));
+  }
+  // Dissipative: the energy removed by every step is >= 0 (to round-off of the work), and in all
+  // a few per cent of the work.
+  for (const char* m : {"riemann", "viscosity"}) {
+    bar::Config cfg;
+    cfg.modes = 0, cfg.n = 201, cfg.layout.jitter = 0.3, cfg.layout.seed = 2;
+    if (std::string(m) == "riemann") cfg.method = "riemann";
+    else cfg.method = "sbp", cfg.viscosity = 1;
+    const bar::Result R = bar::run(cfg);
+    CAPTURE(m);
+    REQUIRE_FALSE(R.blew_up);
+    CHECK(R.least_step >= -1e-12 * R.work);
+    CHECK(R.dissipated > 0.01 * R.work);
+  }
+  // The paper's one-sided ends: the amplitude stays below the 10 GPa test up to 78 µs (it peaks
+  // near 8), but the energy passes twice the work done much earlier.
+  bar::Config paper;
+  paper.boundary = bar::Boundary::paper, paper.t_end = 78e-6, paper.modes = 0;
+  const bar::Result R = bar::run(paper);
+  CHECK(R.blew_up);
+  CHECK(R.energy_grew);
+}
