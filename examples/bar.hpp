@@ -60,6 +60,7 @@ struct Config {
   sph::Kernel kernel = sph::cubic;  // Eq. 4
   std::string method = "cspm";      // σ_,x and v_,x: Eq. 10, another of methods::dx_names(), or "riemann"
   std::string limiter = "mc";       // riemann: its slope limiter (riemann.hpp)
+  bool primitive = false;           // riemann: limit σ and v instead of σ ∓ ρc v (riemann.hpp)
   double viscosity = 0;             // α of the artificial viscosity (System::viscous_pairs); 0: none
   double cfl = 0.3;           // c·Δt/Δx (the paper's Δt = 0.3 Δx/c)
   double t_end = 150e-6;      // end of the run [s] (≈ 8 transits L/c)
@@ -221,6 +222,7 @@ class System {
       const Config& C = cfg;
       upwind = std::make_unique<riemann::Acoustic>(x, cfg.rho, cfg.E, riemann::limiter_named(cfg.limiter),
                                                    [&C](double t) { return p(C, t); });
+      upwind->primitive = cfg.primitive;
       norm = upwind->H;
       sigma_max = NAN;  // the level scans σ itself
       return;

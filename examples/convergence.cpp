@@ -24,10 +24,14 @@
 // The virtual points are as many as cover the support beyond each end.
 //
 // The scenes of Figs. 4–5, with their default parameters and N − 1 doubling:
-//   Fig. 4 (bar, from N = 51): Eq. 10 with mirror ends (cspm_ghost) and the two
+//   Fig. 4 (bar, from N = 51): Eq. 10 with mirror ends (cspm_ghost), the two
 //     summation-by-parts operators, which close their own ends (sbp, and sbp2 at h = 2.5 Δx,
-//     fig4_stress_wave --method sbp|sbp2), for the paper's square pulse (fig4) and the smooth one
-//     (fig4s, --pulse smooth: there the orders show):
+//     fig4_stress_wave --method sbp|sbp2), and the Riemann flux (riemann: the mc limiter;
+//     riemann_superbee; riemann_first, no reconstruction: --method riemann --limiter ...), for
+//     the paper's square pulse (fig4) and the smooth one (fig4s, --pulse smooth: there the
+//     orders show). On the square pulse theory gives order ½ in L1 for a scheme that does not
+//     dissipate or is first order, about ⅔ with a limiter, up to 1 with a compressive one
+//     (superbee), which in turn loses order on the smooth pulse: judge a method on both.
 //     "probe", the relative L1 error of σ at mid-bar over the whole history (the figure's
 //     measure), and at the last time the relative L1 error of σ over the particles within the
 //     support of an end ("near_ends") and over the rest ("interior"). The square pulse is
@@ -158,6 +162,11 @@ Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, co
   cfg.n = n, cfg.modes = 0, cfg.snapshots = {cfg.t_end}, cfg.pulse = pulse;
   cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.method = method;
   if (method == "sbp2") cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
+  if (method.rfind("riemann", 0) == 0) {  // riemann (mc), riemann_superbee, riemann_first (no reconstruction)
+    cfg.method = "riemann";
+    if (method == "riemann_first") cfg.limiter = "none";
+    else if (method != "riemann") cfg.limiter = method.substr(8);
+  }
   const bar::Result R = bar::run(cfg);
   if (R.blew_up || R.snapshots.empty()) return {{"probe", INFINITY}, {"near_ends", INFINITY}, {"interior", INFINITY}};
   const bar::Snapshot& S = R.snapshots.back();
@@ -292,12 +301,14 @@ int main(int argc, char** argv) {
       };
       // fig4: the paper's square pulse; fig4s: the smooth one (fig4_stress_wave --pulse smooth).
       for (bar::Pulse pulse : {bar::Pulse::square, bar::Pulse::smooth})
-        for (const char* method : {"cspm", "sbp", "sbp2"})
+        for (const char* method : {"cspm", "sbp", "sbp2", "riemann", "riemann_superbee", "riemann_first"})
           studies.push_back({pulse == bar::Pulse::square ? "fig4" : "fig4s",
                              std::string(method) == "cspm" ? "cspm_ghost" : method, 51, sl,
                              std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
                              [setup, method, pulse](std::size_t n) { return bar_errors(n, method, pulse, setup); },
-                             bar_cost});
+                             [bar_cost, method](std::size_t n) {  // riemann: three stages a step
+                               return (std::string(method).rfind("riemann", 0) == 0 ? 3 : 1) * bar_cost(n);
+                             }});
       rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");
       rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper, "cspm");
       rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");    // sbp twice, its own ends
@@ -361,7 +372,7 @@ int main(int argc, char** argv) {
       std::fprintf(rep, "Figs. 2-3 and 5: the largest error over seeds %u to %lu at each N\n", setup.layout.seed,
                    (unsigned long)(setup.layout.seed + seeds - 1));
     std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
-    std::fprintf(rep, "%-5s %-13s %-12s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
+    std::fprintf(rep, "%-5s %-16s %-12s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
                  "method", "region", "N", "error", "N", "error");
     ex::Progress shown(work.particle_steps, progress);
     double done = 0;
@@ -384,7 +395,7 @@ int main(int argc, char** argv) {
         }
       }
       for (const auto& [region, errs] : rows) {
-        std::fprintf(rep, "%-5s %-13s %-12s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
+        std::fprintf(rep, "%-5s %-16s %-12s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
                      region.c_str(), st.n0, errs.front(), n_last, errs.back());
         std::size_t g = 0, n_grew = st.n0;  // the first level that grew, and its N
         while (g < errs.size() && !std::isinf(errs[g])) ++g, n_grew = 2 * n_grew - 1;

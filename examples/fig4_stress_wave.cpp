@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
                "flux between neighbours on a limited reconstruction (its own three-stage Runge-Kutta; no ringing)");
     cli.choice("--limiter", limiter, {"minmod", "vanleer", "mc", "superbee", "none"},
                "riemann: the slope limiter of its reconstruction (none: first order)");
+    std::string variables = "characteristic";
+    cli.choice("--variables", variables, {"characteristic", "primitive"},
+               "riemann: limit sigma -+ rho c v (characteristic) or sigma and v apart (primitive: the wrong ones, to compare)");
     cli.real("--viscosity", viscosity, 0, 100,
              "alpha of an artificial viscosity nu = alpha h c / 6 on approaching pairs (0: none, the scheme bit for bit)");
     ex::EstimateFlags est;
@@ -105,9 +108,10 @@ int main(int argc, char** argv) {
                                                   : sph::Integrator::leapfrog;
     cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
     cfg.method = method, cfg.kernel = est.K(), cfg.layout = est.layout(cli);
-    cfg.limiter = limiter, cfg.viscosity = viscosity;
-    if (ex::given(argc, argv, "--limiter") && method != "riemann")
-      cli.error("--limiter is riemann's reconstruction: add --method riemann (or drop --limiter)");
+    cfg.limiter = limiter, cfg.viscosity = viscosity, cfg.primitive = variables == "primitive";
+    for (const char* flag : {"--limiter", "--variables"})
+      if (ex::given(argc, argv, flag) && method != "riemann")
+        cli.error(std::string(flag) + " is riemann's reconstruction: add --method riemann (or drop " + flag + ")");
     if (method == "riemann")
       for (const char* flag : {"--integrator", "--boundary"})
         if (ex::given(argc, argv, flag))
@@ -207,6 +211,7 @@ int main(int argc, char** argv) {
                  cfg.h_ratio, cfg.kernel.name, cfg.cfl, R.dt * 1e9, integrator.c_str(),
                  methods::own_ends(method) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : boundary.c_str(),
                  (method + (method == "riemann" ? " (" + limiter + ")" : "") +
+                  (method == "riemann" && cfg.primitive ? ", primitive variables" : "") +
                   (viscosity > 0 ? ", viscosity alpha = " + ex::fmt(viscosity, 6) : "")).c_str());
     std::fprintf(r, "  %zu steps to t = %.4g us (%.2f transits L/c)\n", R.steps, R.t.back() * 1e6,
                  R.t.back() / transit);

@@ -72,11 +72,16 @@ inline double slope(Limiter L, double sm, double sp, double central) {
   return 0;
 }
 
-// The semi-discrete scheme on fixed particles.
+// The semi-discrete scheme on fixed particles. primitive: limit σ and v themselves instead of
+// a and b (the faces still solve the same Riemann problem) — the wrong variables, kept to show
+// why: a front carries a jump in both σ and v, tied by σ = ∓Zv; limited apart, each slope is
+// cut where the other's is not, and the pair a face sees is no longer one wave (docs/findings.md,
+// finding 9, measures the overshoot that makes).
 struct Acoustic {
   Vec x, H;            // positions and cells [m]
   double rho, E, Z;    // density, Young's modulus, impedance ρc
   Limiter limiter;
+  bool primitive = false;
   std::function<double(double)> p;  // the stress applied at x = 0 at time t [Pa]
 
   Acoustic(const Vec& positions, double rho_, double E_, Limiter L, std::function<double(double)> p_)
@@ -91,7 +96,9 @@ struct Acoustic {
     const std::size_t N = x.size();
     thread_local Vec a, b, sa, sb, fs, fv;
     a.resize(N), b.resize(N), sa.assign(N, 0), sb.assign(N, 0), fs.resize(N + 1), fv.resize(N + 1);
-    for (std::size_t I = 0; I < N; ++I) a[I] = sigma[I] - Z * v[I], b[I] = sigma[I] + Z * v[I];
+    // (primitive: a and b hold σ and Z v while their slopes are limited)
+    for (std::size_t I = 0; I < N; ++I)
+      a[I] = primitive ? sigma[I] : sigma[I] - Z * v[I], b[I] = primitive ? Z * v[I] : sigma[I] + Z * v[I];
     for (std::size_t I = 1; I + 1 < N; ++I) {
       const double dl = x[I] - x[I - 1], dr = x[I + 1] - x[I], dc = x[I + 1] - x[I - 1];
       sa[I] = slope(limiter, (a[I] - a[I - 1]) / dl, (a[I + 1] - a[I]) / dr, (a[I + 1] - a[I - 1]) / dc);
@@ -99,13 +106,18 @@ struct Acoustic {
     }
     for (std::size_t I = 0; I + 1 < N; ++I) {  // the face between I and I + 1, at their midpoint
       const double X = 0.5 * (x[I] + x[I + 1]);
-      const double aL = a[I] + sa[I] * (X - x[I]);          // a, carried right: from the left
-      const double bR = b[I + 1] + sb[I + 1] * (X - x[I + 1]);  // b, carried left: from the right
+      double aL = a[I] + sa[I] * (X - x[I]);          // a, carried right: from the left
+      double bR = b[I + 1] + sb[I + 1] * (X - x[I + 1]);  // b, carried left: from the right
+      if (primitive) {  // σ and Zv on each side, then a from the left state and b from the right
+        const double sL = a[I] + sa[I] * (X - x[I]), zL = b[I] + sb[I] * (X - x[I]);
+        const double sR = a[I + 1] + sa[I + 1] * (X - x[I + 1]), zR = b[I + 1] + sb[I + 1] * (X - x[I + 1]);
+        aL = sL - zL, bR = sR + zR;
+      }
       fs[I + 1] = 0.5 * (aL + bR), fv[I + 1] = (bR - aL) / (2 * Z);
     }
-    const double p0 = p(t);
-    fs[0] = p0, fv[0] = (b[0] - p0) / Z;  // x = 0: σ prescribed, b arrives from the bar
-    fs[N] = a[N - 1], fv[N] = 0;          // x = L: fixed, a arrives from the bar
+    const double p0 = p(t), b1 = sigma[0] + Z * v[0], aN = sigma[N - 1] - Z * v[N - 1];
+    fs[0] = p0, fv[0] = (b1 - p0) / Z;  // x = 0: σ prescribed, b arrives from the bar
+    fs[N] = aN, fv[N] = 0;              // x = L: fixed, a arrives from the bar
     v_dot.resize(N), sigma_dot.resize(N);
     for (std::size_t I = 0; I < N; ++I) {
       v_dot[I] = (fs[I + 1] - fs[I]) / (rho * H[I]);
