@@ -57,19 +57,19 @@ inline Limiter limiter_named(const std::string& s) {
   throw std::invalid_argument("unknown limiter '" + s + "' (minmod, vanleer, mc, superbee, none)");
 }
 
-inline double minmod(double a, double b) { return a * b <= 0 ? 0 : std::abs(a) < std::abs(b) ? a : b; }
-inline double slope(Limiter L, double sm, double sp, double central) {
-  switch (L) {
-    case Limiter::minmod: return minmod(sm, sp);
-    case Limiter::vanleer: return sm * sp <= 0 ? 0 : 2 * sm * sp / (sm + sp);
-    case Limiter::mc: return minmod(central, minmod(2 * sm, 2 * sp));
-    case Limiter::superbee: {
-      const double s1 = minmod(2 * sm, sp), s2 = minmod(sm, 2 * sp);
-      return std::abs(s1) > std::abs(s2) ? s1 : s2;
-    }
-    case Limiter::none: return 0;
+// The limiters, as compile-time choices (the per-particle loop below is instantiated for each).
+// minmod(a, b) written without branches: ½(sign a + sign b)·min(|a|, |b|).
+inline double minmod(double a, double b) { return 0.5 * (std::copysign(1.0, a) + std::copysign(1.0, b)) * std::min(std::abs(a), std::abs(b)); }
+template <Limiter L>
+inline double slope(double sm, double sp, double central) {
+  if constexpr (L == Limiter::minmod) return minmod(sm, sp);
+  if constexpr (L == Limiter::vanleer) return sm * sp > 0 ? 2 * sm * sp / (sm + sp) : 0.0;
+  if constexpr (L == Limiter::mc) return minmod(central, minmod(2 * sm, 2 * sp));
+  if constexpr (L == Limiter::superbee) {
+    const double s1 = minmod(2 * sm, sp), s2 = minmod(sm, 2 * sp);
+    return std::abs(s1) > std::abs(s2) ? s1 : s2;
   }
-  return 0;
+  return 0.0;  // none
 }
 
 // The semi-discrete scheme on fixed particles. primitive: limit σ and v themselves instead of
@@ -87,63 +87,38 @@ struct Acoustic {
   Acoustic(const Vec& positions, double rho_, double E_, Limiter L, std::function<double(double)> p_)
       : x(positions), H(sph::Particles(positions, 1).dx), rho(rho_), E(E_), Z(std::sqrt(rho_ * E_)), limiter(L),
         p(std::move(p_)) {
-    if (x.size() < 3) throw std::invalid_argument("riemann: needs at least 3 particles");
+    const std::size_t N = x.size();
+    if (N < 3) throw std::invalid_argument("riemann: needs at least 3 particles");
+    // The geometry the loop needs, once: half gaps (a face at a midpoint lies half a gap from
+    // both particles), inverse gaps and inverse two-gap spans for the slopes, the rates' factors.
+    half_gap.resize(N - 1), inv_gap.resize(N - 1), inv_span.assign(N, 0), kv.resize(N), ks.resize(N);
+    for (std::size_t I = 0; I + 1 < N; ++I) half_gap[I] = (x[I + 1] - x[I]) / 2, inv_gap[I] = 1 / (x[I + 1] - x[I]);
+    for (std::size_t I = 1; I + 1 < N; ++I) inv_span[I] = 1 / (x[I + 1] - x[I - 1]);
+    for (std::size_t I = 0; I < N; ++I) kv[I] = 1 / (rho * H[I]), ks[I] = E / H[I];
   }
 
-  // The face states σ*, v* (N + 1 faces: 0 at x_1, I + 1 between I and I + 1, N at x_N), and the
-  // rates; power, when given, receives −σ*_0 v*_0, the work of p at x = 0 per unit time.
+  // The rates at t (the faces: 0 at x_1, I + 1 between I and I + 1, N at x_N, each solved as it
+  // is reached, in one pass); power, when given, receives −σ*_0 v*_0, the work of p at x = 0 per
+  // unit time.
   void rates(double t, const Vec& v, const Vec& sigma, Vec& v_dot, Vec& sigma_dot, double* power = nullptr) const {
-    const std::size_t N = x.size();
-    thread_local Vec a, b, sa, sb, fs, fv;
-    a.resize(N), b.resize(N), sa.assign(N, 0), sb.assign(N, 0), fs.resize(N + 1), fv.resize(N + 1);
-    // (primitive: a and b hold σ and Z v while their slopes are limited)
-    for (std::size_t I = 0; I < N; ++I)
-      a[I] = primitive ? sigma[I] : sigma[I] - Z * v[I], b[I] = primitive ? Z * v[I] : sigma[I] + Z * v[I];
-    for (std::size_t I = 1; I + 1 < N; ++I) {
-      const double dl = x[I] - x[I - 1], dr = x[I + 1] - x[I], dc = x[I + 1] - x[I - 1];
-      sa[I] = slope(limiter, (a[I] - a[I - 1]) / dl, (a[I + 1] - a[I]) / dr, (a[I + 1] - a[I - 1]) / dc);
-      sb[I] = slope(limiter, (b[I] - b[I - 1]) / dl, (b[I + 1] - b[I]) / dr, (b[I + 1] - b[I - 1]) / dc);
-    }
-    for (std::size_t I = 0; I + 1 < N; ++I) {  // the face between I and I + 1, at their midpoint
-      const double X = 0.5 * (x[I] + x[I + 1]);
-      double aL = a[I] + sa[I] * (X - x[I]);          // a, carried right: from the left
-      double bR = b[I + 1] + sb[I + 1] * (X - x[I + 1]);  // b, carried left: from the right
-      if (primitive) {  // σ and Zv on each side, then a from the left state and b from the right
-        const double sL = a[I] + sa[I] * (X - x[I]), zL = b[I] + sb[I] * (X - x[I]);
-        const double sR = a[I + 1] + sa[I + 1] * (X - x[I + 1]), zR = b[I + 1] + sb[I + 1] * (X - x[I + 1]);
-        aL = sL - zL, bR = sR + zR;
-      }
-      fs[I + 1] = 0.5 * (aL + bR), fv[I + 1] = (bR - aL) / (2 * Z);
-    }
-    const double p0 = p(t), b1 = sigma[0] + Z * v[0], aN = sigma[N - 1] - Z * v[N - 1];
-    fs[0] = p0, fv[0] = (b1 - p0) / Z;  // x = 0: σ prescribed, b arrives from the bar
-    fs[N] = aN, fv[N] = 0;              // x = L: fixed, a arrives from the bar
-    v_dot.resize(N), sigma_dot.resize(N);
-    for (std::size_t I = 0; I < N; ++I) {
-      v_dot[I] = (fs[I + 1] - fs[I]) / (rho * H[I]);
-      sigma_dot[I] = E * (fv[I + 1] - fv[I]) / H[I];
-    }
-    if (power) *power = -fs[0] * fv[0];
+    v_dot.resize(x.size()), sigma_dot.resize(x.size());
+    stage(t, v, sigma, {nullptr, nullptr, 0, 1, 0}, v_dot, sigma_dot, power);  // out = L(w)
   }
 
   // One step of the three-stage SSP Runge–Kutta method from t (Shu and Osher):
   //   u1 = u + Δt L(u, t),  u2 = ¾u + ¼(u1 + Δt L(u1, t + Δt)),  u = ⅓u + ⅔(u2 + Δt L(u2, t + Δt/2)).
   // work, when given, gains the work of p over the step by the method's own quadrature of the
   // stages' powers, Δt (P_0 + P_1 + 4 P_2)/6.
+  // Each stage is one pass that writes its result directly (no rate arrays: the state is read
+  // and written once a stage, which is what the time of a large run is made of).
   void step(double t, double dt, Vec& v, Vec& sigma, double* work = nullptr) const {
     const std::size_t N = x.size();
-    thread_local Vec v1, s1, v2, s2, dv, ds;
+    thread_local Vec v1, s1, v2, s2;
+    v1.resize(N), s1.resize(N), v2.resize(N), s2.resize(N);
     double P0 = 0, P1 = 0, P2 = 0;
-    rates(t, v, sigma, dv, ds, &P0);
-    v1.resize(N), s1.resize(N);
-    for (std::size_t I = 0; I < N; ++I) v1[I] = v[I] + dt * dv[I], s1[I] = sigma[I] + dt * ds[I];
-    rates(t + dt, v1, s1, dv, ds, &P1);
-    v2.resize(N), s2.resize(N);
-    for (std::size_t I = 0; I < N; ++I)
-      v2[I] = 0.75 * v[I] + 0.25 * (v1[I] + dt * dv[I]), s2[I] = 0.75 * sigma[I] + 0.25 * (s1[I] + dt * ds[I]);
-    rates(t + dt / 2, v2, s2, dv, ds, &P2);
-    for (std::size_t I = 0; I < N; ++I)
-      v[I] = (v[I] + 2 * (v2[I] + dt * dv[I])) / 3, sigma[I] = (sigma[I] + 2 * (s2[I] + dt * ds[I])) / 3;
+    stage(t, v, sigma, {nullptr, nullptr, 0, 1, dt}, v1, s1, &P0);                       // u1
+    stage(t + dt, v1, s1, {&v, &sigma, 0.75, 0.25, dt}, v2, s2, &P1);                    // u2
+    stage(t + dt / 2, v2, s2, {&v, &sigma, 1.0 / 3, 2.0 / 3, dt}, v, sigma, &P2);        // u (in place)
     if (work) *work += dt * (P0 + P1 + 4 * P2) / 6;
   }
 
@@ -152,6 +127,70 @@ struct Acoustic {
     double e = 0;
     for (std::size_t I = 0; I < x.size(); ++I) e += 0.5 * H[I] * (rho * v[I] * v[I] + sigma[I] * sigma[I] / E);
     return e;
+  }
+
+ private:
+  Vec half_gap, inv_gap, inv_span, kv, ks;
+
+  // What a pass writes: out = c0·u + c1·(w + dt·L(w)) (u null: c0 is 0), or L(w) itself when dt is
+  // 0 (rates). u may be the output (the last stage): it is read at I just before out is written
+  // at I, and w is read ahead, so w must not be the output.
+  struct Out {
+    const Vec *u_v, *u_s;
+    double c0, c1, dt;
+  };
+  void stage(double t, const Vec& v, const Vec& sigma, const Out& o, Vec& out_v, Vec& out_s, double* power) const {
+    const double p0 = p(t);
+    if (power) *power = -p0 * (sigma[0] + Z * v[0] - p0) / Z;
+    switch (limiter) {
+      case Limiter::minmod: return primitive ? pass<Limiter::minmod, true>(p0, v, sigma, o, out_v, out_s)
+                                             : pass<Limiter::minmod, false>(p0, v, sigma, o, out_v, out_s);
+      case Limiter::vanleer: return primitive ? pass<Limiter::vanleer, true>(p0, v, sigma, o, out_v, out_s)
+                                              : pass<Limiter::vanleer, false>(p0, v, sigma, o, out_v, out_s);
+      case Limiter::mc: return primitive ? pass<Limiter::mc, true>(p0, v, sigma, o, out_v, out_s)
+                                         : pass<Limiter::mc, false>(p0, v, sigma, o, out_v, out_s);
+      case Limiter::superbee: return primitive ? pass<Limiter::superbee, true>(p0, v, sigma, o, out_v, out_s)
+                                               : pass<Limiter::superbee, false>(p0, v, sigma, o, out_v, out_s);
+      case Limiter::none: return pass<Limiter::none, false>(p0, v, sigma, o, out_v, out_s);
+    }
+  }
+
+  // One pass over the particles: at particle I + 1 its slopes (from I, I + 1, I + 2), then the
+  // face between I and I + 1 (a from I's side, b from I + 1's), then I's rates from its two faces.
+  // prim: the slopes of σ and Zv instead of a and b (the comparison of the banner).
+  template <Limiter L, bool prim>
+  void pass(double p0, const Vec& v, const Vec& sigma, const Out& o, Vec& out_v, Vec& out_s) const {
+    const std::size_t N = x.size();
+    const double half_over_Z = 0.5 / Z;
+    const auto put = [&](std::size_t I, double rv, double rs) {  // out at I from the rates there
+      if (o.dt == 0) {
+        out_v[I] = rv, out_s[I] = rs;
+      } else {
+        const double uv = o.u_v ? o.c0 * (*o.u_v)[I] : 0, us = o.u_s ? o.c0 * (*o.u_s)[I] : 0;
+        out_v[I] = uv + o.c1 * (v[I] + o.dt * rv), out_s[I] = us + o.c1 * (sigma[I] + o.dt * rs);
+      }
+    };
+    const auto A = [&](std::size_t I) { return prim ? sigma[I] : sigma[I] - Z * v[I]; };
+    const auto B = [&](std::size_t I) { return prim ? Z * v[I] : sigma[I] + Z * v[I]; };
+    double fs_left = p0, fv_left = (sigma[0] + Z * v[0] - p0) / Z;  // x = 0: σ = p, b from the bar
+    double a0 = A(0), a1 = A(1), b0 = B(0), b1 = B(1), sa0 = 0, sb0 = 0;  // the end cell: no slope
+    for (std::size_t I = 0; I + 1 < N; ++I) {
+      double sa1 = 0, sb1 = 0, a2 = 0, b2 = 0;
+      if (I + 2 < N) {
+        a2 = A(I + 2), b2 = B(I + 2);
+        sa1 = slope<L>((a1 - a0) * inv_gap[I], (a2 - a1) * inv_gap[I + 1], (a2 - a0) * inv_span[I + 1]);
+        sb1 = slope<L>((b1 - b0) * inv_gap[I], (b2 - b1) * inv_gap[I + 1], (b2 - b0) * inv_span[I + 1]);
+      }
+      const double g = half_gap[I];
+      double aL = a0 + sa0 * g, bR = b1 - sb1 * g;
+      if (prim) aL = (a0 + sa0 * g) - (b0 + sb0 * g), bR = (a1 - sa1 * g) + (b1 - sb1 * g);
+      const double fs = 0.5 * (aL + bR), fv = (bR - aL) * half_over_Z;
+      put(I, (fs - fs_left) * kv[I], (fv - fv_left) * ks[I]);
+      fs_left = fs, fv_left = fv;
+      a0 = a1, a1 = a2, b0 = b1, b1 = b2, sa0 = sa1, sb0 = sb1;
+    }
+    const double fs_right = sigma[N - 1] - Z * v[N - 1];  // x = L: v = 0, a from the bar
+    put(N - 1, (fs_right - fs_left) * kv[N - 1], (0 - fv_left) * ks[N - 1]);
   }
 };
 
