@@ -433,7 +433,7 @@ int main(int argc, char** argv) {
     cli.integer("--literal-max-rod", literal_max_rod, 0, 10000000, "rod: run literal only for n up to this");
     cli.integer("--repeats", repeats, 1, 1000, "timings per run; the median is kept");
     cli.real("--long", long_s, 0, 1e6, "a run longer than this [s] is timed once");
-    cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary (default 0.3,0.15; smooth pulse: 0.01,0.001, with --quick 0.1,0.03)", true);
+    cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary (default 0.15,0.08, with --quick 0.3,0.15; smooth pulse: 0.01,0.001, with --quick 0.1,0.03)", true);
     cli.reals("--rod-targets", rod_targets, 0, 1e6, "rod: target errors of the summary", true);
     cli.flag("--quick", quick, "a small sweep of a few seconds (n <= 101 bar, <= 41 rod; one timing each); "
              "other flags still apply on top of it");
@@ -447,10 +447,10 @@ int main(int argc, char** argv) {
         literal_max_bar = 51, literal_max_rod = 21, repeats = 1;
       }
     cli.parse(argc, argv);
-    // (--quick's n ≤ 101 reach neither smooth-pulse target: its own pair, 0.1 and 0.03, shows a ranking)
+    // (--quick's n ≤ 101 reach neither pulse's targets: its own pairs show a ranking)
     if (bar_targets.empty())
       bar_targets = pulse == "smooth" ? (quick ? std::vector<double>{0.1, 0.03} : std::vector<double>{1e-2, 1e-3})
-                                      : std::vector<double>{0.3, 0.15};
+                                      : (quick ? std::vector<double>{0.3, 0.15} : std::vector<double>{0.15, 0.08});
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
     const std::vector<std::size_t> bar_sizes = sizes(cli, "--bar-n", bar_n), rod_sizes = sizes(cli, "--rod-n", rod_n);
     const std::vector<NamedLayout> all_layouts = layouts(cli, layout_list, unsigned(seed));
@@ -463,12 +463,17 @@ int main(int argc, char** argv) {
     const sph::Kernel& kernel = est.K();
     const std::string rod_scene = rod_case == "both-hot" ? "rod" : "rod-insulated";
     // The methods of each scene: the scene's own, then literal (the paper's sums, timed).
+    // The bar also runs the sharp-front remedies (docs/findings.md, finding 9): riemann (its own
+    // Runge–Kutta steps and ends: once, whatever --bar-integrators and --boundaries say), and
+    // cspm and sbp with the artificial viscosity at their best α for L1 on the square pulse
+    // (0.5 and 0.25 on the uniform layout: ./examples/fronts).
     std::vector<std::string> bar_methods = methods::dx_names(), rod_methods = {"cspm", "fd", "sbp", "sbp2"};
+    for (const char* m : {"riemann", "cspm+v0.5", "sbp+v0.25"}) bar_methods.push_back(m);
     bar_methods.push_back("literal"), rod_methods.push_back("literal");
     // fd has no h; sbp2 needs three neighbours a side: its own h (methods::sbp2_h_ratio), and
     // those of --h-ratios above it.
     auto h_list = [&](const std::string& method) {
-      if (method == "fd") return std::vector<double>{NAN};
+      if (method == "fd" || method == "riemann") return std::vector<double>{NAN};
       if (method != "sbp2") return hs;
       std::vector<double> own = {methods::sbp2_h_ratio(kernel)};
       for (double h : hs)
@@ -493,19 +498,22 @@ int main(int argc, char** argv) {
             for (sph::Integrator integrator : bar_ints)
               for (const std::string& method : bar_methods) {
                 if (method == "literal" && long(n) > literal_max_bar) continue;
+                if (method == "riemann" && (integrator != bar_ints[0] || boundary != boundaries[0])) continue;
                 for (double h : h_list(method)) {
                   Job j;
                   bar::Config& cfg = j.bar_cfg;
                   cfg.n = n, cfg.t_end = bar_t_end, cfg.modes = 0, cfg.integrator = integrator;
                   cfg.pulse = pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
                   cfg.layout = L.layout, cfg.kernel = kernel;
-                  if (method != "fd") cfg.h_ratio = h;
+                  if (method != "fd" && method != "riemann") cfg.h_ratio = h;
                   cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
-                  cfg.method = method == "literal" ? "cspm" : method;
-                  j.row = Row{"bar", L.name, method, boundary, name(integrator), n, h};
+                  cfg.method = method == "literal" ? "cspm" : method.substr(0, method.find('+'));
+                  if (method.find("+v") != std::string::npos) cfg.viscosity = std::stod(method.substr(method.find("+v") + 2));
+                  const bool riemann = method == "riemann";
+                  j.row = Row{"bar", L.name, method, riemann ? "riemann" : boundary, riemann ? "ssp-rk3" : name(integrator), n, h};
                   j.row.t_end = cfg.t_end;
                   j.steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--bar-t-end / --bar-n");
-                  j.units = double(n) * double(j.steps) * (method == "literal" ? double(n) : 1);
+                  j.units = double(n) * double(j.steps) * (method == "literal" ? double(n) : riemann ? 13 : 1);
                   jobs.push_back(j);
                 }
               }
@@ -625,12 +633,12 @@ int main(int argc, char** argv) {
                    " '-': not reached (its\n  smallest finite error); grew: the n at which runs of the method blew up "
                    "(stopped at the first sign of growth)\n", sc.c_str(), what);
       for (const NamedLayout& L : all_layouts) {
-        std::fprintf(o, "  layout %s\n    %-8s", L.name.c_str(), "method");
+        std::fprintf(o, "  layout %s\n    %-9s", L.name.c_str(), "method");
         for (double target : targets) std::fprintf(o, " | error <= %-9g %5s %4s %9s %8s", target, "n", "h/dx", "wall [s]", "error");
         std::fprintf(o, " | grew (runs that blew up / runs)\n");
         std::vector<const Row*> best(targets.size(), nullptr);
         for (const std::string& m : ms) {
-          std::fprintf(o, "    %-8s", m.c_str());
+          std::fprintf(o, "    %-9s", m.c_str());
           for (std::size_t k = 0; k < targets.size(); ++k) {
             const Row* c = cheapest(rows, sc, L.name, m, targets[k]);
             if (c) {
