@@ -544,7 +544,8 @@ void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Ve
       S.kick(t + dt, q, dt / 2, p), S.fix_p(t + dt, p);
       break;
     case Integrator::heun:
-      throw std::invalid_argument("heun is a one-field update (heat); the bar uses euler, symplectic or leapfrog");
+      throw std::invalid_argument(
+          "heun is a one-field update (heat); the bar uses euler, symplectic or leapfrog");
   }
 }
 

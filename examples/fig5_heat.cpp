@@ -156,6 +156,14 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const std::string& name = cases[k].first;
       if (dt_stable[k] == 0) dt_stable[k] = rod::dt_stable(*systems[k]);
+      // A first output time shorter than one step would be one shortened step from the initial
+      // state: not a solution of Eq. 16 but of its first step. Refused, as the bar refuses a
+      // --t-end shorter than its step.
+      if (distinct.front() < cfg.dt_factor * dt_stable[k])
+        throw std::runtime_error("--times: the first output time " + ex::fmt(distinct.front(), 6) +
+                                 " s is shorter than one time step dt = " + ex::fmt(cfg.dt_factor * dt_stable[k], 4) +
+                                 " s (case " + name + "; --dt-factor x 2/rho(kappa D2)): its profile would be a single "
+                                 "shortened step from the initial state; give a time of at least dt");
       total += steps_through(cfg.dt_factor * dt_stable[k]);
       if (cfg.dt_factor > 1) {
         std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g asks for dt = %.6g s, above the predicted "

@@ -55,7 +55,7 @@ TEST_CASE("advection: u_x as assembled is exact on linears, every method, both e
         const Vec d = advection::derivative(cfg, x).apply(u, u.front(), u.back());
         double worst = 0;
         for (double v : d) keep_max(worst, std::abs(v + 2.5));
-        CHECK_MESSAGE(worst < 1e-11, method << ", " << name(b) << " ends, jitter " << jitter << ": max |u_x + 2.5| = " << worst);
+        CHECK_MESSAGE(worst < 1e-11, std::string(method) << ", " << std::string(name(b)) << " ends, jitter " << jitter << ": max |u_x + 2.5| = " << worst);
       }
 }
 

@@ -49,7 +49,7 @@ TEST_CASE("bar: the method of images doubles the stress at the fixed end and fli
   };
   for (const Case& c : cases) {
     const double sigma = bar::sigma_images(cfg, c.x, c.t);
-    INFO(c.why << ": x = " << c.x << " m, t = " << c.t / T << " L/c: sigma = " << sigma << " Pa, expected " << c.expected);
+    INFO(std::string(c.why) << ": x = " << c.x << " m, t = " << c.t / T << " L/c: sigma = " << sigma << " Pa, expected " << c.expected);
     CHECK(sigma == doctest::Approx(c.expected).epsilon(1e-12));
   }
   const double Z = cfg.rho * bar::wave_speed(cfg);

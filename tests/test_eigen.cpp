@@ -122,7 +122,7 @@ TEST_CASE("the bar's max Re lambda from every eigenvalue: zero where summation b
     cfg.n = 101, cfg.method = method, cfg.modes = 0, cfg.h_ratio = std::string(method) == "sbp2" ? 2.5 : 1.2;
     if (std::string(method) != "cspm") cfg.layout.jitter = 0.45, cfg.layout.seed = 2;
     const double transit = cfg.L / bar::wave_speed(cfg);
-    CAPTURE(method);
+    CAPTURE(std::string(method));
     CHECK(std::abs(bar::max_growth_rate_exact(cfg) * transit) <= 1e-10);
   }
 }

@@ -76,7 +76,7 @@ TEST_CASE("every kernel: int r dw/dx dr = -1, int r^2/2 d2w/dx2 dr = 1, and its 
   for (const sph::Kernel* K : sph::kernels()) {
     INFO("kernel " << std::string(K->name));
     const auto it = hand.find(K->name);
-    REQUIRE_MESSAGE(it != hand.end(), K->name << " has no hand values in test_kernels.cpp: derive w(0) and ∫ s² w");
+    REQUIRE_MESSAGE(it != hand.end(), std::string(K->name) << " has no hand values in test_kernels.cpp: derive w(0) and ∫ s² w");
     check_moments(*K, it->second.w0, it->second.second_moment);
   }
 }

@@ -547,7 +547,7 @@ TEST_CASE("band_width is the band width of the operators built on the layout, wi
         L.graded = which == 1, L.jitter = which == 2 ? 0.3 : 0, L.seed = 7;
         const sph::Vec x = L.on(0, 1, 1001);
         const sph::Particles P(x, h_ratio * sph::mean_spacing(x), *K);
-        CAPTURE(K->name);
+        CAPTURE(std::string(K->name));
         CAPTURE(h_ratio);
         CAPTURE(which);
         CHECK(ex::band_width(P) == sph::neighbour_operator(P).width);

@@ -139,7 +139,7 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
     if (std::string(m) == "riemann") cfg.method = "riemann";
     else cfg.method = "sbp", cfg.viscosity = 1;
     const bar::Result R = bar::run(cfg);
-    CAPTURE(m);
+    CAPTURE(std::string(m));
     REQUIRE_FALSE(R.blew_up);
     CHECK(R.least_step >= -1e-12 * R.work);
     CHECK(R.dissipated > 0.01 * R.work);

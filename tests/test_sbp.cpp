@@ -98,7 +98,7 @@ TEST_CASE("sbp: D·1 = 0 and D x = 1 at every particle, ends included, on unifor
   for (const sph::Kernel* K : sph::kernels())
     for (double hr : {1.0, 1.2, 1.5, 2.0})
       for (const Layout& lay : layouts(1, 2, 31)) {
-        CAPTURE(K->name); CAPTURE(hr); CAPTURE(lay.name);
+        CAPTURE(std::string(K->name)); CAPTURE(hr); CAPTURE(lay.name);
         const sph::Particles P(lay.x, hr * sph::mean_spacing(lay.x), *K);
         const sph::Operator D = methods::sbp_dx(P);
         const Vec one(P.size(), 1.0), lin = P.x;  // u = 1 and u = x (x in [1, 2]: no zero offset)
@@ -115,7 +115,7 @@ TEST_CASE("sbp: Q = diag(H)·D satisfies Q + Q^T = B (summation by parts), Q·1 
   for (const sph::Kernel* K : sph::kernels())
     for (double hr : {1.0, 1.3, 2.0})
       for (const Layout& lay : layouts(0, 1, 41)) {
-        CAPTURE(K->name); CAPTURE(hr); CAPTURE(lay.name);
+        CAPTURE(std::string(K->name)); CAPTURE(hr); CAPTURE(lay.name);
         const sph::Particles P(lay.x, hr * sph::mean_spacing(lay.x), *K);
         const methods::SBP S = methods::sbp(P);
         const std::size_t N = P.size();
@@ -179,7 +179,7 @@ TEST_CASE("bar with sbp, strong end values: skew-adjoint in the energy norm, max
     for (double hr : {1.0, 1.5, 2.0})
       for (std::size_t n : {21, 51})
         for (unsigned seed : {1u, 2u, 3u}) {
-          CAPTURE(K->name); CAPTURE(hr); CAPTURE(n); CAPTURE(seed);
+          CAPTURE(std::string(K->name)); CAPTURE(hr); CAPTURE(n); CAPTURE(seed);
           const Vec x = sph::jittered_layout(0, bar.L, n, 0.45, seed);
           const double dx = sph::mean_spacing(x);
           const methods::SBP S = methods::sbp(sph::Particles(x, hr * dx, *K));
@@ -277,7 +277,7 @@ TEST_CASE("sbp in the bar of Fig. 4, n = 501: bounded, relative L1 at mid-bar <=
     bar::Config cfg;
     cfg.method = "sbp", cfg.kernel = *c.K, cfg.h_ratio = c.h_ratio, cfg.layout.jitter = c.jitter, cfg.layout.seed = c.seed;
     cfg.modes = 0;
-    CAPTURE(c.K->name);
+    CAPTURE(std::string(c.K->name));
     CAPTURE(c.h_ratio);
     CAPTURE(c.seed);
     const bar::Result R = bar::run(cfg);

@@ -61,7 +61,7 @@ TEST_CASE("sbp2: D 1 = 0, D x = 1 and D x^2 = 2x at every particle, ends include
     for (double stretch : {1.0, 1.4})  // the studies' h, and a wider support
       for (std::size_t n : {21, 51, 201})
         for (const helpers::Layout& L : rough_layouts(1, 3, n)) {
-          CAPTURE(K->name); CAPTURE(stretch); CAPTURE(n); CAPTURE(L.name);
+          CAPTURE(std::string(K->name)); CAPTURE(stretch); CAPTURE(n); CAPTURE(L.name);
           const sph::Particles P(L.x, stretch * h_for(*K, L.x), *K);
           const sph::Operator D = methods::sbp2_dx(P);
           const Vec one(n, 1.0), x = P.x, x2 = helpers::sample(P.x, [](double s) { return s * s; });
@@ -86,7 +86,7 @@ TEST_CASE("sbp2: D 1 = 0, D x = 1 and D x^2 = 2x at every particle, ends include
 TEST_CASE("sbp2: Q + Q^T = B, Q 1 = 0, H > 0, and H integrates cubics exactly") {
   for (const sph::Kernel* K : sph::kernels())
     for (const helpers::Layout& L : rough_layouts(0.5, 2, 41)) {
-      CAPTURE(K->name); CAPTURE(L.name);
+      CAPTURE(std::string(K->name)); CAPTURE(L.name);
       const sph::Particles P(L.x, h_for(*K, L.x), *K);
       const methods::SBP S = methods::sbp2(P);
       const std::size_t N = P.size();
@@ -120,7 +120,7 @@ TEST_CASE("sbp2 on a long layout: the blocked solve equals the one-piece solve, 
   // layouts were refused (second moment up to 2e-10 of the terms, an independent audit's cases).
   struct Case { const sph::Kernel* K; double h_ratio, jitter; unsigned seed; };
   for (const Case& c : {Case{&sph::cubic, 2.5, 0.45, 4}, Case{&sph::wendland_c2, 2.5, 0.49, 39}, Case{&sph::cubic, 4, 0.49, 39}}) {
-    CAPTURE(c.K->name); CAPTURE(c.h_ratio); CAPTURE(c.seed);
+    CAPTURE(std::string(c.K->name)); CAPTURE(c.h_ratio); CAPTURE(c.seed);
     const std::size_t n = 20001;
     const Vec x = sph::jittered_layout(0, 1, n, c.jitter, c.seed);
     const double dx = sph::mean_spacing(x);
@@ -153,7 +153,7 @@ TEST_CASE("sbp2 says what it cannot build: fewer than 5 particles, a layout too 
 TEST_CASE("sbp2 refuses an h without three neighbours on each side, naming the smallest h/dx that works") {
   for (const sph::Kernel* K : sph::kernels())
     for (double jitter : {0.0, 0.3, 0.49}) {
-      CAPTURE(K->name); CAPTURE(jitter);
+      CAPTURE(std::string(K->name)); CAPTURE(jitter);
       const Vec x = jitter > 0 ? sph::jittered_layout(0, 1, 101, jitter, 2) : sph::uniform_layout(0, 1, 101);
       const double dx = sph::mean_spacing(x);
       double span = 0;  // the widest three consecutive gaps: the support must be longer
@@ -195,7 +195,7 @@ TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bo
   const double E = 227e9, rho = 7800, L = 0.1;
   for (const sph::Kernel* K : sph::kernels())
     for (unsigned seed : {1u, 2u}) {
-      CAPTURE(K->name); CAPTURE(seed);
+      CAPTURE(std::string(K->name)); CAPTURE(seed);
       const std::size_t n = 41;
       const Vec x = sph::jittered_layout(0, L, n, 0.49, seed);
       const methods::SBP S = methods::sbp2(sph::Particles(x, h_for(*K, x), *K));
