@@ -55,7 +55,7 @@ run: $(EXAMPLES)
 
 # Every stage runs, whatever an earlier one gave; then the list of those that failed, if any.
 test check: tests/run_tests $(EXAMPLES)
-	+@scripts/test-stages
+	@scripts/test-stages
 
 plots: $(EXAMPLES)
 	scripts/plots
@@ -64,7 +64,7 @@ bench: $(EXAMPLES)
 	scripts/bench
 
 results: $(EXAMPLES)
-	+scripts/results
+	scripts/results
 
 # make sanitize: sph.cpp, the test suite and every example built with AddressSanitizer and UBSan
 # into build-san/ (the examples in parallel), then the suite and scripts/smoke run with those

@@ -156,14 +156,12 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const std::string& name = cases[k].first;
       if (dt_stable[k] == 0) dt_stable[k] = rod::dt_stable(*systems[k]);
-      // A first output time shorter than one step would be one shortened step from the initial
-      // state: not a solution of Eq. 16 but of its first step. Refused, as the bar refuses a
-      // --t-end shorter than its step.
+      // A first output time shorter than one step is one shortened step from the initial state:
+      // a first-order answer, said so (a coarse run, n = 11, has steps longer than 0.1 ms).
       if (distinct.front() < cfg.dt_factor * dt_stable[k])
-        throw std::runtime_error("--times: the first output time " + ex::fmt(distinct.front(), 6) +
-                                 " s is shorter than one time step dt = " + ex::fmt(cfg.dt_factor * dt_stable[k], 4) +
-                                 " s (case " + name + "; --dt-factor x 2/rho(kappa D2)): its profile would be a single "
-                                 "shortened step from the initial state; give a time of at least dt");
+        std::fprintf(stderr, "fig5_heat: note: case %s: the first output time %g s is shorter than one time step dt = "
+                     "%.4g s: its profile is a single shortened forward step from the initial state\n",
+                     name.c_str(), distinct.front(), cfg.dt_factor * dt_stable[k]);
       total += steps_through(cfg.dt_factor * dt_stable[k]);
       if (cfg.dt_factor > 1) {
         std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g asks for dt = %.6g s, above the predicted "
