@@ -422,7 +422,7 @@ int main(int argc, char** argv) {
     cli.real("--bar-t-end", bar_t_end, 0, 1, "bar: end of the run and of the L1 window [s]", true);
     cli.real("--rod-t", rod_t, 0, 1e3, "rod: the time at which the largest error is taken [s]", true);
     cli.choice("--pulse", pulse, {"square", "smooth"},
-               "bar: p(t) = p0 (the paper's) or p0 sin^2(pi t/T) on 0 <= t < T (the targets default to 0.3,0.15 or 1e-2,1e-3)");
+               "bar: p(t) = p0 (the paper's) or p0 sin^2(pi t/T) on 0 <= t < T (the targets default to 0.15,0.08 or 1e-2,1e-3)");
     cli.choice("--rod-case", rod_case, {"both-hot", "insulated"}, "rod: Fig. 5a (both ends hot) or 5b (x = L insulated)");
     cli.text("--boundaries", boundary_list, "LIST", "ends: comma-separated ghost (mirror particles), paper (one-sided)");
     cli.text("--bar-integrators", bar_integrator_list, "LIST", "bar: comma-separated euler, symplectic, leapfrog");
