@@ -7,12 +7,19 @@
 # make sanitize the suite and every example built with AddressSanitizer and UBSan, and run
 # make clean
 #
-# CXXFLAGS is yours to override (make CXXFLAGS=-O0); the language level and warnings stay on.
+# CXXFLAGS is yours to override (make CXXFLAGS=-O0); the language level, the warnings and
+# -ffp-contract=off stay on. The default: -O3 and the machine's own vector instructions
+# (-march=native, where the compiler accepts it; PORTABLE=1 leaves it out, for binaries that run
+# on any x86-64 or ARM machine of the family). Neither can change a result: -ffp-contract=off
+# keeps every a·b + c two roundings (no fused multiply-add, which clang would otherwise use), and
+# without -ffast-math no sum is reordered, so a vector loop computes the same operations in the
+# same order as a scalar one (docs/speed.md; scripts/check-docs passes unchanged either way).
 # Build on every core by default (a fresh `make test` compiles a dozen programs and the suite).
 MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
 CXX      ?= g++
-CXXFLAGS ?= -O2 -g
-WARN     := -std=c++17 -Wall -Wextra -pedantic
+NATIVE   := $(if $(PORTABLE),,$(shell $(CXX) -march=native -x c++ -fsyntax-only /dev/null 2>/dev/null && echo -march=native))
+CXXFLAGS ?= -O3 $(NATIVE) -g
+WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
 FLAGS     = $(WARN) $(CXXFLAGS)
 # Each compile also writes which headers it read (-MMD -MP, into FILE.d beside its output), and
 # make reads those back: an edit rebuilds only what includes the file edited.
