@@ -95,6 +95,10 @@ struct Acoustic {
     for (std::size_t I = 0; I + 1 < N; ++I) half_gap[I] = (x[I + 1] - x[I]) / 2, inv_gap[I] = 1 / (x[I + 1] - x[I]);
     for (std::size_t I = 1; I + 1 < N; ++I) inv_span[I] = 1 / (x[I + 1] - x[I - 1]);
     for (std::size_t I = 0; I < N; ++I) kv[I] = 1 / (rho * H[I]), ks[I] = E / H[I];
+    gap_pad.assign(N + 4, 0), span_pad.assign(N + 4, 0), half_pad.assign(N + 2, 0);
+    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = inv_gap[J - 1];
+    for (std::size_t J = 1; J + 1 < N; ++J) span_pad[J + 1] = inv_span[J];
+    for (std::size_t f = 1; f < N; ++f) half_pad[f] = half_gap[f - 1];
   }
 
   // The rates at t (the faces: 0 at x_1, I + 1 between I and I + 1, N at x_N, each solved as it
@@ -118,7 +122,8 @@ struct Acoustic {
     double P0 = 0, P1 = 0, P2 = 0;
     stage(t, v, sigma, {nullptr, nullptr, 0, 1, dt}, v1, s1, &P0);                       // u1
     stage(t + dt, v1, s1, {&v, &sigma, 0.75, 0.25, dt}, v2, s2, &P1);                    // u2
-    stage(t + dt / 2, v2, s2, {&v, &sigma, 1.0 / 3, 2.0 / 3, dt}, v, sigma, &P2);        // u (in place)
+    stage(t + dt / 2, v2, s2, {&v, &sigma, 1.0 / 3, 2.0 / 3, dt}, v1, s1, &P2);          // u, into u1's
+    v.swap(v1), sigma.swap(s1);  // storage (no pass reads and writes one array), then swapped in
     if (work) *work += dt * (P0 + P1 + 4 * P2) / 6;
   }
 
@@ -131,10 +136,14 @@ struct Acoustic {
 
  private:
   Vec half_gap, inv_gap, inv_span, kv, ks;
+  // The same, padded for the tiles: gap_pad[J + 1] = 1/(x_J − x_{J−1}) for J = 1 … N − 1, and 0
+  // for J ≤ 0 and J ≥ N; span_pad[J + 1] = 1/(x_{J+1} − x_{J−1}) for J = 1 … N − 2, else 0;
+  // half_pad[f] = (x_f − x_{f−1})/2 for the faces f = 1 … N − 1, 0 at f = 0 and N (with room
+  // for the last tile).
+  Vec gap_pad, span_pad, half_pad;
 
   // What a pass writes: out = c0·u + c1·(w + dt·L(w)) (u null: c0 is 0), or L(w) itself when dt is
-  // 0 (rates). u may be the output (the last stage): it is read at I just before out is written
-  // at I, and w is read ahead, so w must not be the output.
+  // 0 (rates). out is neither u nor w (the loops take it as not aliased).
   struct Out {
     const Vec *u_v, *u_s;
     double c0, c1, dt;
@@ -155,42 +164,85 @@ struct Acoustic {
     }
   }
 
-  // One pass over the particles: at particle I + 1 its slopes (from I, I + 1, I + 2), then the
-  // face between I and I + 1 (a from I's side, b from I + 1's), then I's rates from its two faces.
+  // One stage, in tiles of T particles so that the work stays in the cache and each loop below
+  // runs over contiguous arrays with no dependence from one particle to the next (the compiler
+  // vectorizes them): the characteristic variables a, b of the tile and two beyond each side,
+  // their limited slopes, the faces, then each particle's rates. The end cells get slope 0 and
+  // the boundary faces their Riemann states from zero-padded geometry (an inverse gap of 0 beyond
+  // the ends makes both one-sided slopes 0, so every limiter returns 0), with no branch per particle.
   // prim: the slopes of σ and Zv instead of a and b (the comparison of the banner).
   template <Limiter L, bool prim>
   void pass(double p0, const Vec& v, const Vec& sigma, const Out& o, Vec& out_v, Vec& out_s) const {
     const std::size_t N = x.size();
+    constexpr std::size_t T = 512;
+    thread_local Vec ta, tb, sa, sb, fs, fv;
+    ta.resize(T + 4), tb.resize(T + 4), sa.resize(T + 2), sb.resize(T + 2), fs.resize(T + 1), fv.resize(T + 1);
     const double half_over_Z = 0.5 / Z;
-    const auto put = [&](std::size_t I, double rv, double rs) {  // out at I from the rates there
-      if (o.dt == 0) {
-        out_v[I] = rv, out_s[I] = rs;
+    for (std::size_t I0 = 0; I0 < N; I0 += T) {
+      const std::size_t n = std::min(N, I0 + T) - I0;
+      // a, b at J = I0 − 2 … I0 + n + 1 (local m = J − I0 + 2), zero outside the bar: the
+      // entries inside in one contiguous loop, those beyond an end set apart
+      double* __restrict A = ta.data();
+      double* __restrict B = tb.data();
+      const std::size_t m0 = I0 >= 2 ? 0 : 2 - I0, m1 = std::min(n + 4, N + 2 - I0);  // J in [0, N)
+      for (std::size_t m = 0; m < n + 4; ++m)
+        if (m < m0 || m >= m1) A[m] = B[m] = 0;
+      const double* sg = sigma.data() + (I0 + m0 - 2);
+      const double* vv = v.data() + (I0 + m0 - 2);
+      for (std::size_t m = 0; m < m1 - m0; ++m) {
+        const double sj = sg[m], zv = Z * vv[m];
+        A[m0 + m] = prim ? sj : sj - zv, B[m0 + m] = prim ? zv : sj + zv;
+      }
+      // slopes at J = I0 − 1 … I0 + n (local k = J − I0 + 1), from a at J − 1, J, J + 1
+      const double* gl = &gap_pad[I0];      // 1/(x_J − x_{J−1}), padded: index J − I0 + 1 ↔ gap_pad[J + 1]
+      const double* gr = &gap_pad[I0 + 1];  // 1/(x_{J+1} − x_J)
+      const double* gc = &span_pad[I0];     // 1/(x_{J+1} − x_{J−1})
+      double* __restrict SA = sa.data();
+      double* __restrict SB = sb.data();
+      for (std::size_t k = 0; k < n + 2; ++k) {
+        SA[k] = slope<L>((A[k + 1] - A[k]) * gl[k], (A[k + 2] - A[k + 1]) * gr[k], (A[k + 2] - A[k]) * gc[k]);
+        SB[k] = slope<L>((B[k + 1] - B[k]) * gl[k], (B[k + 2] - B[k + 1]) * gr[k], (B[k + 2] - B[k]) * gc[k]);
+      }
+      // faces f = I0 … I0 + n (local q), between particles f − 1 (local k = q, m = q + 1) and f
+      const double* __restrict hg = &half_pad[I0];  // half the gap x_f − x_{f−1} (0 at the two outer faces)
+      double* __restrict FS = fs.data();
+      double* __restrict FV = fv.data();
+      for (std::size_t q = 0; q <= n; ++q) {
+        double aL = A[q + 1] + SA[q] * hg[q], bR = B[q + 2] - SB[q + 1] * hg[q];
+        if (prim)
+          aL = (A[q + 1] + SA[q] * hg[q]) - (B[q + 1] + SB[q] * hg[q]),
+          bR = (A[q + 2] - SA[q + 1] * hg[q]) + (B[q + 2] - SB[q + 1] * hg[q]);
+        FS[q] = 0.5 * (aL + bR), FV[q] = (bR - aL) * half_over_Z;
+      }
+      if (I0 == 0) FS[0] = p0, FV[0] = (sigma[0] + Z * v[0] - p0) / Z;  // x = 0: σ = p, b from the bar
+      if (I0 + n == N) FS[n] = sigma[N - 1] - Z * v[N - 1], FV[n] = 0;  // x = L: v = 0, a from the bar
+      // the rates, and what the stage writes
+      const double* KV = &kv[I0];
+      const double* KS = &ks[I0];
+      double* __restrict ov = &out_v[I0];
+      double* __restrict os = &out_s[I0];
+      const double* wv = &v[I0];
+      const double* ws = &sigma[I0];
+      const double c0 = o.c0, c1 = o.c1, dt = o.dt;  // (locals: no store below can change them)
+      if (dt == 0) {
+        for (std::size_t q = 0; q < n; ++q) {
+          ov[q] = (FS[q + 1] - FS[q]) * KV[q];
+          os[q] = (FV[q + 1] - FV[q]) * KS[q];
+        }
+      } else if (o.u_v) {
+        const double* uv = &(*o.u_v)[I0];
+        const double* us = &(*o.u_s)[I0];
+        for (std::size_t q = 0; q < n; ++q) {
+          ov[q] = c0 * uv[q] + c1 * (wv[q] + dt * ((FS[q + 1] - FS[q]) * KV[q]));
+          os[q] = c0 * us[q] + c1 * (ws[q] + dt * ((FV[q + 1] - FV[q]) * KS[q]));
+        }
       } else {
-        const double uv = o.u_v ? o.c0 * (*o.u_v)[I] : 0, us = o.u_s ? o.c0 * (*o.u_s)[I] : 0;
-        out_v[I] = uv + o.c1 * (v[I] + o.dt * rv), out_s[I] = us + o.c1 * (sigma[I] + o.dt * rs);
+        for (std::size_t q = 0; q < n; ++q) {
+          ov[q] = c1 * (wv[q] + dt * ((FS[q + 1] - FS[q]) * KV[q]));
+          os[q] = c1 * (ws[q] + dt * ((FV[q + 1] - FV[q]) * KS[q]));
+        }
       }
-    };
-    const auto A = [&](std::size_t I) { return prim ? sigma[I] : sigma[I] - Z * v[I]; };
-    const auto B = [&](std::size_t I) { return prim ? Z * v[I] : sigma[I] + Z * v[I]; };
-    double fs_left = p0, fv_left = (sigma[0] + Z * v[0] - p0) / Z;  // x = 0: σ = p, b from the bar
-    double a0 = A(0), a1 = A(1), b0 = B(0), b1 = B(1), sa0 = 0, sb0 = 0;  // the end cell: no slope
-    for (std::size_t I = 0; I + 1 < N; ++I) {
-      double sa1 = 0, sb1 = 0, a2 = 0, b2 = 0;
-      if (I + 2 < N) {
-        a2 = A(I + 2), b2 = B(I + 2);
-        sa1 = slope<L>((a1 - a0) * inv_gap[I], (a2 - a1) * inv_gap[I + 1], (a2 - a0) * inv_span[I + 1]);
-        sb1 = slope<L>((b1 - b0) * inv_gap[I], (b2 - b1) * inv_gap[I + 1], (b2 - b0) * inv_span[I + 1]);
-      }
-      const double g = half_gap[I];
-      double aL = a0 + sa0 * g, bR = b1 - sb1 * g;
-      if (prim) aL = (a0 + sa0 * g) - (b0 + sb0 * g), bR = (a1 - sa1 * g) + (b1 - sb1 * g);
-      const double fs = 0.5 * (aL + bR), fv = (bR - aL) * half_over_Z;
-      put(I, (fs - fs_left) * kv[I], (fv - fv_left) * ks[I]);
-      fs_left = fs, fv_left = fv;
-      a0 = a1, a1 = a2, b0 = b1, b1 = b2, sa0 = sa1, sb0 = sb1;
     }
-    const double fs_right = sigma[N - 1] - Z * v[N - 1];  // x = L: v = 0, a from the bar
-    put(N - 1, (fs_right - fs_left) * kv[N - 1], (0 - fv_left) * ks[N - 1]);
   }
 };
 
