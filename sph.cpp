@@ -30,7 +30,8 @@ double cubic_fs(double s, int) {
 }
 double cubic_fss(double s, int) { return s < 1 ? -2 + 3 * s : s < 2 ? 2 - s : 0; }
 
-// Schoenberg's quintic spline (support 3h): f = (3 − s)₊⁵ − 6(2 − s)₊⁵ + 15(1 − s)₊⁵.
+// Schoenberg's quintic spline (support 3h):
+// f = (3 − s)₊⁵ − 6(2 − s)₊⁵ + 15(1 − s)₊⁵.
 double quintic_f(double s, int) {
   return p5(pos(3 - s)) - 6 * p5(pos(2 - s)) + 15 * p5(pos(1 - s));
 }
@@ -47,7 +48,8 @@ double wendland_f(double s, int d) {
   const double q = s / 2, a = pos(1 - q);
   return d == 1 ? p3(a) * (3 * q + 1) : p4(a) * (4 * q + 1);
 }
-// f_s: 1D −6q(1 − q)², 2D/3D −10q(1 − q)³;  f_ss: 1D −3(1 − q)(1 − 3q), 2D/3D −5(1 − q)²(1 − 4q)
+// f_s: 1D −6q(1 − q)², 2D/3D −10q(1 − q)³;
+// f_ss: 1D −3(1 − q)(1 − 3q), 2D/3D −5(1 − q)²(1 − 4q)
 double wendland_fs(double s, int d) {
   const double q = s / 2, a = pos(1 - q);
   return d == 1 ? -6 * q * p2(a) : -10 * q * p3(a);
@@ -307,7 +309,8 @@ Operator sph_dx(const Particles& P) {
   return D;
 }
 
-// Eq. 10: (∂u/∂x)_I = Σ_J (u_J − u_I) W_IJ Δx_J / Σ_J (x_J − x_I) W_IJ Δx_J, W = ∂w_IJ/∂x
+// Eq. 10: (∂u/∂x)_I = Σ_J (u_J − u_I) W_IJ Δx_J / Σ_J (x_J − x_I) W_IJ Δx_J,
+// W = ∂w_IJ/∂x
 // (antisymmetric, so that the denominator stays near −1 away from the boundary).
 Operator cspm_dx(const Particles& P) {
   Operator D = neighbour_operator(P);
@@ -321,7 +324,8 @@ Operator cspm_dx(const Particles& P) {
 }
 
 // ---- Eq. 11 and Eq. 12: second derivatives ---------------------------------------------------
-// Eq. 11: (∂²u/∂x²)_I ≈ Σ_J u_J (∂²w_IJ/∂x²) Δx_J  (J = I included: ∂²w_II/∂x² = α f''(0)/h²)
+// Eq. 11: (∂²u/∂x²)_I ≈ Σ_J u_J (∂²w_IJ/∂x²) Δx_J
+// (J = I included: ∂²w_II/∂x² = α f''(0)/h²)
 Operator sph_dxx(const Particles& P) {
   Operator D = neighbour_operator(P);
   for (std::size_t I = 0; I < P.size(); ++I) {
@@ -331,11 +335,12 @@ Operator sph_dxx(const Particles& P) {
   return D;
 }
 
-// Eq. 12: (∂²u/∂x²)_I = [Σ_J (u_J − u_I) S_IJ Δx_J − (∂u/∂x)_I Σ_J (x_J − x_I) S_IJ Δx_J]
+// Eq. 12: (∂²u/∂x²)_I = [Σ_J (u_J − u_I) S_IJ Δx_J
+//                        − (∂u/∂x)_I Σ_J (x_J − x_I) S_IJ Δx_J]
 //                       / [½ Σ_J (x_J − x_I)² S_IJ Δx_J],
 // S symmetric (|∂w/∂x| or w), (∂u/∂x)_I from Eq. 10 or, at an End::slope end, the datum.
 // Why the paper's ends come out 0 with S = |∂w/∂x|: at an end every neighbour lies on one
-// side, so S = ∓∂w/∂x there, and the first sum equals (∂u/∂x)_I (Eq. 10) times the second:
+// side, so S = ∓∂w/∂x there, and the first sum is (∂u/∂x)_I (Eq. 10) times the second:
 // the numerator cancels identically, whatever u is.
 Operator cspm_dxx(const Particles& P, Weight weight, End left, End right) {
   const std::size_t N = P.size();
@@ -593,40 +598,6 @@ void step(Integrator method, const OneField& S, double t, double dt, Vec& u, Vec
     axpy(u, dt, u_dot);
   }
   S.fix(t + dt, u);
-}
-
-// ---- Stability --------------------------------------------------------------------------------
-double gershgorin_bound(const Operator& D) {
-  double bound = 0;
-  for (std::size_t I = 0; I < D.rows(); ++I) {
-    double sum = 0;
-    for (std::size_t k = 0; k < D.width; ++k) sum += std::abs(D.c[I * D.width + k]);
-    bound = std::max(bound, sum);
-  }
-  return bound;
-}
-
-double spectral_radius(const std::function<void(const Vec&, Vec&)>& A, std::size_t n,
-                       int iterations) {
-  Vec x(n), y, z;
-  for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(1.0 + 12.9898 * double(i));  // no symmetry
-  double log_growth = 0;
-  int counted = 0;
-  for (int k = 0; k < iterations; ++k) {
-    double nx = 0, nz = 0;
-    for (double v : x) nx += v * v;
-    A(x, y);
-    A(y, z);
-    for (double v : z) nz += v * v;
-    if (nz == 0) return 0;
-    if (2 * k >= iterations) {  // average log |λ|² over the second half: the transient is gone
-      log_growth += 0.5 * std::log(nz / nx);
-      ++counted;
-    }
-    const double scale = 1 / std::sqrt(nz);
-    for (std::size_t i = 0; i < n; ++i) x[i] = z[i] * scale;
-  }
-  return std::exp(log_growth / (2 * counted));
 }
 
 }  // namespace sph

@@ -13,8 +13,8 @@
 // owns (its parameters, its exact solution); speed tricks live in examples/fast.hpp.
 // Conventions (docs/paper.md, "Conventions"):
 //   s = |x_I − x_J| / h; the kernel is zero for s ≥ its support κ (the cubic spline: κ = 2);
-//   ∂w_IJ/∂x  = d/dx w(x_I − x) at x = x_J = sign(x_J − x_I) · (1/h) · dw/ds  (antisymmetric);
-//   ∂²w_IJ/∂x² = (1/h²) · d²w/ds²                                             (symmetric);
+//   ∂w_IJ/∂x  = d/dx w(x_I − x) at x = x_J = sign(x_J − x_I)·(1/h)·dw/ds (antisymmetric);
+//   ∂²w_IJ/∂x² = (1/h²)·d²w/ds²                                      (symmetric);
 //   cells Δx_J = (x_{J+1} − x_{J−1})/2 inside, half cells at the two ends.
 // Bad input throws std::invalid_argument with a message that names the value.
 #pragma once
@@ -34,7 +34,7 @@ using Vec = std::vector<double>;
 //                        α_d = 1/h, 15/(7π h²), 3/(2π h³)
 //   quintic  (Schoenberg) f = (3 − s)₊⁵ − 6(2 − s)₊⁵ + 15(1 − s)₊⁵;
 //                        α_d = 1/(120h), 7/(478π h²), 1/(120π h³)
-//   wendland_c2           f = (1 − s/2)₊³(1.5s + 1) in 1D, (1 − s/2)₊⁴(2s + 1) in 2D, 3D;
+//   wendland_c2           f = (1 − s/2)₊³(1.5s + 1) in 1D, (1 − s/2)₊⁴(2s + 1) in 2D/3D;
 //                        α_d = 5/(8h), 7/(4π h²), 21/(16π h³)
 // (a)₊ = max(a, 0). Swapping the kernel of every estimate is one argument of Particles.
 struct Kernel {
@@ -141,7 +141,7 @@ Operator cspm_dxx(const Particles& P, Weight weight = Weight::absgrad, End left 
 // Virtual points: k extra points beyond each end, continuing the end spacing (u must be
 // known there).
 Vec with_virtual(const Vec& x, std::size_t k);
-// Finer spacing near the boundary: x = a + (b − a)[(1 − β)ξ + β(1 − cos πξ)/2], ξ uniform
+// Finer spacing near the ends: x = a + (b − a)[(1 − β)ξ + β(1 − cos πξ)/2], ξ uniform
 // in [0, 1]; as n grows the end spacing tends to (1 − β) times the mean spacing and the
 // middle one to (1 − β + βπ/2) times it.
 Vec graded_layout(double a, double b, std::size_t n, double beta = 0.5);
@@ -187,8 +187,8 @@ void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Ve
 // `steps` steps from t0, calling level(n, t, p, q) at every level n = 0..steps (t = t0 + nΔt;
 // false stops there; returns the last level). Leapfrog's closing half kick and the next step's
 // opening one are done as one kick (the staggered form, as a hand-written loop does), so at a
-// level n ≥ 1 its p is p^{n−1/2}, half a kick behind: p^n is the mean of p^{n−1/2} and the next
-// level's p^{n+1/2}. The last half kick comes after the last level (not after a stop).
+// level n ≥ 1 its p is p^{n−1/2}, half a kick behind: p^n is the mean of p^{n−1/2} and the
+// next level's p^{n+1/2}. The last half kick comes after the last level (not after a stop).
 std::size_t march(
     Integrator method, const TwoFields& S, double t0, double dt, std::size_t steps, Vec& p, Vec& q,
     const std::function<bool(std::size_t n, double t, const Vec& p, const Vec& q)>& level);
@@ -197,25 +197,13 @@ std::size_t march(
 // (there is no second field to update first); stable while Δt·|λ_max| ≤ 2 for real λ ≤ 0.
 // leapfrog is the two-step u^{n+1} = u^{n−1} + 2Δt F(u^n) (Richardson's scheme): its stability
 // region is a piece of the imaginary axis only, so it grows on diffusion for every Δt.
-// heun is u* = u + Δt F(u), u^{n+1} = u + ½Δt (F(u) + F(u*)) (explicit trapezoidal rule): the
-// same stable interval Δt·|λ| ≤ 2 as Euler on real λ ≤ 0, but its error is O(Δt²), not O(Δt).
+// heun is u* = u + Δt F(u), u^{n+1} = u + ½Δt (F(u) + F(u*)) (explicit trapezoidal rule):
+// Euler's stable interval Δt·|λ| ≤ 2 on real λ ≤ 0, but an error O(Δt²), not O(Δt).
 // u_prev holds u^{n−1}; pass it empty on the first step (which then takes an Euler step).
 struct OneField {
   std::function<void(double t, const Vec& u, Vec& u_dot)> F;
   std::function<void(double t, Vec& u)> fix = [](double, Vec&) {};
 };
 void step(Integrator method, const OneField& S, double t, double dt, Vec& u, Vec& u_prev);
-
-// ---------------------------------------------------------------------------------------
-// Stability: explicit updates are stable while Δt times the spectral radius ρ stays inside
-// the integrator's region. Two estimates of ρ for an operator's spectrum:
-// a rigorous upper bound (Gershgorin: every eigenvalue lies in a disc of radius Σ_J |c_IJ|),
-double gershgorin_bound(const Operator& D);
-// and ρ itself by power iteration (a linear map A on n unknowns), with the growth over two
-// iterations so that a complex pair of dominant eigenvalues does not stall it. It approaches
-// ρ from below, slowly when the largest eigenvalues cluster: a Δt limit computed from it is a
-// slight over-estimate (docs/stability.md measures how much); keep a margin below it.
-double spectral_radius(const std::function<void(const Vec& in, Vec& out)>& A, std::size_t n,
-                       int iterations = 500);
 
 }  // namespace sph

@@ -166,7 +166,7 @@ inline std::function<void(const Vec&, Vec&)> linear_rhs(const System& S) {
 }
 inline double axis_limit(Integrator i) { return i == Integrator::rk4 ? 2 * std::sqrt(2.0) : i == Integrator::leapfrog ? 1 : 0; }
 inline double stable_cfl(const System& S) {
-  return axis_limit(S.cfg.integrator) * S.cfg.a / (sph::spectral_radius(linear_rhs(S), S.cfg.n) * spacing(S.cfg));
+  return axis_limit(S.cfg.integrator) * S.cfg.a / (methods::spectral_radius(linear_rhs(S), S.cfg.n) * spacing(S.cfg));
 }
 inline double stable_cfl(const Config& cfg) { return stable_cfl(System(cfg)); }
 

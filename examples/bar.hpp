@@ -230,7 +230,7 @@ class System {
     // One operator at a time, each kept only in its fast form: at 10⁶ particles a full operator
     // is 48 MB, so the peak holds one of them, not two.
     sph::Operator D = derivative(cfg, x, Field::sigma, &norm);
-    const double g_v = sph::gershgorin_bound(D.scale(1 / cfg.rho));
+    const double g_v = methods::gershgorin_bound(D.scale(1 / cfg.rho));
     A_v = fast::Operator(D);
     // (the rows that can read σ_1 lie within a window's width of it; an end row's window may
     // start past it, as when its coefficient of σ_1 vanishes)
@@ -238,7 +238,7 @@ class System {
       p_weight.push_back((D.first[I] == 0 ? D.c[I * D.width] : 0) + (I < D.bL.size() ? D.bL[I] : 0));
     if (!one_operator(cfg)) D = sph::Operator(), D = derivative(cfg, x, Field::v);  // the first freed before
     D.scale(one_operator(cfg) ? cfg.rho * cfg.E : cfg.E);                          // D_v·E
-    const double g_sigma = sph::gershgorin_bound(D);
+    const double g_sigma = methods::gershgorin_bound(D);
     A_sigma = fast::Operator(D);
     omega_bound = std::sqrt(g_v * g_sigma);  // ρ(M)² = ρ(M²) ≤ ‖A_v A_σ‖∞ for M = [[0, A_v], [A_σ, 0]]
   }

@@ -44,7 +44,7 @@ inline std::function<void(const Vec&, Vec&)> linear_rhs(const System& S) {
 // safe_cfl is the same from the Gershgorin bound: never above the true limit, and cheap.
 inline double stable_cfl(const System& S) {
   if (S.cfg.integrator == sph::Integrator::euler) return 0;
-  return 2 * S.c / (sph::spectral_radius(linear_rhs(S), 2 * S.cfg.n) * spacing(S.cfg));
+  return 2 * S.c / (methods::spectral_radius(linear_rhs(S), 2 * S.cfg.n) * spacing(S.cfg));
 }
 inline double stable_cfl(const Config& cfg) { return stable_cfl(System(cfg)); }
 inline double safe_cfl(const System& S) {
@@ -76,7 +76,7 @@ inline double max_growth_rate(Config cfg, double transits = 10) {
     for (std::size_t I = 0; I < N; ++I) out[I] = Z * w[I] * v[I], out[N + I] = w[I] * sigma[I];
   };
   const int iterations = int(std::ceil(transits * cfg.L / (2 * S.dt * S.c)));  // M twice per iteration
-  return std::log(sph::spectral_radius(M, 2 * N, std::max(iterations, 10))) / S.dt;
+  return std::log(methods::spectral_radius(M, 2 * N, std::max(iterations, 10))) / S.dt;
 }
 
 // max Re λ [1/s] exactly (to round-off), from every eigenvalue of the assembled 2n × 2n
@@ -138,11 +138,11 @@ inline std::function<void(const Vec&, Vec&)> linear_rhs(const System& S) {
     if (S.cfg.ends == Case::both_hot) out.back() = 0;
   };
 }
-// The largest stable forward-Euler step 2/ρ(κ D2) [s], ρ by sph::spectral_radius; and a step
+// The largest stable forward-Euler step 2/ρ(κ D2) [s], ρ by methods::spectral_radius; and a step
 // that is never above it, 2/(the Gershgorin bound of κ D2), for estimates made in advance.
-inline double dt_stable(const System& S) { return 2 / sph::spectral_radius(linear_rhs(S), S.cfg.n); }
+inline double dt_stable(const System& S) { return 2 / methods::spectral_radius(linear_rhs(S), S.cfg.n); }
 inline double dt_stable(const Config& cfg) { return dt_stable(System(cfg)); }
-inline double dt_safe(const System& S) { return 2 / sph::gershgorin_bound(S.K); }
+inline double dt_safe(const System& S) { return 2 / methods::gershgorin_bound(S.K); }
 
 // The likely reason a run grew, in words a user can act on.
 inline std::string blowup_cause(const Config& cfg) {

@@ -4,7 +4,7 @@
 //    the assembled operator and measured on the real run, side by side for h/Δx from 1 to 2.
 //    Why: an explicit update is stable while Δt·λ lies in the integrator's stability region for
 //    every eigenvalue λ of the semi-discrete operator. fig4_stress_wave and fig5_heat take their
-//    limit from sph::spectral_radius of that operator (power iteration); this checks the
+//    limit from methods::spectral_radius of that operator (power iteration); this checks the
 //    prediction against bisection on the run itself.
 //      bar (Eq. 13 with Eq. 10, examples/bar.hpp): with mirror particles the eigenvalues are ±iω;
 //        symplectic Euler and leapfrog are bounded while Δt·ω_max ≤ 2, so the predicted limit is
@@ -165,7 +165,7 @@ struct LimitsOptions {
 };
 
 void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
-  const int converged_factor = 50;  // converged: this many times sph::spectral_radius's 500 iterations
+  const int converged_factor = 50;  // converged: this many times methods::spectral_radius's 500 iterations
   const double smallest = 0.1;      // a row predicted 0 is run at this fraction of the ghost limit
   // max Re λ·L/c (from every eigenvalue up to n = bar::max_exact_n, by power iteration over 10
   // transits above) above this: predicted 0. It lies well above the noise of either (--map
@@ -251,7 +251,7 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
         if (max_re < unstable) {
           predicted = limit;
           const bar::System S(cfg);
-          const double omega = sph::spectral_radius(bar::linear_rhs(S), 2 * cfg.n, 500 * converged_factor);
+          const double omega = methods::spectral_radius(bar::linear_rhs(S), 2 * cfg.n, 500 * converged_factor);
           converged = 2 * c / (omega * bar::spacing(cfg));
         }
         std::vector<sph::Integrator> integrators = {sph::Integrator::leapfrog};
@@ -299,7 +299,7 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
         const rod::System S(cfg);
         const double dt_stable = rod::dt_stable(S);  // 2/ρ(κ D2), what rod::run uses
         row.predicted = dt_stable * unit;
-        row.converged = 2 / sph::spectral_radius(rod::linear_rhs(S), cfg.n, 500 * converged_factor) * unit;
+        row.converged = 2 / methods::spectral_radius(rod::linear_rhs(S), cfg.n, 500 * converged_factor) * unit;
         // Measured: rod::run with Δt = dt_factor · 2/ρ(κ D2), i.e. κ·Δt/Δx² = D at dt_factor = D / predicted.
         auto run = [cfg, &row](double D) mutable {
           cfg.dt_factor = D / row.predicted;
@@ -322,7 +322,7 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
 
   // 4. Summary: the table for reading, then how far prediction and measurement lie apart.
   std::FILE* f = out.report();
-  std::fprintf(f, "Largest stable dt, predicted (sph::spectral_radius, 500 iterations; converged: %d x) and measured\n",
+  std::fprintf(f, "Largest stable dt, predicted (methods::spectral_radius, 500 iterations; converged: %d x) and measured\n",
                converged_factor);
   std::fprintf(f, "(bisection to %g): bar in c*dt/dx, bounded for %g transits L/c; rod (%s) in kappa*dt/dx^2, to t = %g s\n",
                o.tol, o.transits, o.ends.c_str(), o.t_end);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "examples/methods.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 
@@ -69,16 +70,16 @@ TEST_CASE("neighbour_operator: windows as wide as the largest neighbourhood, cla
 }
 
 TEST_CASE("gershgorin_bound is the largest absolute row sum; spectral_radius finds |lambda| of a rotation and a diagonal map") {
-  CHECK(sph::gershgorin_bound(small()) == 9);  // rows 3, 4, 9
+  CHECK(methods::gershgorin_bound(small()) == 9);  // rows 3, 4, 9
   // A rotation by θ scaled by r has the complex pair r e^{±iθ}: the two-step growth handles it.
   const double r = 1.7, th = 0.9;
   const auto rot = [&](const Vec& in, Vec& out) {
     out = {r * (std::cos(th) * in[0] - std::sin(th) * in[1]), r * (std::sin(th) * in[0] + std::cos(th) * in[1])};
   };
-  CHECK(sph::spectral_radius(rot, 2) == doctest::Approx(r).epsilon(1e-12));
+  CHECK(methods::spectral_radius(rot, 2) == doctest::Approx(r).epsilon(1e-12));
   // diag(1, −3, 2): ρ = 3; the gap 3 : 2 closes the error like (2/3)^k, gone after 500 iterations
   const auto diag = [](const Vec& in, Vec& out) { out = {in[0], -3 * in[1], 2 * in[2]}; };
-  CHECK(sph::spectral_radius(diag, 3) == doctest::Approx(3).epsilon(1e-12));
+  CHECK(methods::spectral_radius(diag, 3) == doctest::Approx(3).epsilon(1e-12));
   // the zero map: 0, not NaN
-  CHECK(sph::spectral_radius([](const Vec& in, Vec& out) { out.assign(in.size(), 0); }, 4) == 0);
+  CHECK(methods::spectral_radius([](const Vec& in, Vec& out) { out.assign(in.size(), 0); }, 4) == 0);
 }

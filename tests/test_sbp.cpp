@@ -255,7 +255,7 @@ TEST_CASE("bar with sbp, strong end values: energy bounded over 20 transits at j
   // Leapfrog keeps a modified energy exactly: per mode of frequency ω the energy lies within
   // [1 − x, 1/(1 − x)] of that invariant, x = (ωΔt/2)², and ω ≤ c·‖D‖∞ (Gershgorin). So the
   // energy may wobble within those bounds and no further (measured: [0.986, 1.000], x_max = 0.22).
-  const double x_max = std::pow(bar.c() * dt * sph::gershgorin_bound(S.D) / 2, 2);
+  const double x_max = std::pow(bar.c() * dt * methods::gershgorin_bound(S.D) / 2, 2);
   MESSAGE("x_max = " << x_max);
   REQUIRE(x_max < 0.5);
   CHECK(hi < 1 / (1 - x_max));

@@ -319,7 +319,7 @@ TEST_CASE("rod of Fig. 5 with sbp2 twice: H (D Z D) symmetric and non-positive, 
       std::uniform_real_distribution<double> u(-1, 1);
       Vec T(n, 0), r;
       for (std::size_t I = 1; I < last; ++I) T[I] = u(gen);
-      const double dt = 1 / sph::gershgorin_bound(D2);
+      const double dt = 1 / methods::gershgorin_bound(D2);
       double before = INFINITY;
       bool fell = true;
       for (int step = 0; step < 200; ++step) {

@@ -37,7 +37,7 @@ TEST_CASE("using namespace sph (and std): D.apply(u) and the free functions comp
   CHECK(ghosts_needed(x, P.support(), true) == 2);
   CHECK(mirrored(x, 1, 1).front() == -0.5);
   CHECK(with_virtual(x, 1).back() == 2.5);
-  CHECK(gershgorin_bound(D) == doctest::Approx(4).epsilon(1e-14));  // end rows (−1, 1)/Δx: 2/Δx
+  CHECK(graded_layout(0, 1, 5).back() == 1);  // the layouts keep their ends
   const auto M = msph_dx_dxx(Particles(x, 0.8));
   CHECK(std::abs(M.second.apply(u)[2]) <= 1e-12);
   CHECK(kernels().size() >= 3);
