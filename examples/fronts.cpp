@@ -66,19 +66,10 @@ int main(int argc, char** argv) {
       if (!ex::given(argc, argv, "--alphas")) alphas = {0, 0.5, 1};
       if (!ex::given(argc, argv, "--layouts")) layout_list = "uniform,jitter0.45";
     }
+    const std::vector<ex::NamedLayout> named = ex::layouts(cli, layout_list, unsigned(seed));
     std::vector<std::string> layouts;
-    if (!ex::Cli::list_items(layout_list, layouts) || layouts.empty())
-      cli.error("--layouts expects a comma-separated list without empty items, got '" + layout_list + "'");
     std::vector<methods::Layout> where;
-    for (const std::string& s : layouts) {
-      methods::Layout L;
-      L.seed = unsigned(seed);
-      double J = 0;
-      if (s == "graded") L.graded = true;
-      else if (s.rfind("jitter", 0) == 0 && ex::Cli::to_real(s.substr(6), J) && J > 0 && J < 0.5) L.jitter = J;
-      else if (s != "uniform") cli.error("--layouts: '" + s + "' is not a layout: uniform, graded or jitterJ with 0 < J < 0.5");
-      where.push_back(L);
-    }
+    for (const ex::NamedLayout& L : named) layouts.push_back(L.name), where.push_back(L.layout);
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
 
     // 2. The runs: every layout and pulse; viscosity on cspm (mirrors) and sbp at every alpha,

@@ -89,16 +89,13 @@ struct Acoustic {
         p(std::move(p_)) {
     const std::size_t N = x.size();
     if (N < 3) throw std::invalid_argument("riemann: needs at least 3 particles");
-    // The geometry the loop needs, once: half gaps (a face at a midpoint lies half a gap from
-    // both particles), inverse gaps and inverse two-gap spans for the slopes, the rates' factors.
-    half_gap.resize(N - 1), inv_gap.resize(N - 1), inv_span.assign(N, 0), kv.resize(N), ks.resize(N);
-    for (std::size_t I = 0; I + 1 < N; ++I) half_gap[I] = (x[I + 1] - x[I]) / 2, inv_gap[I] = 1 / (x[I + 1] - x[I]);
-    for (std::size_t I = 1; I + 1 < N; ++I) inv_span[I] = 1 / (x[I + 1] - x[I - 1]);
+    // The geometry the passes need, once (padded with zeros beyond the ends, see pass): inverse
+    // gaps and inverse two-gap spans for the slopes, half gaps (a face at a midpoint lies half a
+    // gap from both particles), the rates' factors.
+    gap_pad.assign(N + 4, 0), span_pad.assign(N + 4, 0), half_pad.assign(N + 2, 0), kv.resize(N), ks.resize(N);
+    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = 1 / (x[J] - x[J - 1]), half_pad[J] = (x[J] - x[J - 1]) / 2;
+    for (std::size_t J = 1; J + 1 < N; ++J) span_pad[J + 1] = 1 / (x[J + 1] - x[J - 1]);
     for (std::size_t I = 0; I < N; ++I) kv[I] = 1 / (rho * H[I]), ks[I] = E / H[I];
-    gap_pad.assign(N + 4, 0), span_pad.assign(N + 4, 0), half_pad.assign(N + 2, 0);
-    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = inv_gap[J - 1];
-    for (std::size_t J = 1; J + 1 < N; ++J) span_pad[J + 1] = inv_span[J];
-    for (std::size_t f = 1; f < N; ++f) half_pad[f] = half_gap[f - 1];
   }
 
   // The rates at t (the faces: 0 at x_1, I + 1 between I and I + 1, N at x_N, each solved as it
@@ -135,9 +132,9 @@ struct Acoustic {
   }
 
  private:
-  Vec half_gap, inv_gap, inv_span, kv, ks;
-  // The same, padded for the tiles: gap_pad[J + 1] = 1/(x_J − x_{J−1}) for J = 1 … N − 1, and 0
-  // for J ≤ 0 and J ≥ N; span_pad[J + 1] = 1/(x_{J+1} − x_{J−1}) for J = 1 … N − 2, else 0;
+  Vec kv, ks;  // 1/(ρ H_I), E/H_I
+  // Padded for the tiles: gap_pad[J + 1] = 1/(x_J − x_{J−1}) for J = 1 … N − 1, and 0 for
+  // J ≤ 0 and J ≥ N; span_pad[J + 1] = 1/(x_{J+1} − x_{J−1}) for J = 1 … N − 2, else 0;
   // half_pad[f] = (x_f − x_{f−1})/2 for the faces f = 1 … N − 1, 0 at f = 0 and N (with room
   // for the last tile).
   Vec gap_pad, span_pad, half_pad;

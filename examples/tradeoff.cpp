@@ -332,31 +332,6 @@ std::vector<std::size_t> sizes(const ex::Cli& cli, const std::string& flag, cons
   return n;
 }
 
-// A layout of --layouts by its name: uniform, graded, or jitterJ with 0 < J < 0.5.
-struct NamedLayout {
-  std::string name;
-  methods::Layout layout;
-};
-std::vector<NamedLayout> layouts(const ex::Cli& cli, const std::string& list, unsigned seed) {
-  std::vector<NamedLayout> out;
-  for (const std::string& s : split(cli, "--layouts", list)) {
-    NamedLayout L{s, {}};
-    L.layout.seed = seed;
-    double J = 0;
-    if (s == "graded") L.layout.graded = true;
-    else if (s.rfind("jitter", 0) == 0) {
-      if (!ex::Cli::to_real(s.substr(6), J) || !(J > 0 && J < 0.5))  // the one number rule: no hex, no spaces
-        cli.error("--layouts: '" + s + "' is not a layout: jitterJ needs 0 < J < 0.5 (e.g. jitter0.2)");
-      L.layout.jitter = J;
-    } else if (s != "uniform") {
-      cli.error("--layouts expects a comma-separated list of uniform, graded, jitterJ (0 < J < 0.5), got '" + s + "'");
-    }
-    out.push_back(L);
-  }
-  if (out.empty()) cli.error("--layouts needs at least one layout");
-  return out;
-}
-
 // heun only for one field (the rod).
 std::vector<sph::Integrator> integrators(const ex::Cli& cli, const std::string& flag, const std::string& list,
                                          bool one_field) {
@@ -453,7 +428,7 @@ int main(int argc, char** argv) {
                                       : (quick ? std::vector<double>{0.3, 0.15} : std::vector<double>{0.15, 0.08});
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
     const std::vector<std::size_t> bar_sizes = sizes(cli, "--bar-n", bar_n), rod_sizes = sizes(cli, "--rod-n", rod_n);
-    const std::vector<NamedLayout> all_layouts = layouts(cli, layout_list, unsigned(seed));
+    const std::vector<ex::NamedLayout> all_layouts = ex::layouts(cli, layout_list, unsigned(seed));
     const std::vector<sph::Integrator> bar_ints = integrators(cli, "--bar-integrators", bar_integrator_list, false),
                                        rod_ints = integrators(cli, "--rod-integrators", rod_integrator_list, true);
     std::vector<std::string> boundaries = split(cli, "--boundaries", boundary_list);
@@ -493,7 +468,7 @@ int main(int argc, char** argv) {
     std::vector<Job> jobs;
     if (scene != "rod")
       for (std::size_t n : bar_sizes)
-        for (const NamedLayout& L : all_layouts)
+        for (const ex::NamedLayout& L : all_layouts)
           for (const std::string& boundary : boundaries)
             for (sph::Integrator integrator : bar_ints)
               for (const std::string& method : bar_methods) {
@@ -519,7 +494,7 @@ int main(int argc, char** argv) {
               }
     if (scene != "bar")
       for (std::size_t n : rod_sizes)
-        for (const NamedLayout& L : all_layouts)
+        for (const ex::NamedLayout& L : all_layouts)
           for (const std::string& boundary : boundaries)
             for (sph::Integrator integrator : rod_ints)
               for (const std::string& method : rod_methods) {
@@ -632,7 +607,7 @@ int main(int argc, char** argv) {
       std::fprintf(o, "\n%s: %s\n  per target: the cheapest run of each method reaching it (n, h/dx, wall time, error);"
                    " '-': not reached (its\n  smallest finite error); grew: the n at which runs of the method blew up "
                    "(stopped at the first sign of growth)\n", sc.c_str(), what);
-      for (const NamedLayout& L : all_layouts) {
+      for (const ex::NamedLayout& L : all_layouts) {
         std::fprintf(o, "  layout %s\n    %-9s", L.name.c_str(), "method");
         for (double target : targets) std::fprintf(o, " | error <= %-9g %5s %4s %9s %8s", target, "n", "h/dx", "wall [s]", "error");
         std::fprintf(o, " | grew (runs that blew up / runs)\n");
