@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "sph.hpp"
@@ -19,6 +21,23 @@
 namespace fast {
 
 using sph::Vec;
+
+// max |v| over a loop, kept as an integer so that the loop vectorizes. A non-negative double's
+// bit pattern orders like the number (IEEE 754), and |nan|'s lies above |inf|'s, so the largest
+// pattern with the sign cleared is max |v| when every v is finite, and a nan's otherwise. A max
+// over doubles, or the old test "finite += v − v", is a floating-point reduction that the
+// compiler may not reorder (a nan, or the order of a sum, could change its result), so it
+// keeps the whole loop scalar; an integer max has no such freedom to lose (docs/speed.md).
+inline std::uint64_t magnitude_bits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b & 0x7fffffffffffffffULL;  // the sign cleared: |v|
+}
+inline double from_magnitude_bits(std::uint64_t b) {  // max |v| back, nan when one was not finite
+  double v;
+  std::memcpy(&v, &b, sizeof v);
+  return std::isfinite(v) ? v : NAN;
+}
 
 class Operator {
  public:
@@ -140,21 +159,20 @@ class Operator {
   double rows(const Vec& u, Vec& out, double a) const {
     const std::size_t w = W ? W : width_;
     const double* c = c_.data();
-    double big = 0, finite = 0;
+    std::uint64_t big = 0;
     for (std::size_t e = 0; e < row_.size(); ++e, c += w) {
       const double* uI = u.data() + first_[e];
       double sum = 0;
       for (std::size_t k = 0; k < w; ++k) sum += c[k] * uI[k];
       const double v = out[row_[e]] + a * sum;
       out[row_[e]] = v;
-      if (track) big = std::max(big, std::abs(v)), finite += v - v;
+      if (track) big = std::max(big, magnitude_bits(v));
     }
-    return finite == 0 ? big : NAN;
+    return from_magnitude_bits(big);
   }
 
   // The shared stencil over its rows, scaled by a once; with track, returns max |out_I| there
-  // (nan when one is not finite: v − v is 0 for a finite v and nan otherwise, and the sum of
-  // those carries it past max()).
+  // (nan when one is not finite; kept as magnitude_bits, so the loop vectorizes).
   template <std::size_t W, bool odd, bool track>
   double run(const Vec& u, Vec& out, double a) const {
     if (run_last_ == run_first_) return 0;  // no shared stencil (an irregular layout)
@@ -166,7 +184,7 @@ class Operator {
     const double scale = W ? 1 : a;
     const double* __restrict uI = u.data() + (long(run_first_) + offset_);  // u and out do not overlap
     double* __restrict o = out.data();
-    double big = 0, finite = 0;
+    std::uint64_t big = 0;
     for (std::size_t I = run_first_; I < run_last_; ++I, ++uI) {
       double sum = 0;
       if (odd)
@@ -175,17 +193,17 @@ class Operator {
         for (std::size_t k = 0; k < w; ++k) sum += sp[k] * uI[k];
       const double v = o[I] + scale * sum;
       o[I] = v;
-      if (track) big = std::max(big, std::abs(v)), finite += v - v;
+      if (track) big = std::max(big, magnitude_bits(v));
     }
-    return finite == 0 ? big : NAN;
+    return from_magnitude_bits(big);
   }
 };
 
 // max_I |u_I|, nan when one is not finite.
 inline double max_abs(const Vec& u) {
-  double big = 0, finite = 0;
-  for (double v : u) big = std::max(big, std::abs(v)), finite += v - v;
-  return finite == 0 ? big : NAN;
+  std::uint64_t big = 0;
+  for (double v : u) big = std::max(big, magnitude_bits(v));
+  return from_magnitude_bits(big);
 }
 
 }  // namespace fast
