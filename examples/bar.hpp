@@ -389,7 +389,8 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
       if (ledger_rk) {
         energy = energy_plain(v_, sigma_), W = step_work, step_work = 0;
       } else if (n == 0) {  // E⁰: v^{±½} = ±(Δt/2) g, g = A_v σ⁰ + bL p⁰ (v⁰ = 0)
-        Vec g(N, 0);
+        Vec& g = w;  // (w's memory, needed later anyway: a fresh array is a first touch at 10⁶)
+        g.assign(N, 0);
         S.A_v.apply_add(sigma_, g, 1, p(cfg, t), 0);
         g.back() = 0;
         energy = 0;

@@ -61,6 +61,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -134,6 +135,7 @@ struct Fused {
     double* u = v.data() + G;
     const double b1 = a * k1, b2 = a * k2;
     const double* q = sigma.data();  // q[I + G + k] = σ_{I+k}: unsigned indices only
+    // hot loop: fused kick (scripts/bench reports whether it vectorized)
     for (std::size_t I = 0; I < N; ++I) u[I] += b1 * (q[I + 3] - q[I + 1]) + b2 * (q[I + 4] - q[I]);
     u[N - 1] = 0;  // fixed at x = L (Eq. 15)
   }
@@ -146,6 +148,7 @@ struct Fused {
     double* s = sigma.data() + G;
     const double b1 = a * s1, b2 = a * s2;
     const double* p = v.data();  // p[I + G + k] = v_{I+k}
+    // hot loop: fused drift (scripts/bench reports whether it vectorized)
     for (std::size_t I = 0; I < N; ++I) s[I] += b1 * (p[I + 3] - p[I + 1]) + b2 * (p[I + 4] - p[I]);
     s[0] = bar::p(cfg, t);  // σ(0, t) = p(t) (Eq. 14)
   }
@@ -163,11 +166,37 @@ struct Fused {
   Vec sigma_real() const { return Vec(sigma.begin() + G, sigma.begin() + long(G + N)); }
 };
 
+// The bandwidth bound: each half-step of any march of the bar reads one field and updates the
+// other (the kick reads σ and rewrites v, the drift reads v and rewrites σ), 24 bytes per
+// particle at the least, 48 a step. The triad y = y + s·x (STREAM's triad with its result in
+// one of its inputs) over two arrays of n moves exactly that, so two passes of it take the
+// least time a step of n particles can take when the state does not fit in a cache: no march
+// can beat it by more than what its neighbours' reuse saves (nothing: each value is read once a
+// pass). Within a cache it measures that cache, and the fused loop's arithmetic is the bound.
+struct Triad {
+  Vec x, y;  // the state's two fields, touched once here (no first touch in the timings)
+  explicit Triad(std::size_t n) : x(n, 1.0), y(n, 0.0) {}
+  void march(std::size_t steps) {
+    const std::size_t n = x.size();
+    const double* __restrict xp = x.data();
+    double* __restrict yp = y.data();
+    for (std::size_t k = 0; k < 2 * steps; ++k) {  // two passes a step; ± keeps y bounded
+      const double s = k % 2 ? -1e-3 : 1e-3;
+      // hot loop: triad (scripts/bench reports whether it vectorized)
+      for (std::size_t i = 0; i < n; ++i) yp[i] += s * xp[i];
+      // (the passes stay apart: without this fence the compiler may interchange the two loops,
+      // which keeps each y_I in a register over every pass and measures no memory at all)
+      std::atomic_signal_fence(std::memory_order_seq_cst);
+    }
+  }
+};
+
 // One size of the march experiment: the fused loop and the program's systems (cspm, fd), built once.
 struct Size {
   std::size_t n, steps;
   std::unique_ptr<bar::System> cspm, fd, sbp;
   std::unique_ptr<Fused> fused;
+  std::unique_ptr<Triad> triad;
   double build_s = 0;  // building bar::System for cspm [s]
   Vec sigma_march;     // σ after cspm-march's steps, to compare with fused
   Size(const bar::Config& base, std::size_t n_, std::size_t steps_) : n(n_), steps(steps_) {
@@ -182,6 +211,7 @@ struct Size {
     sbp = std::make_unique<bar::System>(c);
     c.method = "cspm";
     fused = std::make_unique<Fused>(c);
+    triad = std::make_unique<Triad>(n);
   }
   // The march of bar::run without its bookkeeping.
   static Vec march(const bar::System& S, std::size_t steps) {
@@ -268,8 +298,8 @@ int main(int argc, char** argv) {
     long repeats = 5;                                      // timings per measurement (median)
     std::vector<double> sizes = {1e3, 1e4, 1e5, 1e6, 1e7};  // particles of the march [-]
     std::vector<double> whole_sizes = {1e4, 1e6, 1e7};     // particles of the whole-program runs [-]
-    double work = 2e7;                                     // particle-steps per size and variant [-]
-    long min_steps = 20;                                   // at least this many steps per size [-]
+    double work = 2e8;                                     // particle-steps per size and variant [-]
+    long min_steps = 200;                                  // at least this many steps per size [-]
     double long_s = 30;                                    // a whole-program run longer than this [s]: timed once
     std::string program;                                   // the figure program (default: beside bench)
     bool quick = false;
@@ -335,11 +365,11 @@ int main(int argc, char** argv) {
     // at a time (about 120 B per particle, fig4_stress_wave's own estimate).
     ex::Work estimate;
     estimate.ns = 3;
-    constexpr double variants = 6;
+    constexpr double variants = 7;
     double march_memory = 0, child_memory = 0, timings = 0;
     for (std::size_t n : ns) {
       estimate.particle_steps += variants * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
-      march_memory += 160 * double(n), timings += variants * double(repeats);
+      march_memory += 176 * double(n), timings += variants * double(repeats);
       estimate.rows += variants;
     }
     for (const WholeRun& run : whole_runs) {
@@ -400,8 +430,8 @@ int main(int argc, char** argv) {
     // 3. The march: every size built first, then every size and variant timed in turn per repeat.
     std::vector<std::unique_ptr<Size>> S;
     for (std::size_t n : ns) S.push_back(std::make_unique<Size>(base, n, steps_for(n)));
-    const char* names[] = {"fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run"};
-    constexpr int V = 6;
+    const char* names[] = {"fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run", "triad"};
+    constexpr int V = 7;
     std::vector<std::function<void()>> tasks;
     std::vector<bar::Result> results(S.size() * 3);
     for (std::size_t i = 0; i < S.size(); ++i) {
@@ -412,13 +442,15 @@ int main(int argc, char** argv) {
       tasks.push_back([&s, &results, i] { results[3 * i + 1] = bar::run(*s.fd, s.steps); });
       tasks.push_back([&s] { Size::march(*s.fd, s.steps); });
       tasks.push_back([&s, &results, i] { results[3 * i + 2] = bar::run(*s.sbp, s.steps); });
+      tasks.push_back([&s] { s.triad->march(s.steps); });
     }
     const std::vector<double> t = medians(tasks, int(repeats), tick);
     std::fprintf(r, "1. the march of the bar (uniform, h/dx = %g, leapfrog, ghost ends), %.3g particle-steps per size and\n"
-                 "   variant (at least %ld steps), ns per particle-step (median of %ld); ratios to fused at the same n\n"
-                 "   %8s %6s | %6s %8s %10s %6s %8s %7s | %8s %8s %8s %8s %8s | %9s %8s\n", base.h_ratio, work, min_steps,
-                 repeats, "n", "steps", "fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run", "cspm-run",
-                 "fd-run", "cspm-mch", "fd-march", "sbp-run", "|diff|", "build");
+                 "   variant (at least %ld steps), ns per particle-step (median of %ld); ratios to fused at the same n,\n"
+                 "   and of cspm-run to the bandwidth bound (triad: 48 B per particle-step at the triad's rate)\n"
+                 "   %8s %6s | %6s %8s %10s %6s %8s %7s %6s | %8s %8s %8s %8s %8s | %8s %6s | %9s %8s\n", base.h_ratio,
+                 work, min_steps, repeats, "n", "steps", "fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run",
+                 "triad", "cspm-run", "fd-run", "cspm-mch", "fd-march", "sbp-run", "/triad", "GB/s", "|diff|", "build");
     std::vector<std::array<double, V>> ns_ps(S.size());
     double worst_diff = 0;
     for (std::size_t i = 0; i < S.size(); ++i) {
@@ -432,12 +464,15 @@ int main(int argc, char** argv) {
         if (results[3 * i + m].steps != s.steps || results[3 * i + m].blew_up)
           throw std::runtime_error("bar::run did not take the steps asked for at n = " + std::to_string(s.n));
       const auto& v = ns_ps[i];
-      std::fprintf(r, "   %8zu %6zu | %6.2f %8.2f %10.2f %6.2f %8.2f %7.2f | %7.2fx %7.2fx %7.2fx %7.2fx %7.2fx | %9.2g %7.2gs\n",
-                   s.n, s.steps, v[0], v[1], v[2], v[3], v[4], v[5], v[1] / v[0], v[3] / v[0], v[2] / v[0], v[4] / v[0],
-                   v[5] / v[0], diff, s.build_s);
+      std::fprintf(r, "   %8zu %6zu | %6.2f %8.2f %10.2f %6.2f %8.2f %7.2f %6.2f | %7.2fx %7.2fx %7.2fx %7.2fx %7.2fx | "
+                   "%7.2fx %6.1f | %9.2g %7.2gs\n", s.n, s.steps, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[1] / v[0],
+                   v[3] / v[0], v[2] / v[0], v[4] / v[0], v[5] / v[0], v[1] / v[6], 48 / v[6], diff, s.build_s);
     }
     std::fprintf(r, "   |diff|: largest |sigma_cspm-march - sigma_fused| / |p0| after the same steps; build: bar::System "
-                 "(cspm), once.\n");
+                 "(cspm), once.\n"
+                 "   triad: two passes of y = y + s*x over n values (what a step must read and write: 48 B per\n"
+                 "   particle); GB/s: 48 B / its time. In a cache it is that cache's rate; the state of 1e6 particles\n"
+                 "   (16 MB) may still fit in the last level; at 1e7 (160 MB) it is main memory's.\n");
 
     // 4. The whole-program table, now that the march it is compared with has been measured.
     if (!no_whole) {
@@ -471,6 +506,10 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][3] / ns_ps[i][0]);
     std::fprintf(r, "\n  sbp-run / fused: ");
     for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][5] / ns_ps[i][0]);
+    std::fprintf(r, "\n  cspm-run / the bandwidth bound (triad):");
+    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][1] / ns_ps[i][6]);
+    std::fprintf(r, "\n  triad rate: ");
+    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.0f GB/s", i ? "," : "", S[i]->n, 48 / ns_ps[i][6]);
     double lo = 1e300, hi = 0;
     for (std::size_t i = 0; i < S.size(); ++i) lo = std::min(lo, ns_ps[i][1]), hi = std::max(hi, ns_ps[i][1]);
     std::fprintf(r, "\n  cspm-run ns per particle-step from n = %zu to %zu: %.3g to %.3g (max/min %.2f)\n", S.front()->n,

@@ -98,14 +98,47 @@ class Operator {
         for (std::size_t k = 0; k < width_ / 2; ++k)
           stencil_[width_ - 1 - k] = (stencil_[width_ - 1 - k] - stencil_[k]) / 2, stencil_[k] = -stencil_[width_ - 1 - k];
     }
-    for (std::size_t I = 0; I < n_; ++I) {  // the other rows, as they are
-      if (I >= run_first_ && I < run_last_) continue;
+    // The other rows, [0, run_first) and [run_last, n): every row of an irregular layout. The
+    // longest block of them whose windows all fit in I − L … I − L + band_width − 1 (L the
+    // largest reach to the left in the block) is kept as a band: coefficient k of row I at
+    // band_[k·m + I − band_first] (m rows), zeros padding each window, so that the loop over its
+    // rows reads u, the coefficients and out at consecutive addresses, with the width fixed at
+    // compile time, and vectorizes. A padded zero adds nothing to a sum (x + 0 = x, and a sum
+    // begun at +0 is never −0), so the result is the same to the last bit as the row's own loop.
+    const auto inner = [&](std::size_t I) { return I < run_first_ || I >= run_last_; };
+    std::size_t left = 0, right = 0;  // the largest reach to the left and right of the rows that qualify
+    const auto fits = [&](std::size_t I) { return D.first[I] + width_ <= n_ && I + width_ < n_ && I >= width_; };
+    for (std::size_t I = 0; I < n_; ++I)
+      if (inner(I) && fits(I))
+        left = std::max(left, I - D.first[I]), right = std::max(right, D.first[I] + width_ - 1 - I);
+    band_width_ = left + right + 1;
+    for (std::size_t w : {3, 5, 7, 9, 11, 13, 15})  // padded to a width the loops are compiled for
+      if (band_width_ <= w) { band_width_ = w; break; }
+    band_offset_ = left;
+    for (std::size_t I = 0; I < n_;) {  // the longest block of rows whose windows fit
+      std::size_t J = I;
+      while (J < n_ && inner(J) && J >= left && J - left + band_width_ <= n_ && D.first[J] + left >= J &&
+             D.first[J] + width_ <= J - left + band_width_)
+        ++J;
+      if (J - I > band_last_ - band_first_) band_first_ = I, band_last_ = J;
+      I = J + 1;
+    }
+    if (band_last_ - band_first_ < 16 || band_width_ > 15) band_first_ = band_last_ = 0;  // not worth it
+    const std::size_t m = band_last_ - band_first_;
+    band_.assign(band_width_ * m, 0.0);
+    for (std::size_t I = band_first_; I < band_last_; ++I)
+      for (std::size_t k = 0; k < width_; ++k)
+        band_[(D.first[I] + k - (I - left)) * m + (I - band_first_)] = D.c[I * width_ + k];
+    for (std::size_t I = 0; I < n_; ++I) {  // the rest (a few rows at the ends), as they are
+      if (!inner(I) || (I >= band_first_ && I < band_last_)) continue;
       row_.push_back(I), first_.push_back(D.first[I]);
       c_.insert(c_.end(), D.c.begin() + long(I * width_), D.c.begin() + long((I + 1) * width_));
     }
   }
   std::size_t rows() const { return n_; }
-  std::size_t stored_rows() const { return row_.size() + (run_last_ > run_first_); }  // rows kept in memory
+  // rows kept in memory: the shared stencil once, the band's rows and the rest
+  std::size_t stored_rows() const { return row_.size() + (band_last_ - band_first_) + (run_last_ > run_first_); }
+  std::size_t band_rows() const { return band_last_ - band_first_; }
 
   // out += a·(D u + bL gL + bR gR), like sph::Operator::apply_add.
   void apply_add(const Vec& u, Vec& out, double a, double gL = 0, double gR = 0) const { add<false>(u, out, a, gL, gR); }
@@ -121,7 +154,9 @@ class Operator {
   long offset_ = 0;                           // their window starts at column I + offset
   bool odd_ = false;                          // the stencil is antisymmetric
   Vec stencil_;
-  std::vector<std::size_t> row_, first_;      // the other rows: row index, first column,
+  std::size_t band_first_ = 0, band_last_ = 0, band_width_ = 0, band_offset_ = 0;  // rows [band_first, band_last)
+  Vec band_;                                  // read u from I − band_offset, coefficients by column
+  std::vector<std::size_t> row_, first_;      // the rest: row index, first column,
   Vec c_;                                     // and coefficients
   Vec bL_, bR_;
 
@@ -143,14 +178,46 @@ class Operator {
       case 14: big = run<7, false, track>(u, out, a); break;
       default: big = run<0, false, track>(u, out, a);
     }
+    std::uint64_t in_band = 0;
+    switch (band_width_) {
+      case 3: in_band = band<3, track>(u, out, a); break;
+      case 5: in_band = band<5, track>(u, out, a); break;
+      case 7: in_band = band<7, track>(u, out, a); break;
+      case 9: in_band = band<9, track>(u, out, a); break;
+      case 11: in_band = band<11, track>(u, out, a); break;
+      case 13: in_band = band<13, track>(u, out, a); break;
+      case 15: in_band = band<15, track>(u, out, a); break;
+      default: break;  // no band
+    }
     double rest;
-    switch (width_) {  // the other rows, with the width fixed at compile time where it is common
+    switch (width_) {  // the rest, with the width fixed at compile time where it is common
       case 3: rest = rows<3, track>(u, out, a); break;
       case 5: rest = rows<5, track>(u, out, a); break;
       case 7: rest = rows<7, track>(u, out, a); break;
       default: rest = rows<0, track>(u, out, a);
     }
-    return track ? join(big, rest) : 0;  // (std::max would drop a nan in its second argument)
+    // (std::max would drop a nan in its second argument)
+    return track ? join(join(big, rest), from_magnitude_bits(in_band)) : 0;
+  }
+
+  // The band's rows, out_I += a Σ_k band_[k·m + I − band_first] u_{I − band_offset + k}; with
+  // track, returns max |out_I| over them as magnitude_bits.
+  template <std::size_t W, bool track>
+  std::uint64_t band(const Vec& u, Vec& out, double a) const {
+    const std::size_t m = band_last_ - band_first_;
+    const double* __restrict c = band_.data();
+    const double* __restrict uI = u.data() + (band_first_ - band_offset_);  // u and out do not overlap
+    double* __restrict o = out.data() + band_first_;
+    std::uint64_t big = 0;
+    // hot loop: band rows (scripts/bench reports whether it vectorized)
+    for (std::size_t e = 0; e < m; ++e) {
+      double sum = 0;
+      for (std::size_t k = 0; k < W; ++k) sum += c[k * m + e] * uI[e + k];
+      const double v = o[e] + a * sum;
+      o[e] = v;
+      if (track) big = std::max(big, magnitude_bits(v));
+    }
+    return big;
   }
 
   // The rows kept as they are, out_I += a Σ_k c_Ik u_{first_I + k}; with track, returns max
@@ -160,6 +227,7 @@ class Operator {
     const std::size_t w = W ? W : width_;
     const double* c = c_.data();
     std::uint64_t big = 0;
+    // loop: the rest, a few rows at the ends (indexed rows: it does not vectorize, nor need to)
     for (std::size_t e = 0; e < row_.size(); ++e, c += w) {
       const double* uI = u.data() + first_[e];
       double sum = 0;
@@ -185,6 +253,7 @@ class Operator {
     const double* __restrict uI = u.data() + (long(run_first_) + offset_);  // u and out do not overlap
     double* __restrict o = out.data();
     std::uint64_t big = 0;
+    // hot loop: shared stencil (scripts/bench reports whether it vectorized)
     for (std::size_t I = run_first_; I < run_last_; ++I, ++uI) {
       double sum = 0;
       if (odd)

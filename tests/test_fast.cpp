@@ -55,6 +55,13 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
         // A uniform layout keeps a handful of rows (the ends) and one stencil; a jittered one all rows.
         if (layout.uniform() && std::string(method) != "sbp") CHECK(F.stored_rows() < 20);
         if (!layout.uniform()) CHECK(F.stored_rows() >= cfg.n - 2);
+        if (!layout.uniform()) {
+          CHECK(F.band_rows() > cfg.n - 40);  // the band: all but the ends
+          // padding a window with zeros changes no sum: the band's rows agree to the last bit
+          std::size_t same = 0;
+          for (std::size_t I = 0; I < cfg.n; ++I) same += a[I] == b[I];
+          CHECK(same >= F.band_rows());
+        }
       }
     }
   // sbp's correction at the ends fades over some 50–120 rows each (measured; it reaches the
