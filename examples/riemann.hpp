@@ -182,8 +182,8 @@ struct Acoustic {
       double* __restrict A = ta.data();
       double* __restrict B = tb.data();
       const std::size_t m0 = I0 >= 2 ? 0 : 2 - I0, m1 = std::min(n + 4, N + 2 - I0);  // J in [0, N)
-      for (std::size_t m = 0; m < n + 4; ++m)
-        if (m < m0 || m >= m1) A[m] = B[m] = 0;
+      for (std::size_t m = 0; m < m0; ++m) A[m] = B[m] = 0;
+      for (std::size_t m = m1; m < n + 4; ++m) A[m] = B[m] = 0;
       const double* sg = sigma.data() + (I0 + m0 - 2);
       const double* vv = v.data() + (I0 + m0 - 2);
       for (std::size_t m = 0; m < m1 - m0; ++m) {
@@ -201,45 +201,53 @@ struct Acoustic {
         SB[k] = slope<L>((B[k + 1] - B[k]) * gl[k], (B[k + 2] - B[k + 1]) * gr[k], (B[k + 2] - B[k]) * gc[k]);
       }
       // faces f = I0 … I0 + n (local q), between particles f − 1 (local k = q, m = q + 1) and f
-      const double* __restrict hg = &half_pad[I0];  // half the gap x_f − x_{f−1} (0 at the two outer faces)
-      double* __restrict FS = fs.data();
-      double* __restrict FV = fv.data();
-      for (std::size_t q = 0; q <= n; ++q) {
-        double aL = A[q + 1] + SA[q] * hg[q], bR = B[q + 2] - SB[q + 1] * hg[q];
-        if (prim)
-          aL = (A[q + 1] + SA[q] * hg[q]) - (B[q + 1] + SB[q] * hg[q]),
-          bR = (A[q + 2] - SA[q + 1] * hg[q]) + (B[q + 2] - SB[q + 1] * hg[q]);
-        FS[q] = 0.5 * (aL + bR), FV[q] = (bR - aL) * half_over_Z;
-      }
+      double* FS = fs.data();
+      double* FV = fv.data();
+      faces<prim>(n, A, B, SA, SB, &half_pad[I0], half_over_Z, FS, FV);
       if (I0 == 0) FS[0] = p0, FV[0] = (sigma[0] + Z * v[0] - p0) / Z;  // x = 0: σ = p, b from the bar
       if (I0 + n == N) FS[n] = sigma[N - 1] - Z * v[N - 1], FV[n] = 0;  // x = L: v = 0, a from the bar
       // the rates, and what the stage writes
-      const double* KV = &kv[I0];
-      const double* KS = &ks[I0];
-      double* __restrict ov = &out_v[I0];
-      double* __restrict os = &out_s[I0];
-      const double* wv = &v[I0];
-      const double* ws = &sigma[I0];
-      const double c0 = o.c0, c1 = o.c1, dt = o.dt;  // (locals: no store below can change them)
-      if (dt == 0) {
-        for (std::size_t q = 0; q < n; ++q) {
-          ov[q] = (FS[q + 1] - FS[q]) * KV[q];
-          os[q] = (FV[q + 1] - FV[q]) * KS[q];
-        }
-      } else if (o.u_v) {
-        const double* uv = &(*o.u_v)[I0];
-        const double* us = &(*o.u_s)[I0];
-        for (std::size_t q = 0; q < n; ++q) {
-          ov[q] = c0 * uv[q] + c1 * (wv[q] + dt * ((FS[q + 1] - FS[q]) * KV[q]));
-          os[q] = c0 * us[q] + c1 * (ws[q] + dt * ((FV[q + 1] - FV[q]) * KS[q]));
-        }
+      if (o.dt == 0) {
+        rates_of(n, FS, &kv[I0], &out_v[I0]), rates_of(n, FV, &ks[I0], &out_s[I0]);
       } else {
-        for (std::size_t q = 0; q < n; ++q) {
-          ov[q] = c1 * (wv[q] + dt * ((FS[q + 1] - FS[q]) * KV[q]));
-          os[q] = c1 * (ws[q] + dt * ((FV[q + 1] - FV[q]) * KS[q]));
-        }
+        const double* uv = o.u_v ? &(*o.u_v)[I0] : nullptr;
+        const double* us = o.u_s ? &(*o.u_s)[I0] : nullptr;
+        update(n, uv, &v[I0], FS, &kv[I0], o, &out_v[I0]), update(n, us, &sigma[I0], FV, &ks[I0], o, &out_s[I0]);
       }
     }
+  }
+
+  // The loops of a tile that read several arrays and write others, as functions of their own:
+  // restrict on parameters (unlike on local pointers) tells the compiler the arrays do not
+  // overlap, so it vectorizes them without run-time overlap tests (it allows ten; the faces
+  // would need more, and ran scalar).
+  // The faces q = 0 … n: aL from the cell on the left, bR from the one on the right.
+  template <bool prim>
+  static void faces(std::size_t n, const double* __restrict A, const double* __restrict B,
+                    const double* __restrict SA, const double* __restrict SB, const double* __restrict hg,
+                    double half_over_Z, double* __restrict FS, double* __restrict FV) {
+    for (std::size_t q = 0; q <= n; ++q) {
+      double aL = A[q + 1] + SA[q] * hg[q], bR = B[q + 2] - SB[q + 1] * hg[q];
+      if (prim) {
+        aL = (A[q + 1] + SA[q] * hg[q]) - (B[q + 1] + SB[q] * hg[q]);
+        bR = (A[q + 2] - SA[q + 1] * hg[q]) + (B[q + 2] - SB[q + 1] * hg[q]);
+      }
+      FS[q] = 0.5 * (aL + bR);
+      FV[q] = (bR - aL) * half_over_Z;
+    }
+  }
+  // The rate of each particle from its two faces, out_q = (F_{q+1} − F_q)·k_q.
+  static void rates_of(std::size_t n, const double* __restrict F, const double* __restrict k, double* __restrict out) {
+    for (std::size_t q = 0; q < n; ++q) out[q] = (F[q + 1] - F[q]) * k[q];
+  }
+  // What a stage writes, out = c0·u + c1·(w + Δt·rate) (u null: no c0 term).
+  static void update(std::size_t n, const double* __restrict u, const double* __restrict w, const double* __restrict F,
+                     const double* __restrict k, const Out& o, double* __restrict out) {
+    const double c0 = o.c0, c1 = o.c1, dt = o.dt;
+    if (u)
+      for (std::size_t q = 0; q < n; ++q) out[q] = c0 * u[q] + c1 * (w[q] + dt * ((F[q + 1] - F[q]) * k[q]));
+    else
+      for (std::size_t q = 0; q < n; ++q) out[q] = c1 * (w[q] + dt * ((F[q + 1] - F[q]) * k[q]));
   }
 };
 
