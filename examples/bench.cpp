@@ -194,12 +194,12 @@ struct Triad {
 // One size of the march experiment: the fused loop and the program's systems (cspm, fd), built once.
 struct Size {
   std::size_t n, steps;
-  std::unique_ptr<bar::System> cspm, fd, sbp;
+  std::unique_ptr<bar::System> cspm, fd, sbp, riemann;  // riemann: with --riemann only
   std::unique_ptr<Fused> fused;
   std::unique_ptr<Triad> triad;
   double build_s = 0;  // building bar::System for cspm [s]
   Vec sigma_march;     // σ after cspm-march's steps, to compare with fused
-  Size(const bar::Config& base, std::size_t n_, std::size_t steps_) : n(n_), steps(steps_) {
+  Size(const bar::Config& base, std::size_t n_, std::size_t steps_, bool with_riemann) : n(n_), steps(steps_) {
     bar::Config c = base;
     c.n = n;
     const auto t0 = Clock::now();
@@ -209,6 +209,7 @@ struct Size {
     fd = std::make_unique<bar::System>(c);
     c.method = "sbp";
     sbp = std::make_unique<bar::System>(c);
+    if (with_riemann) c.method = "riemann", riemann = std::make_unique<bar::System>(c);
     c.method = "cspm";
     fused = std::make_unique<Fused>(c);
     triad = std::make_unique<Triad>(n);
@@ -317,6 +318,8 @@ int main(int argc, char** argv) {
     cli.integer("--min-steps", min_steps, 1, 1000000000, "steps per size at least (the largest n: more than --work)");
     cli.real("--long", long_s, 0, 1e6, "a whole-program run longer than this [s] is timed once");
     cli.text("--program", program, "PATH", "the figure program to run whole (default: fig4_stress_wave beside bench)");
+    bool with_riemann = false;
+    cli.flag("--riemann", with_riemann, "also time bar::run with method riemann (against cspm-run, in a table of its own)");
     cli.flag("--quick", quick, "a run of a few seconds (smoke test), too small to judge the ratios");
     bool show_progress = false;
     cli.flag("--progress", show_progress, "show progress on standard error (shown anyway on a terminal for long runs)");
@@ -368,8 +371,9 @@ int main(int argc, char** argv) {
     constexpr double variants = 7;
     double march_memory = 0, child_memory = 0, timings = 0;
     for (std::size_t n : ns) {
-      estimate.particle_steps += variants * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
-      march_memory += 176 * double(n), timings += variants * double(repeats);
+      const double riemann = with_riemann ? 4 : 0;  // (riemann: about four times the others a particle-step)
+      estimate.particle_steps += (variants + riemann) * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
+      march_memory += (176 + riemann * 16) * double(n), timings += (variants + (with_riemann ? 1 : 0)) * double(repeats);
       estimate.rows += variants;
     }
     for (const WholeRun& run : whole_runs) {
@@ -429,7 +433,7 @@ int main(int argc, char** argv) {
 
     // 3. The march: every size built first, then every size and variant timed in turn per repeat.
     std::vector<std::unique_ptr<Size>> S;
-    for (std::size_t n : ns) S.push_back(std::make_unique<Size>(base, n, steps_for(n)));
+    for (std::size_t n : ns) S.push_back(std::make_unique<Size>(base, n, steps_for(n), with_riemann));
     const char* names[] = {"fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run", "triad"};
     constexpr int V = 7;
     std::vector<std::function<void()>> tasks;
@@ -444,6 +448,10 @@ int main(int argc, char** argv) {
       tasks.push_back([&s, &results, i] { results[3 * i + 2] = bar::run(*s.sbp, s.steps); });
       tasks.push_back([&s] { s.triad->march(s.steps); });
     }
+    std::vector<bar::Result> riemann_results(S.size());
+    if (with_riemann)  // timed in turn with the others, after them in each repeat
+      for (std::size_t i = 0; i < S.size(); ++i)
+        tasks.push_back([&s = *S[i], &riemann_results, i] { riemann_results[i] = bar::run(*s.riemann, s.steps); });
     const std::vector<double> t = medians(tasks, int(repeats), tick);
     std::fprintf(r, "1. the march of the bar (uniform, h/dx = %g, leapfrog, ghost ends), %.3g particle-steps per size and\n"
                  "   variant (at least %ld steps), ns per particle-step (median of %ld); ratios to fused at the same n,\n"
@@ -473,6 +481,18 @@ int main(int argc, char** argv) {
                  "   triad: two passes of y = y + s*x over n values (what a step must read and write: 48 B per\n"
                  "   particle); GB/s: 48 B / its time. In a cache it is that cache's rate; the state of 1e6 particles\n"
                  "   (16 MB) may still fit in the last level; at 1e7 (160 MB) it is main memory's.\n");
+    if (with_riemann) {
+      std::fprintf(r, "\n   riemann (--riemann: the Riemann flux, limiter mc, SSP-RK3) against cspm, both bar::run\n"
+                   "   %8s %6s | %11s %8s | %8s\n", "n", "steps", "riemann-run", "cspm-run", "ratio");
+      for (std::size_t i = 0; i < S.size(); ++i) {
+        const Size& s = *S[i];
+        if (riemann_results[i].steps != s.steps || riemann_results[i].blew_up)
+          throw std::runtime_error("riemann did not take the steps asked for at n = " + std::to_string(s.n));
+        const double ns_r = t[V * S.size() + i] / (double(s.n) * double(s.steps)) * 1e9;
+        record("march", "riemann-run", s.n, s.steps, t[V * S.size() + i], ns_r / ns_ps[i][0], NAN, NAN);
+        std::fprintf(r, "   %8zu %6zu | %11.2f %8.2f | %7.2fx\n", s.n, s.steps, ns_r, ns_ps[i][1], ns_r / ns_ps[i][1]);
+      }
+    }
 
     // 4. The whole-program table, now that the march it is compared with has been measured.
     if (!no_whole) {
