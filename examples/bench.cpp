@@ -21,7 +21,11 @@
 //        cspm-march — the same march without the bookkeeping (sph::march, a level that does
 //                     nothing): run minus march is what the bookkeeping costs;
 //        fd-run, fd-march — the same two with method fd (three-point differences);
-//        sbp-run    — bar::run with method sbp (the summation-by-parts operator, its own ends).
+//        sbp-run    — bar::run with method sbp (the summation-by-parts operator, its own ends);
+//        triad      — the bandwidth bound (Triad below): two passes a step of y = y + s·x over two
+//                     arrays of n, the 48 bytes per particle-step any march of the bar moves;
+//        riemann-run — with --riemann only: bar::run with method riemann (the Riemann flux, limiter
+//                     mc, three stages a step), in a table of its own against cspm-run.
 //      fused and cspm-march must end on the same σ to round-off; the output says how close.
 //      Building bar::System is timed apart (the build column).
 //   2. The whole program a user runs: examples/fig4_stress_wave --n N (otherwise its defaults)
@@ -33,9 +37,10 @@
 //      takes longer than --long seconds is timed once.
 //
 // What to look at: the ratios cspm-run / fused, fd-run / fused and sbp-run / fused at every n (how far the
-// program's march is from the hand-written loop; the fused loop reads two arrays and writes
-// two per step, so at large n it runs at the memory bandwidth and the ratio is about bytes
-// moved); run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
+// program's march is from the hand-written loop, both compiled together with the same flags: the
+// fused loop at 10⁴, in cache, is the machine's compute bound for this stencil); cspm-run / triad
+// at 10⁶ and 10⁷ (how far it is from the bandwidth bound once the state leaves the caches);
+// run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
 // 10⁷ (at 10⁷ the arrays no longer fit in any cache); and for the whole program, whether its time per particle-step at 10⁶ stays near that at
 // 10⁴ (work done once per run, such as a power iteration or building operators, shows up as a
 // ratio that grows when the steps shrink), and its bytes per particle. Every program links
