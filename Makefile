@@ -18,12 +18,7 @@
 MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
 CXX      ?= g++
 NATIVE   := $(if $(PORTABLE),,$(shell $(CXX) -march=native -x c++ -fsyntax-only /dev/null 2>/dev/null && echo -march=native))
-# WIDTH=256 (x86): vectors of at most 256 bits where the machine has 512. On this project's
-# machine (AVX-512) that makes the march ~1.3x slower while the state fits in a cache and up to
-# ~1.7x faster once it does not (10^6 particles and more): docs/speed.md measures both builds.
-VECTOR   := $(if $(WIDTH),$(shell $(CXX) -mprefer-vector-width=$(WIDTH) -x c++ -fsyntax-only /dev/null 2>/dev/null && echo -mprefer-vector-width=$(WIDTH)))
-$(if $(WIDTH),$(if $(VECTOR),,$(error WIDTH=$(WIDTH): $(CXX) does not accept -mprefer-vector-width=$(WIDTH) (x86 compilers: 128, 256 or 512))))
-CXXFLAGS ?= -O3 $(NATIVE) $(VECTOR) -g
+CXXFLAGS ?= -O3 $(NATIVE) -g
 WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
 FLAGS     = $(WARN) $(CXXFLAGS)
 # Each compile also writes which headers it read (-MMD -MP, into FILE.d beside its output), and

@@ -132,7 +132,7 @@ struct Fused {
     k1 = c1 / cfg.rho, k2 = c2 / cfg.rho, s1 = c1 * cfg.E, s2 = c2 * cfg.E;
   }
   // v += a·D_σ σ / ρ (σ's ghosts: odd about p(t) at x = 0, even at x = L), then v_N = 0.
-  void kick(double t, double a) {
+  FAST_INLINE void kick(double t, double a) {
     double* s = sigma.data() + G;
     const double g = bar::p(cfg, t);
     s[-1] = 2 * g - s[1], s[-2] = 2 * g - s[2];
@@ -146,7 +146,7 @@ struct Fused {
   }
   // σ += a·E D_v v (v's ghosts: even at x = 0, odd about 0 at x = L), then σ_1 = p(t) at the time t
   // σ reaches.
-  void drift(double t, double a) {
+  FAST_INLINE void drift(double t, double a) {
     double* u = v.data() + G;
     u[-1] = u[1], u[-2] = u[2];
     u[N] = -u[N - 2], u[N + 1] = -u[N - 3];
@@ -158,7 +158,14 @@ struct Fused {
     s[0] = bar::p(cfg, t);  // σ(0, t) = p(t) (Eq. 14)
   }
   // From rest, `steps` steps: the opening half kick, then a drift and a (double) kick a step.
+  // From fast::narrow_from particles on with vectors of at most 256 bits, as the program's march
+  // (examples/fast.hpp says why): the two are compiled and chosen alike.
   void march(std::size_t steps) {
+    if (FAST_HAS_NARROW && N >= fast::narrow_from) march_narrow(steps);
+    else march_body(steps);
+  }
+  FAST_NARROW_VECTORS void march_narrow(std::size_t steps) { march_body(steps); }
+  FAST_INLINE void march_body(std::size_t steps) {
     std::fill(v.begin(), v.end(), 0.0), std::fill(sigma.begin(), sigma.end(), 0.0);
     sigma[G] = bar::p(cfg, 0);
     kick(0, dt / 2);

@@ -18,9 +18,30 @@
 
 #include "sph.hpp"
 
+// The vector width, chosen by size. With AVX-512, g++ uses 512-bit vectors; on this project's
+// machine they are the faster while the state fits in its caches and up to 1.8 times slower once
+// it does not (a 512-bit load that is not aligned to 64 bytes always spans two cache lines, and
+// a stencil's loads cannot all be aligned). So the march of a large bar is compiled a second
+// time with vectors of at most 256 bits and runs that way from narrow_from particles on: the
+// crossover measured here (docs/speed.md: make bench times this build and one with 512-bit
+// vectors at every size, from 10⁴ to 10⁷). The
+// results are the same bits either way (the same operations in the same order). Other
+// compilers, or machines without the attribute, get one version.
+// (-DFAST_WIDE_ONLY builds the one version everywhere: make bench's comparison.)
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__)) && !defined(FAST_WIDE_ONLY)
+#define FAST_NARROW_VECTORS __attribute__((target("prefer-vector-width=256"), noinline))  // (inlined, it would take its caller's options)
+#define FAST_INLINE __attribute__((always_inline)) inline  // into both versions, each vectorized with its options
+#define FAST_HAS_NARROW 1
+#else
+#define FAST_NARROW_VECTORS
+#define FAST_INLINE inline
+#define FAST_HAS_NARROW 0
+#endif
+
 namespace fast {
 
 using sph::Vec;
+constexpr std::size_t narrow_from = 500000;  // particles: a state of 8 MB and more
 
 // max |v| over a loop, kept as an integer so that the loop vectorizes. A non-negative double's
 // bit pattern orders like the number (IEEE 754), and |nan|'s lies above |inf|'s, so the largest
@@ -141,11 +162,14 @@ class Operator {
   std::size_t band_rows() const { return band_last_ - band_first_; }
 
   // out += a·(D u + bL gL + bR gR), like sph::Operator::apply_add.
-  void apply_add(const Vec& u, Vec& out, double a, double gL = 0, double gR = 0) const { add<false>(u, out, a, gL, gR); }
+  void apply_add(const Vec& u, Vec& out, double a, double gL = 0, double gR = 0) const {
+    if (FAST_HAS_NARROW && n_ >= narrow_from) add_narrow<false>(u, out, a, gL, gR);
+    else add<false>(u, out, a, gL, gR);
+  }
   // The same, returning max_I |out_I| as it wrote them (nan when one is not finite), so that a
   // march's growth check needs no pass of its own.
   double apply_add_max(const Vec& u, Vec& out, double a, double gL = 0, double gR = 0) const {
-    return add<true>(u, out, a, gL, gR);
+    return FAST_HAS_NARROW && n_ >= narrow_from ? add_narrow<true>(u, out, a, gL, gR) : add<true>(u, out, a, gL, gR);
   }
 
  private:
@@ -162,8 +186,15 @@ class Operator {
 
   static double join(double a, double b) { return a == a && b == b ? std::max(a, b) : NAN; }  // max, nan kept
 
+  // add() compiled again with vectors of at most 256 bits (the banner): the loops are inlined
+  // into it and vectorized with its options.
   template <bool track>
-  double add(const Vec& u, Vec& out, double a, double gL, double gR) const {
+  FAST_NARROW_VECTORS double add_narrow(const Vec& u, Vec& out, double a, double gL, double gR) const {
+    return add<track>(u, out, a, gL, gR);
+  }
+
+  template <bool track>
+  FAST_INLINE double add(const Vec& u, Vec& out, double a, double gL, double gR) const {
     // The boundary data first, so that the loops below see each row's final value when they
     // track max |out|.
     for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
@@ -203,7 +234,7 @@ class Operator {
   // The band's rows, out_I += a Σ_k band_[k·m + I − band_first] u_{I − band_offset + k}; with
   // track, returns max |out_I| over them as magnitude_bits.
   template <std::size_t W, bool track>
-  std::uint64_t band(const Vec& u, Vec& out, double a) const {
+  FAST_INLINE std::uint64_t band(const Vec& u, Vec& out, double a) const {
     const std::size_t m = band_last_ - band_first_;
     const double* __restrict c = band_.data();
     const double* __restrict uI = u.data() + (band_first_ - band_offset_);  // u and out do not overlap
@@ -223,7 +254,7 @@ class Operator {
   // The rows kept as they are, out_I += a Σ_k c_Ik u_{first_I + k}; with track, returns max
   // |out_I| over them (nan when one is not finite), as run() does.
   template <std::size_t W, bool track>
-  double rows(const Vec& u, Vec& out, double a) const {
+  FAST_INLINE double rows(const Vec& u, Vec& out, double a) const {
     const std::size_t w = W ? W : width_;
     const double* c = c_.data();
     std::uint64_t big = 0;
@@ -242,7 +273,7 @@ class Operator {
   // The shared stencil over its rows, scaled by a once; with track, returns max |out_I| there
   // (nan when one is not finite; kept as magnitude_bits, so the loop vectorizes).
   template <std::size_t W, bool odd, bool track>
-  double run(const Vec& u, Vec& out, double a) const {
+  FAST_INLINE double run(const Vec& u, Vec& out, double a) const {
     if (run_last_ == run_first_) return 0;  // no shared stencil (an irregular layout)
     const std::size_t w = W ? W : width_;
     double s[W ? W : 1];  // the stencil times a, in registers

@@ -33,6 +33,30 @@ sph::Vec field(std::size_t n) {  // a smooth field with no symmetry
 }
 }  // namespace
 
+TEST_CASE("fast::Operator: from fast::narrow_from particles on (the version with narrower vectors), the same result") {
+  // g++ on x86 compiles the march twice and takes the second from narrow_from particles on
+  // (examples/fast.hpp): it must agree with the core's apply as the first does, and its band
+  // rows to the last bit.
+  for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}}) {
+    bar::Config cfg;
+    cfg.n = fast::narrow_from + 7, cfg.layout = layout;
+    const sph::Vec x = layout.on(0, cfg.L, cfg.n);
+    const auto [D_sigma, D_v] = bar::derivatives(cfg, x);
+    const fast::Operator F(D_sigma);
+    const sph::Vec u = field(cfg.n);
+    sph::Vec a(cfg.n, 1.0), b(cfg.n, 1.0);
+    D_sigma.apply_add(u, a, 0.3, 2.5, 0);
+    const double big = F.apply_add_max(u, b, 0.3, 2.5, 0);
+    INFO("layout " << layout.describe());
+    CHECK(rel_diff(b, a, D_sigma, u, 0.3) < 2e-12);
+    double largest = 0;
+    std::size_t same = 0;
+    for (std::size_t I = 0; I < cfg.n; ++I) largest = std::max(largest, std::abs(b[I])), same += a[I] == b[I];
+    CHECK(big == largest);
+    if (!layout.uniform()) CHECK(same >= F.band_rows());
+  }
+}
+
 TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform and jittered, with boundary data") {
   for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}})
     for (double h_ratio : {1.0, 1.2, 1.5, 2.0})  // 1, 1.5, 2: particles at exactly the support's distance
