@@ -18,7 +18,9 @@
 MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
 CXX      ?= g++
 NATIVE   := $(if $(PORTABLE),,$(shell $(CXX) -march=native -x c++ -fsyntax-only /dev/null 2>/dev/null && echo -march=native))
-CXXFLAGS ?= -O3 $(NATIVE) -g
+# No -g by default: debug information is a third of the compile time here; for gdb,
+# make clean && make CXXFLAGS="-O0 -g".
+CXXFLAGS ?= -O3 $(NATIVE)
 WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
 FLAGS     = $(WARN) $(CXXFLAGS)
 # Each compile also writes which headers it read (-MMD -MP, into FILE.d beside its output), and
