@@ -13,9 +13,10 @@
 // k … N − 1 − k, k = ⌈κh/Δx⌉ for a kernel of support κ: on a uniform layout those whose support
 // does not reach an end; chosen by index, so that both ends lose the same count whatever the
 // rounding of x_k against κh does), the largest error of each; "interior_rms" is the root mean
-// square over the same particles (and seeds): on a jittered layout the largest error is one
-// particle's, and its order jumps from level to level with the draw (docs/findings.md, finding
-// 8); the mean square is what a refinement shows when that noise is averaged out. Taylor's
+// square over the same particles (and seeds), and "interior_p99" the error 99 % of them stay
+// within: on a jittered layout the largest error is one particle's, and its order jumps from
+// level to level with the draw (docs/findings.md, finding 8); the mean square and the 99th
+// percentile are what a refinement shows when that noise is averaged out. Taylor's
 // argument predicts the orders: 2 in the interior for all on a uniform layout (the symmetric
 // sums cancel the odd terms); at the ends, Eq. 10 keeps ½u_xx Σ r²W / Σ r W = O(h) (order 1;
 // for 100 sin x, u_xx = 0 at both ends and that term vanishes), Eq. 12 is 0 or O(1) (order 0),
@@ -140,6 +141,7 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
   const double a = 0, b = est.figure == "fig2" ? pi : 1;
   double ends = 0, interior = NAN;  // nan: no particle is that far from both ends (a wide support, small N)
   double squares = 0, count = 0;
+  std::vector<double> inside;  // every interior error, for the 99th percentile
   const std::size_t k = std::size_t(std::ceil(setup.kernel.support * h_ratio - 1e-9));  // interior: k … n − 1 − k
   methods::Layout layout = setup.layout;
   for (long s = 0; s < (layout.jitter > 0 ? setup.seeds : 1); ++s, ++layout.seed) {
@@ -149,10 +151,21 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
     for (std::size_t I = 0; I < n; ++I) {
       const double e = std::abs(got[I] - est.exact(x[I]));
       if (I == 0 || I == n - 1) ends = std::max(ends, e);
-      if (I >= k && I + k < n) interior = std::isnan(interior) ? e : std::max(interior, e), squares += e * e, ++count;
+      if (I >= k && I + k < n) {
+        interior = std::isnan(interior) ? e : std::max(interior, e);
+        squares += e * e, ++count;
+        inside.push_back(e);
+      }
     }
   }
-  return {{"ends", ends}, {"interior", interior}, {"interior_rms", count > 0 ? std::sqrt(squares / count) : NAN}};
+  double p99 = NAN;  // the error that 99 % of the interior particles (over the seeds) stay within
+  if (!inside.empty()) {
+    const auto at = inside.begin() + long(std::floor(0.99 * double(inside.size() - 1)));
+    std::nth_element(inside.begin(), at, inside.end());
+    p99 = *at;
+  }
+  return {{"ends", ends}, {"interior", interior}, {"interior_rms", count > 0 ? std::sqrt(squares / count) : NAN},
+          {"interior_p99", p99}};
 }
 
 // Fig. 4: the bar with its defaults at n particles, σ_,x and v_,x by method (mirror ends for
