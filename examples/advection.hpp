@@ -210,7 +210,8 @@ inline Result run(const Config& cfg) {
   const System S(cfg);
   const sph::OneField F = S.field();
   Result R;
-  R.x = S.x, R.dt = time_step(cfg);
+  R.x = S.x;
+  R.dt = time_step(cfg);
   Vec u(cfg.n, 0), u_prev, k[5];
   double t = 0;
   const double limit = cfg.blowup * std::abs(cfg.A);
@@ -225,7 +226,12 @@ inline Result run(const Config& cfg) {
       ++R.steps;
       bool grown = false;
       for (double v : u) grown |= !(std::abs(v) <= limit);  // nan counts as grown
-      if (grown) return R.blew_up = true, R.blowup_step = R.steps, R.blowup_time = t, R;
+      if (grown) {
+        R.blew_up = true;
+        R.blowup_step = R.steps;
+        R.blowup_time = t;
+        return R;
+      }
     }
     Profile P{t, u, Vec(cfg.n), 0};
     for (std::size_t I = 0; I < cfg.n; ++I) {

@@ -260,7 +260,8 @@ class System {
     for (const ViscousPair& q : viscous) {
       const double dvel = v[q.J] - v[q.I];
       if (dvel >= 0) continue;  // x_J > x_I: approaching when v_J < v_I
-      dv[q.I] += q.k * cells[q.J] * dvel, dv[q.J] -= q.k * cells[q.I] * dvel;
+      dv[q.I] += q.k * cells[q.J] * dvel;
+      dv[q.J] -= q.k * cells[q.I] * dvel;
     }
     for (std::size_t I = 0; I < v.size(); ++I) v[I] += a * dv[I];
   }
@@ -310,7 +311,8 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
   Vec v(N, 0), sigma(N, 0);
   if (!is_riemann(cfg)) sigma[0] = p(cfg, 0);  // riemann: p enters through the face at x = 0
   Result R;
-  R.x = S.x, R.dt = S.dt;
+  R.x = S.x;
+  R.dt = S.dt;
   // 2. The probe: linear interpolation between the particles i and i + 1 around it.
   const std::size_t i = std::min(std::size_t(std::upper_bound(S.x.begin(), S.x.end(), cfg.probe) - S.x.begin()), N - 1) - 1;
   const double theta = (cfg.probe - S.x[i]) / (S.x[i + 1] - S.x[i]);
@@ -363,6 +365,13 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
     return S.dt * cfg.rho / 2 * (p0 + p1) * response + H[0] * (p1 * p1 - p0 * p0) / (2 * cfg.E);
   };
   // 3. March; at each level n = 0..steps check for growth, record the probe and the snapshots.
+  const auto stop = [&](std::size_t n, double t, bool by_energy) {  // the run stops at level n
+    R.blew_up = true;
+    R.energy_grew = by_energy;
+    R.blowup_step = n;
+    R.blowup_time = t;
+    return false;
+  };
   const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_) {
     for (Snapshot& s : pending) {  // leapfrog's v^n, now that v^{n+1/2} is here
       for (std::size_t I = 0; I < N; ++I) s.v[I] = (s.v[I] + v_[I]) / 2;
@@ -383,11 +392,13 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
       if (energy_after_pulse == 0) energy_after_pulse = energy;
       grown = energy > 1.5 * energy_after_pulse;
     }
-    if (grown) return R.blew_up = true, R.blowup_step = n, R.blowup_time = t, false;
+    if (grown) return stop(n, t, false);
     if (R.ledger) {  // the energy ledger (above)
       double energy = NAN, W = 0;
       if (ledger_rk) {
-        energy = energy_plain(v_, sigma_), W = step_work, step_work = 0;
+        energy = energy_plain(v_, sigma_);
+        W = step_work;
+        step_work = 0;
       } else if (n == 0) {  // E⁰: v^{±½} = ±(Δt/2) g, g = A_v σ⁰ + bL p⁰ (v⁰ = 0)
         Vec& g = w;  // (w's memory, needed later anyway: a fresh array is a first touch at 10⁶)
         g.assign(N, 0);
@@ -405,15 +416,19 @@ inline Result run(const System& S, std::size_t steps, const std::function<void(s
         if (per_step) R.least_step = std::min(R.least_step, W - (energy - energy_prev));
         energy_prev = energy;
         if (energy > 2 * (std::abs(R.energy_start) + std::max(R.work, 0.0)))
-          return R.blew_up = true, R.energy_grew = true, R.blowup_step = n, R.blowup_time = t, false;
+          return stop(n, t, true);
       }
-      if (n == steps) R.energy_end = energy, R.dissipated = R.work - (R.energy_end - R.energy_start);
+      if (n == steps) {
+        R.energy_end = energy;
+        R.dissipated = R.work - (R.energy_end - R.energy_start);
+      }
     }
     R.max_bar = std::max(R.max_bar, largest);
     const double s = (1 - theta) * sigma_[i] + theta * sigma_[i + 1], s_exact = sigma_images(cfg, cfg.probe, t);
     R.t.push_back(t), R.sigma.push_back(s), R.sigma_exact.push_back(s_exact);
     R.max_probe = std::max(R.max_probe, std::abs(s));
-    err += std::abs(s - s_exact), norm += std::abs(s_exact);
+    err += std::abs(s - s_exact);
+    norm += std::abs(s_exact);
     if (cfg.modes > 0) R.sigma_modal.push_back(modal(t)), err_modal += std::abs(R.sigma_modal.back() - s_exact);
     for (std::size_t k = 0; k < snap_steps.size(); ++k)
       if (snap_steps[k] == n) (staggered && n > 0 ? pending : R.snapshots).push_back({t, sigma_, v_});

@@ -208,11 +208,13 @@ struct Acoustic {
       if (I0 + n == N) FS[n] = sigma[N - 1] - Z * v[N - 1], FV[n] = 0;  // x = L: v = 0, a from the bar
       // the rates, and what the stage writes
       if (o.dt == 0) {
-        rates_of(n, FS, &kv[I0], &out_v[I0]), rates_of(n, FV, &ks[I0], &out_s[I0]);
+        rates_of(n, FS, &kv[I0], &out_v[I0]);
+        rates_of(n, FV, &ks[I0], &out_s[I0]);
       } else {
         const double* uv = o.u_v ? &(*o.u_v)[I0] : nullptr;
         const double* us = o.u_s ? &(*o.u_s)[I0] : nullptr;
-        update(n, uv, &v[I0], FS, &kv[I0], o, &out_v[I0]), update(n, us, &sigma[I0], FV, &ks[I0], o, &out_s[I0]);
+        update(n, uv, &v[I0], FS, &kv[I0], o, &out_v[I0]);
+        update(n, us, &sigma[I0], FV, &ks[I0], o, &out_s[I0]);
       }
     }
   }

@@ -225,7 +225,9 @@ inline Result run(const System& S, double dt_stable_, const std::function<void(s
       bool grown = false;
       for (double v : T) grown |= !(std::abs(v) <= limit);  // NaN counts as grown
       if (grown) {
-        R.blew_up = true, R.blowup_step = R.steps, R.blowup_time = t;
+        R.blew_up = true;
+        R.blowup_step = R.steps;
+        R.blowup_time = t;
         return R;
       }
     }
