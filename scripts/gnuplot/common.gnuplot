@@ -4,3 +4,14 @@ set output out
 set datafile separator ","
 set key autotitle columnhead
 set grid
+# Legends: a CSV column's name as the reader knows the method (the column name where unknown).
+# fig4's columns are sigma_<method>_GPa.
+method(m) = m eq "sph" ? "SPH" : m eq "cspm" ? "CSPM" : m eq "msph" ? "MSPH" : \
+  m eq "sbp" ? "SBP (summation by parts)" : m eq "sbp2" ? "SBP2 (exact for quadratics)" : \
+  m eq "fd" ? "three-point differences" : m eq "riemann" ? "Riemann flux" : m eq "literal" ? "literal sums" : \
+  m eq "cspm_virtual" ? "CSPM with virtual points" : m eq "cspm_kernel" ? "CSPM, Eq. 12 weight w" : \
+  m eq "exact" ? "exact" : m eq "modal" ? "modal sum (100 modes)" : m
+label(s) = (strlen(s) > 10 && s[1:6] eq "sigma_" && s[strlen(s)-3:strlen(s)] eq "_GPa") ? \
+  method(s[7:strlen(s)-4]) : method(s)
+# rows of a CSV (its header left out): N in the titles
+rows(file) = int(system("tail -n +2 '".file."' | wc -l"))
