@@ -2,6 +2,7 @@
 # make run      run every figure program with its defaults (the paper's parameters) into out/
 # make test     the doctest suite, then every example once on small inputs (make check: same)
 # make plots    run the figure programs (quick settings) into out/, then render plots/*.png with gnuplot
+# make figures  draw the pictures the pages show into docs/figures/ (committed; needs gnuplot)
 # make bench    the speed ratios (a few minutes)
 # make results  re-run the timed studies into docs/results-generated.md, refresh docs' checked blocks
 # make sanitize the suite and every example built with AddressSanitizer and UBSan, and run
@@ -32,7 +33,7 @@ TEST_SRC := $(wildcard tests/*.cpp)
 TEST_OBJ := $(TEST_SRC:.cpp=.o)
 FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4_stress_wave fig5_heat
 
-.PHONY: all run test check plots bench results sanitize clean doctest
+.PHONY: all run test check plots figures bench results sanitize clean doctest
 all: $(EXAMPLES) tests/run_tests
 
 sph.o: sph.cpp
@@ -68,6 +69,11 @@ test check: tests/run_tests $(EXAMPLES)
 
 plots: $(EXAMPLES)
 	scripts/plots
+
+# The pictures the pages show (docs/figures/, committed): the five figures at the paper's
+# parameters, drawn small; make test checks that their data are today's.
+figures: $(EXAMPLES)
+	scripts/figures
 
 bench: $(EXAMPLES)
 	CXX='$(CXX)' BENCH_FLAGS='$(FLAGS)' scripts/bench

@@ -1,5 +1,9 @@
 # Shared settings for every plot: PNG, CSV input with a header row.
-set terminal pngcairo size 1100,760 noenhanced font ",10"
+# (scripts/figures draws the pages' smaller copies: it sets width, height and fontsize first)
+if (!exists("width")) width = 1100
+if (!exists("height")) height = 760
+if (!exists("fontsize")) fontsize = 10
+set terminal pngcairo size width,height noenhanced font ",".fontsize
 set output out
 set datafile separator ","
 set key autotitle columnhead
