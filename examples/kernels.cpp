@@ -27,6 +27,7 @@
 // Sample runs:     ./examples/kernels --timing
 //                  ./examples/kernels --h-ratio 2 --bar-h-ratio 1.5 -o -
 //                  ./examples/kernels --quick -o out/kernels_quick.csv      (bar at n = 101: a smoke test)
+//                  ./examples/kernels --curves -o out/kernel_curves.csv    (w, dw/ds, d2w/ds2: the kernel plot)
 // Writes CSV:      kernel,support,neighbours_fig,neighbours_bar,fig2_sph_ends,fig2_sph_inside,
 //                  fig2_cspm_ends,fig2_cspm_inside,fig3_sph_ends,fig3_sph_inside,fig3_cspm_ends,
 //                  fig3_cspm_inside,bar_stable_cfl,bar_l1,timed_width,ns_per_particle_step,cost_vs_cubic
@@ -146,10 +147,24 @@ int main(int argc, char** argv) {
     cli.real("--bar-h-ratio", bar_h_ratio, 0.5, 10, "smoothing length h / dx of the bar", true);
     cli.flag("--quick", quick, "small and fast (a smoke test): the bar at n = 101 at most, shorter timings");
     cli.flag("--timing", timing, "also print the cost per step (it varies from run to run; the CSV has it always)");
+    bool curves = false;
+    cli.flag("--curves", curves, "instead of the table, write the kernels themselves: kernel,s,w,dw_ds,d2w_ds2 at h = 1 "
+             "(1D), 301 points from s = 0 to each support (the kernel plot of make plots)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
     if (quick) n = std::min(n, 101L);
+    if (curves) {  // w, dw/ds and d²w/ds² of every kernel (Eq. 4 and the others, 1D, h = 1)
+      out.line("kernel,s,w,dw_ds,d2w_ds2");
+      for (const sph::Kernel* K : sph::kernels())
+        for (int k = 0; k <= 300; ++k) {
+          const double s_k = K->support * k / 300;
+          out.row({s_k, K->w(s_k, 1), K->dw_ds(s_k, 1), K->d2w_ds2(s_k, 1)}, K->name);
+        }
+      const std::string path = out.commit();
+      if (path != "-") std::fprintf(out.report(), "wrote %s\n", path.c_str());
+      return;
+    }
 
     // 2. The work: per kernel, the bar's run (steps × n), the power iteration (500 × 2n), and the
     //    timings (6 rounds × timed_steps × n, jittered: wider rows than a uniform layout's).
