@@ -21,6 +21,10 @@ set key outside right font ",8"
 do for [fig in figs] {
   keys = system("awk -F, 'NR > 1 && index($1, \"".fig."\") == 1 && !s[$1\":\"$2\":\"$3]++ {printf \"%s:%s:%s \", $1, $2, $3}' '".in."'")
   set title (fig eq "fig5" ? "fig5 (a: both hot, b: insulated)" : fig)
-  plot for [i = 1:words(keys)] series(word(keys, i)) u 4:6 w lp lt i ps 0.6 title (word(keys, i))
+  # reference slopes, orders 1 and 2 (error ~ N^-p), from the panel's largest error at its smallest N
+  anchor = system("awk -F, 'NR > 1 && index($1, \"".fig."\") == 1 && $6 > 0 && $6 < 1e300 {if (n == \"\" || $4 < n) {n = $4; e = $6} else if ($4 == n && $6 > e) e = $6} END {print n, e}' '".in."'")
+  N0 = real(word(anchor, 1)); E0 = real(word(anchor, 2))
+  plot for [i = 1:words(keys)] series(word(keys, i)) u 4:6 w lp lt i ps 0.6 title (word(keys, i)), \
+       E0 * (x / N0)**-1 w l lc "gray40" dt 2 lw 1.5 title "order 1", E0 * (x / N0)**-2 w l lc "gray40" dt 3 lw 1.5 title "order 2"
 }
 unset multiplot
