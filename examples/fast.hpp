@@ -235,10 +235,15 @@ class Operator {
   // track, returns max |out_I| over them as magnitude_bits.
   template <std::size_t W, bool track>
   FAST_INLINE std::uint64_t band(const Vec& u, Vec& out, double a) const {
-    const std::size_t m = band_last_ - band_first_;
-    const double* __restrict c = band_.data();
-    const double* __restrict uI = u.data() + (band_first_ - band_offset_);  // u and out do not overlap
-    double* __restrict o = out.data() + band_first_;
+    return band_loop<W, track>(band_last_ - band_first_, band_.data(), u.data() + (band_first_ - band_offset_),
+                               out.data() + band_first_, a);
+  }
+  // The band's loop, its arrays as restrict parameters: the compiler takes restrict on
+  // parameters (not on local pointers), and without it a wide band needs more run-time overlap
+  // tests than it allows (ten) and stays scalar.
+  template <std::size_t W, bool track>
+  static FAST_INLINE std::uint64_t band_loop(std::size_t m, const double* __restrict c, const double* __restrict uI,
+                                             double* __restrict o, double a) {
     std::uint64_t big = 0;
     // hot loop: band rows (scripts/bench reports whether it vectorized)
     for (std::size_t e = 0; e < m; ++e) {
