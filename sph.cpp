@@ -25,13 +25,10 @@ double p5(double a) { return p4(a) * a; }
 double cubic_f(double s, int) {
   return s < 1 ? 2.0 / 3 - s * s + 0.5 * s * s * s : s < 2 ? p3(2 - s) / 6 : 0;
 }
-double cubic_fs(double s, int) {
-  return s < 1 ? -2 * s + 1.5 * s * s : s < 2 ? -0.5 * p2(2 - s) : 0;
-}
+double cubic_fs(double s, int) { return s < 1 ? -2 * s + 1.5 * s * s : s < 2 ? -p2(2 - s) / 2 : 0; }
 double cubic_fss(double s, int) { return s < 1 ? -2 + 3 * s : s < 2 ? 2 - s : 0; }
 
-// Schoenberg's quintic spline (support 3h):
-// f = (3 − s)₊⁵ − 6(2 − s)₊⁵ + 15(1 − s)₊⁵.
+// Schoenberg's quintic spline and Wendland C2 (their formulas: sph.hpp).
 double quintic_f(double s, int) {
   return p5(pos(3 - s)) - 6 * p5(pos(2 - s)) + 15 * p5(pos(1 - s));
 }
@@ -42,8 +39,7 @@ double quintic_fss(double s, int) {
   return 20 * (p3(pos(3 - s)) - 6 * p3(pos(2 - s)) + 15 * p3(pos(1 - s)));
 }
 
-// Wendland's C2 function (support 2h), q = s/2: in 1D (1 − q)₊³(3q + 1), in 2D and 3D
-// (1 − q)₊⁴(4q + 1). Derivatives in s: d/ds = (1/2) d/dq.
+// Wendland C2 in q = s/2: 1D (1 − q)₊³(3q + 1), 2D/3D (1 − q)₊⁴(4q + 1); d/ds = ½ d/dq.
 double wendland_f(double s, int d) {
   const double q = s / 2, a = pos(1 - q);
   return d == 1 ? p3(a) * (3 * q + 1) : p4(a) * (4 * q + 1);
@@ -142,8 +138,7 @@ double Particles::w(double x0, std::size_t J) const { return K.w(std::abs(x0 - x
 // Eq. 7: ∂w/∂x = (∂s/∂x)(∂w/∂s), ∂s/∂x = sign(x − x_I)/h, taken at x = x_J.
 double Particles::dw_dx(std::size_t I, std::size_t J) const {
   const double r = x[J] - x[I];
-  if (r == 0) return 0;
-  return (r > 0 ? 1 : -1) * K.dw_ds(std::abs(r) / h, h) / h;
+  return r == 0 ? 0 : (r > 0 ? 1 : -1) * K.dw_ds(std::abs(r) / h, h) / h;
 }
 // Differentiating twice brings sign(·)² = 1: the second derivative is symmetric.
 double Particles::d2w_dx2(std::size_t I, std::size_t J) const {
@@ -310,8 +305,7 @@ Operator sph_dx(const Particles& P) {
 }
 
 // Eq. 10: (∂u/∂x)_I = Σ_J (u_J − u_I) W_IJ Δx_J / Σ_J (x_J − x_I) W_IJ Δx_J,
-// W = ∂w_IJ/∂x
-// (antisymmetric, so that the denominator stays near −1 away from the boundary).
+// W = ∂w_IJ/∂x, antisymmetric: the denominator stays near −1 away from the boundary.
 Operator cspm_dx(const Particles& P) {
   Operator D = neighbour_operator(P);
   Vec e;
@@ -339,9 +333,8 @@ Operator sph_dxx(const Particles& P) {
 //                        − (∂u/∂x)_I Σ_J (x_J − x_I) S_IJ Δx_J]
 //                       / [½ Σ_J (x_J − x_I)² S_IJ Δx_J],
 // S symmetric (|∂w/∂x| or w), (∂u/∂x)_I from Eq. 10 or, at an End::slope end, the datum.
-// Why the paper's ends come out 0 with S = |∂w/∂x|: at an end every neighbour lies on one
-// side, so S = ∓∂w/∂x there, and the first sum is (∂u/∂x)_I (Eq. 10) times the second:
-// the numerator cancels identically, whatever u is.
+// The paper's zeros with S = |∂w/∂x|: at an end S = ∓∂w/∂x (one-sided), so the first sum
+// is (∂u/∂x)_I (Eq. 10) times the second and the numerator cancels for any u.
 Operator cspm_dxx(const Particles& P, Weight weight, End left, End right) {
   const std::size_t N = P.size();
   Operator D = neighbour_operator(P);

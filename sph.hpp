@@ -4,7 +4,7 @@
 // are the paper's, in the paper's order:
 //   kernel (Eq. 4) → cells → fitted values (Eq. 3, 5) → first derivatives (Eq. 6, 10) →
 //   second derivatives (Eq. 11, 12, 17) → the remedies (virtual points, graded spacing,
-//   MSPH) → ghost particles → time updates → the stability helper.
+//   MSPH) → ghost particles → time updates.
 //
 // Promise: a short, dependency-free reference, readable before fast. Every estimate of the
 // paper is one function that states its formula above the code, built once as an Operator
@@ -172,9 +172,9 @@ Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K,
 //   euler      — forward Euler, 1st order; its stability region misses the imaginary axis,
 //                so it grows on an undamped wave for every Δt; fine for heat below its limit.
 //   symplectic — semi-implicit Euler (p first, then q with the new p), 1st order; bounded on
-//                a wave while Δt·ω_max ≤ 2.
+//                a wave while Δt·ω_max < 2.
 //   leapfrog   — kick–drift–kick (Störmer–Verlet): half kick, drift, half kick; 2nd order,
-//                the same limit Δt·ω_max ≤ 2.
+//                the same limit Δt·ω_max < 2.
 //   heun       — one field only (below): Euler's step, then the mean of the two rates; 2nd order.
 enum class Integrator { euler, symplectic, leapfrog, heun };
 struct TwoFields {

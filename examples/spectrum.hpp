@@ -23,7 +23,7 @@ namespace bar {
 
 // The linear right-hand side with zero boundary data on the state
 // (v, σ) (2n unknowns), rows of the prescribed values (σ_1, v_N) zero: its eigenvalues are ±iω
-// for a bounded scheme, and symplectic Euler and leapfrog are stable while Δt·ω_max ≤ 2.
+// for a bounded scheme, and symplectic Euler and leapfrog are stable while Δt·ω_max < 2.
 inline std::function<void(const Vec&, Vec&)> linear_rhs(const System& S) {
   return [&S](const Vec& in, Vec& out) {
     const std::size_t N = S.x.size();
