@@ -19,7 +19,7 @@
 #include "sph.hpp"
 
 // The vector width, chosen by size. With AVX-512, g++ uses 512-bit vectors; on this project's
-// machine they are the faster while the state fits in its caches and up to 1.8 times slower once
+// machine they are the faster while the state fits in its caches and 1.4 to 3 times slower once
 // it does not (a 512-bit load that is not aligned to 64 bytes always spans two cache lines, and
 // a stencil's loads cannot all be aligned). So the march of a large bar is compiled a second
 // time with vectors of at most 256 bits and runs that way from narrow_from particles on: the
@@ -126,11 +126,11 @@ class Operator {
     // rows reads u, the coefficients and out at consecutive addresses, with the width fixed at
     // compile time, and vectorizes. A padded zero adds nothing to a sum (x + 0 = x, and a sum
     // begun at +0 is never −0), so the result is the same to the last bit as the row's own loop.
-    const auto inner = [&](std::size_t I) { return I < run_first_ || I >= run_last_; };
+    const auto off_run = [&](std::size_t I) { return I < run_first_ || I >= run_last_; };  // not in the shared run
     std::size_t left = 0, right = 0;  // the largest reach to the left and right of the rows that qualify
     const auto fits = [&](std::size_t I) { return D.first[I] + width_ <= n_ && I + width_ < n_ && I >= width_; };
     for (std::size_t I = 0; I < n_; ++I)
-      if (inner(I) && fits(I))
+      if (off_run(I) && fits(I))
         left = std::max(left, I - D.first[I]), right = std::max(right, D.first[I] + width_ - 1 - I);
     band_width_ = left + right + 1;
     for (std::size_t w : {3, 5, 7, 9, 11, 13, 15})  // padded to a width the loops are compiled for
@@ -138,7 +138,7 @@ class Operator {
     band_offset_ = left;
     for (std::size_t I = 0; I < n_;) {  // the longest block of rows whose windows fit
       std::size_t J = I;
-      while (J < n_ && inner(J) && J >= left && J - left + band_width_ <= n_ && D.first[J] + left >= J &&
+      while (J < n_ && off_run(J) && J >= left && J - left + band_width_ <= n_ && D.first[J] + left >= J &&
              D.first[J] + width_ <= J - left + band_width_)
         ++J;
       if (J - I > band_last_ - band_first_) band_first_ = I, band_last_ = J;
@@ -151,7 +151,7 @@ class Operator {
       for (std::size_t k = 0; k < width_; ++k)
         band_[(D.first[I] + k - (I - left)) * m + (I - band_first_)] = D.c[I * width_ + k];
     for (std::size_t I = 0; I < n_; ++I) {  // the rest (a few rows at the ends), as they are
-      if (!inner(I) || (I >= band_first_ && I < band_last_)) continue;
+      if (!off_run(I) || (I >= band_first_ && I < band_last_)) continue;
       row_.push_back(I), first_.push_back(D.first[I]);
       c_.insert(c_.end(), D.c.begin() + long(I * width_), D.c.begin() + long((I + 1) * width_));
     }
