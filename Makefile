@@ -28,7 +28,7 @@ FLAGS     = $(WARN) $(CXXFLAGS)
 # make reads those back: an edit rebuilds only what includes the file edited.
 DEP       = -MMD -MP -MF $@.d -MT $@
 
-EXAMPLES := $(filter-out examples/pages examples/methods,$(patsubst %.cpp,%,$(wildcard examples/*.cpp)))
+EXAMPLES := $(filter-out examples/pages examples/methods examples/common examples/fast examples/bar,$(patsubst %.cpp,%,$(wildcard examples/*.cpp)))
 TEST_SRC := $(wildcard tests/*.cpp)
 TEST_OBJ := $(TEST_SRC:.cpp=.o)
 FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4_stress_wave fig5_heat
@@ -39,16 +39,16 @@ all: $(EXAMPLES) tests/run_tests
 sph.o: sph.cpp
 	$(CXX) $(FLAGS) $(DEP) -c $< -o $@
 
-# Every program also links examples/pages.o (large blocks on huge pages, see that file) and
-# examples/methods.o (the summation-by-parts construction, compiled once, not in every program).
-examples/pages.o: examples/pages.cpp
-	$(CXX) $(FLAGS) $(DEP) -c $< -o $@
-
-examples/methods.o: examples/methods.cpp
+# The examples' shared code, compiled once and linked into every program (and, but for
+# pages.o, into the test runner): the command line and safe output (common.cpp), the
+# summation-by-parts construction (methods.cpp), the bar's march (fast.cpp, bar.cpp), and
+# large blocks on huge pages (pages.cpp). A program's own file holds only its scene's flags.
+SHARED   := examples/common.o examples/methods.o examples/fast.o examples/bar.o
+examples/%.o: examples/%.cpp
 	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
 
-examples/%: examples/%.cpp sph.o examples/pages.o examples/methods.o
-	$(CXX) $(FLAGS) $(DEP) -I. $< sph.o examples/pages.o examples/methods.o -o $@
+examples/%: examples/%.cpp sph.o examples/pages.o $(SHARED)
+	$(CXX) $(FLAGS) $(DEP) -I. $< sph.o examples/pages.o $(SHARED) -o $@
 
 # doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
 doctest:
@@ -57,7 +57,7 @@ doctest:
 tests/%.o: tests/%.cpp | doctest
 	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
 
-tests/run_tests: $(TEST_OBJ) sph.o examples/methods.o
+tests/run_tests: $(TEST_OBJ) sph.o $(SHARED)
 	$(CXX) $(FLAGS) $^ -o $@
 
 run: $(EXAMPLES)
@@ -85,19 +85,20 @@ results: $(EXAMPLES)
 # into build-san/ (the examples in parallel), then the suite and scripts/smoke run with those
 # binaries; any finding (UBSan halts on the first, ASan reports leaks) fails the target.
 SAN     := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer
+SAN_SHARED = $(patsubst examples/%,build-san/%,$(SHARED))
 SAN_ENV := UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1
 sanitize: | doctest
 	mkdir -p build-san/examples
 	$(CXX) $(WARN) $(SAN) -c sph.cpp -o build-san/sph.o
-	$(CXX) $(WARN) $(SAN) -I. -c examples/methods.cpp -o build-san/methods.o
+	for f in $(SHARED:.o=); do $(CXX) $(WARN) $(SAN) -I. -c $$f.cpp -o build-san/$$(basename $$f).o || exit 1; done
 	printf '%s\n' $(EXAMPLES) | xargs -P "$$(nproc 2>/dev/null || echo 2)" -I{} \
-	  $(CXX) $(WARN) $(SAN) -I. -Iexamples {}.cpp build-san/sph.o build-san/methods.o -o build-san/{}
-	$(CXX) $(WARN) $(SAN) -I. $(TEST_SRC) build-san/sph.o build-san/methods.o -o build-san/run_tests
+	  $(CXX) $(WARN) $(SAN) -I. -Iexamples {}.cpp build-san/sph.o $(SAN_SHARED) -o build-san/{}
+	$(CXX) $(WARN) $(SAN) -I. $(TEST_SRC) build-san/sph.o $(SAN_SHARED) -o build-san/run_tests
 	$(SAN_ENV) ./build-san/run_tests
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o examples/pages.o examples/methods.o $(TEST_OBJ) tests/run_tests $(EXAMPLES) *.d examples/*.d tests/*.d
+	rm -f sph.o examples/*.o $(TEST_OBJ) tests/run_tests $(EXAMPLES) *.d examples/*.d tests/*.d
 	rm -rf out build-san plots
 
 -include $(wildcard *.d examples/*.d tests/*.d)

@@ -132,70 +132,17 @@ class System {
   // datum weight bL (mirrors), row by row from the first.
   Vec norm, p_weight;
 
-  explicit System(const Config& cfg_)
-      : cfg(cfg_), c(wave_speed(cfg_)), dt(time_step(cfg_)), x(cfg_.layout.on(0, cfg_.L, cfg_.n)) {
-    if (cfg.viscosity > 0) viscous_pairs();
-    if (is_riemann(cfg)) {  // no operator: faces between neighbours (riemann.hpp)
-      const Config& C = cfg;
-      upwind = std::make_unique<riemann::Acoustic>(x, cfg.rho, cfg.E, riemann::limiter_named(cfg.limiter),
-                                                   [&C](double t) { return p(C, t); });
-      upwind->primitive = cfg.primitive;
-      norm = upwind->H;
-      sigma_max = NAN;  // the level scans σ itself
-      return;
-    }
-    // One operator at a time, each kept only in its fast form: at 10⁶ particles a full operator
-    // is 48 MB, so the peak holds one of them, not two.
-    sph::Operator D = derivative(cfg, x, Field::sigma, &norm);
-    const double g_v = methods::gershgorin_bound(D.scale(1 / cfg.rho));
-    A_v = fast::Operator(D);
-    // (the rows that can read σ_1 lie within a window's width of it; an end row's window may
-    // start past it, as when its coefficient of σ_1 vanishes)
-    for (std::size_t I = 0; I < std::min(D.rows(), 2 * D.width + D.bL.size()); ++I)
-      p_weight.push_back((D.first[I] == 0 ? D.c[I * D.width] : 0) + (I < D.bL.size() ? D.bL[I] : 0));
-    if (!one_operator(cfg)) D = sph::Operator(), D = derivative(cfg, x, Field::v);  // the first freed before
-    D.scale(one_operator(cfg) ? cfg.rho * cfg.E : cfg.E);                          // D_v·E
-    const double g_sigma = methods::gershgorin_bound(D);
-    A_sigma = fast::Operator(D);
-    omega_bound = std::sqrt(g_v * g_sigma);  // ρ(M)² = ρ(M²) ≤ ‖A_v A_σ‖∞ for M = [[0, A_v], [A_σ, 0]]
-  }
+  // Builds both operators (bar.cpp, with the members below: compiled once).
+  explicit System(const Config& cfg_);
   System(const System&) = delete;  // fields() refers to *this
   System& operator=(const System&) = delete;
 
-  void viscous_pairs() {
-    const sph::Particles P(x, cfg.h_ratio * spacing(cfg), cfg.kernel);
-    const double nu = cfg.viscosity * P.h * c / 6;
-    cells = P.dx;
-    for (std::size_t I = 0; I < x.size(); ++I)
-      for (std::size_t J = I + 1; J < P.neighbours(I).second; ++J)
-        viscous.push_back({I, J, nu * 2 * std::abs(P.dw_dx(I, J)) / (x[J] - x[I])});
-  }
+  void viscous_pairs();  // the approaching pairs' coefficients (--viscosity > 0)
   // v += a ν v_,xx over the approaching pairs (from the v the kick starts with).
-  void viscous_kick(double a, Vec& v) const {
-    thread_local Vec dv;
-    dv.assign(v.size(), 0);
-    for (const ViscousPair& q : viscous) {
-      const double dvel = v[q.J] - v[q.I];
-      if (dvel >= 0) continue;  // x_J > x_I: approaching when v_J < v_I
-      dv[q.I] += q.k * cells[q.J] * dvel;
-      dv[q.J] -= q.k * cells[q.I] * dvel;
-    }
-    for (std::size_t I = 0; I < v.size(); ++I) v[I] += a * dv[I];
-  }
-
+  void viscous_kick(double a, Vec& v) const;
   // Eq. 13 as sph::march takes it: p = v, q = σ; the kick v += a·σ_,x/ρ with σ(0) = p(t)
   // entering the mirrors, the drift σ += a·E v_,x; the end particles carry the data (Eq. 14–15).
-  sph::TwoFields fields() const {
-    sph::TwoFields S;
-    S.kick = [this](double t, const Vec& sigma, double a, Vec& v) {
-      if (!viscous.empty()) viscous_kick(a, v);
-      A_v.apply_add(sigma, v, a, p(cfg, t), 0);
-    };
-    S.drift = [this](double, const Vec& v, double a, Vec& sigma) { sigma_max = A_sigma.apply_add_max(v, sigma, a, 0, 0); };
-    S.fix_p = [](double, Vec& v) { v.back() = 0; };                     // fixed at x = L
-    S.fix_q = [this](double t, Vec& sigma) { sigma[0] = p(cfg, t); };  // σ(0, t) = p(t)
-    return S;
-  }
+  sph::TwoFields fields() const;
 };
 
 
