@@ -47,6 +47,8 @@ SHARED   := examples/common.o examples/methods.o examples/fast.o examples/bar.o
 examples/%.o: examples/%.cpp
 	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
 
+# (named here so that make keeps it: an object only a pattern rule mentions is deleted after the build)
+.SECONDARY: examples/pages.o
 examples/%: examples/%.cpp sph.o examples/pages.o $(SHARED)
 	$(CXX) $(FLAGS) $(DEP) -I. $< sph.o examples/pages.o $(SHARED) -o $@
 
