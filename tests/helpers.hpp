@@ -197,13 +197,19 @@ inline double sbp_residual(const sph::Operator& D_sigma, const sph::Operator& D_
 // =============================================================================================
 // Kernel properties. Each takes a const sph::Kernel& so that a kernel defined anywhere (a test
 // file, a student's copy) runs through the same checks as sph::kernels().
-// Every joint of the kernels here (cubic: s = 1, 2; quintic: 1, 2, 3; Wendland: its support 2)
-// lies at an integer s, and each is a polynomial in s between joints.
+// What a kernel must satisfy, one check each (docs/recipes.md lists them with the reasons):
+// unit mass in 1, 2, 3 dimensions; w, dw/ds, d²w/ds² continuous, and so zero at the support;
+// dw/ds and d²w/ds² the derivatives of w; zero from the support on and positive inside; the
+// moments behind Eq. 6 and Eq. 11. Joints (where a piece of f ends) may lie at any multiple of
+// ¼ in s: the kernels here have theirs at integers (cubic: s = 1, 2; quintic: 1, 2, 3;
+// Wendland: its support 2), the quartic spline at 0.5, 1.5, 2.5.
 // =============================================================================================
 
 // ∫_0^b g(s) ds, b = ⌈support⌉, by 6-point Gauss–Legendre on quarters of each unit interval:
 // exact (to round-off) for a polynomial of degree ≤ 11 on each, so for every integrand below,
-// a kernel piece (degree ≤ 8 here) times s^k with k ≤ 2.
+// a kernel piece (degree ≤ 8 here) times s^k with k ≤ 2; for a smooth f that is not a
+// polynomial (a Gaussian) its error is ~1e-15, far below the tolerances (the rule's twelfth
+// derivative term on intervals of ¼).
 inline double integrate(const std::function<double(double)>& g, double support) {
   static const double node[3] = {0.2386191860831969086, 0.6612093864662645136, 0.9324695142031520278};
   static const double weight[3] = {0.4679139345726910473, 0.3607615730481386076, 0.1713244923791703450};
@@ -249,7 +255,11 @@ inline double grid_max(const std::function<double(double)>& g, double support) {
 // w, dw/ds and d²w/ds² are continuous at every joint: the one-sided values at s0 ∓ δ may differ
 // by at most 2δ·max|next derivative| plus round-off (the third derivative's maximum taken from
 // differences of d²w/ds² on the grid, which exist since d²w/ds² is piecewise smooth). δ = 1e-9:
-// a jump of a millionth of the function's size fails. At the support this says f, f', f'' → 0.
+// a jump of a millionth of the function's size fails. At the support this says f, f', f'' → 0,
+// which Eq. 6 and Eq. 11 need: their continuum forms come from integrating by parts over the
+// support, and a kernel that does not vanish at its edge keeps the boundary terms [r w] and
+// [r² w'/2] (a Gaussian cut at 3h fails here, by f(3) = e⁻⁹; the recipe's remedy corrects it).
+// Tried at every multiple of ¼ (a point that is not a joint passes trivially).
 inline void check_continuity(const sph::Kernel& K) {
   const double delta = 1e-9;
   for (int d : {1, 2, 3}) {
@@ -257,13 +267,20 @@ inline void check_continuity(const sph::Kernel& K) {
     for (int o = 0; o < 2; ++o)
       next[o] = grid_max([&](double s) { return kernel_derivative(K, o + 1, s, d); }, K.support);
     next[2] = grid_max([&](double s) { return (K.d2w_ds2(s + 1e-4, 1, d) - K.d2w_ds2(s, 1, d)) / 1e-4; }, K.support);
-    for (int s0 = 1; s0 <= int(std::ceil(K.support)); ++s0)
+    double size[3];
+    for (int o = 0; o < 3; ++o) size[o] = grid_max([&](double s) { return kernel_derivative(K, o, s, d); }, K.support);
+    for (int q = 1; q <= 4 * int(std::ceil(K.support)); ++q)
       for (int o = 0; o < 3; ++o) {
+        const double s0 = q / 4.0;
         const double l = kernel_derivative(K, o, s0 - delta, d), r = kernel_derivative(K, o, s0 + delta, d);
-        const double size = grid_max([&](double s) { return kernel_derivative(K, o, s, d); }, K.support);
-        const double tol = 2 * delta * next[o] + 16 * eps * size;
-        CHECK_MESSAGE(std::abs(l - r) <= tol, std::string(K.name) << ", " << d << "D, derivative " << o << " at s = " << s0
-                                                     << ": left " << l << ", right " << r << " (allowed " << tol << ")");
+        const double tol = 2 * delta * next[o] + 16 * eps * size[o];
+        const bool edge = s0 == K.support;
+        CHECK_MESSAGE(std::abs(l - r) <= tol,
+                      std::string(K.name) << ", " << d << "D, derivative " << o << " at s = " << s0 << ": left " << l << ", right "
+                                          << r << " (allowed " << tol << ")"
+                                          << (edge ? std::string(": a kernel must vanish at its support with dw/ds and d2w/ds2 "
+                                                                 "(Eq. 6 and Eq. 11 integrate by parts; docs/recipes.md)")
+                                                   : std::string(": a joint where a piece ends must match its neighbour")));
       }
   }
 }
@@ -271,7 +288,7 @@ inline void check_continuity(const sph::Kernel& K) {
 // dw/ds is the central difference of w, d²w/ds² that of dw/ds (step δ = 1e-5): truncation
 // δ²/6·max|next derivative| ≈ 2e-11·max, round-off ε·max|g|/δ ≈ 2e-11·max|g|; a tolerance of
 // 1e-8 times the larger scale is ~300 times that, and a wrong factor or sign fails by O(1).
-// Points within 1e-3 of a joint are skipped (the next derivative jumps there).
+// Points within 1e-3 of a multiple of ¼ are skipped (a joint: the next derivative jumps there).
 inline void check_derivatives(const sph::Kernel& K) {
   const double delta = 1e-5;
   for (int d : {1, 2, 3})
@@ -280,7 +297,7 @@ inline void check_derivatives(const sph::Kernel& K) {
                                     grid_max([&](double s) { return kernel_derivative(K, o, s, d); }, K.support));
       double worst = 0, at = 0;
       for (double s = 0.0037; s < K.support + 0.5; s += 0.0173) {
-        if (std::abs(s - std::round(s)) < 1e-3) continue;
+        if (std::abs(4 * s - std::round(4 * s)) < 4e-3) continue;  // within 1e-3 of a multiple of ¼
         const double fd = (kernel_derivative(K, o - 1, s + delta, d) - kernel_derivative(K, o - 1, s - delta, d)) / (2 * delta);
         const double diff = std::abs(fd - kernel_derivative(K, o, s, d));
         if (worse(diff, worst)) worst = diff, at = s;
@@ -321,7 +338,9 @@ inline void check_moments(const sph::Kernel& K, double f0_times_alpha1, double s
   for (double h : {0.45, 1.0, 3.1}) {
     const double first = 2 * h * integrate([&](double s) { return s * K.dw_ds(s, h); }, K.support);
     const double second = h * integrate([&](double s) { return s * s * K.d2w_ds2(s, h); }, K.support);
-    INFO(std::string(K.name) << ", h = " << h << ": first moment " << first << ", second moment " << second);
+    INFO(std::string(K.name) << ", h = " << h << ": first moment " << first << " (needs -1), second moment " << second
+                             << " (needs 1); both are unit mass integrated by parts, so a miss with the mass right means"
+                                " w or dw/ds is not 0 at the support (see the continuity check)");
     CHECK(std::abs(first + 1) <= mass_tolerance);
     CHECK(std::abs(second - 1) <= mass_tolerance);
     CHECK(K.w(0, h) == doctest::Approx(f0_times_alpha1 / h).epsilon(8 * eps));
@@ -345,7 +364,7 @@ inline void check_particle_derivatives(const sph::Kernel& K) {
     for (std::size_t I = 0; I < x.size(); ++I)
       for (std::size_t J = 0; J < x.size(); ++J) {
         const double s = std::abs(x[J] - x[I]) / h;
-        if (std::abs(s - std::round(s)) < 1e-3) continue;
+        if (std::abs(4 * s - std::round(4 * s)) < 4e-3) continue;  // within 1e-3 of a multiple of ¼
         const double fd = (P.w(x[J] + delta, I) - P.w(x[J] - delta, I)) / (2 * delta);
         keep_max(worst, std::abs(fd - P.dw_dx(I, J)));
         if (P.dw_dx(I, J) != -P.dw_dx(J, I) || P.d2w_dx2(I, J) != P.d2w_dx2(J, I)) ++asymmetric;

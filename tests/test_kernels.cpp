@@ -76,7 +76,9 @@ TEST_CASE("every kernel: int r dw/dx dr = -1, int r^2/2 d2w/dx2 dr = 1, and its 
   for (const sph::Kernel* K : sph::kernels()) {
     INFO("kernel " << std::string(K->name));
     const auto it = hand.find(K->name);
-    REQUIRE_MESSAGE(it != hand.end(), std::string(K->name) << " has no hand values in test_kernels.cpp: derive w(0) and ∫ s² w");
+    REQUIRE_MESSAGE(it != hand.end(), std::string(K->name) << " has no hand values in the table `hand` at the top of "
+                                                             "tests/test_kernels.cpp: derive α_1 f(0) and ∫ s² w ds (h = 1) and add them "
+                                                             "(docs/recipes.md, add a kernel, step 5)");
     check_moments(*K, it->second.w0, it->second.second_moment);
   }
 }
@@ -113,7 +115,7 @@ TEST_CASE("kernel_named finds every kernel by its name and names the known ones 
     known += (known.empty() ? "" : "|") + std::string(K->name);
   }
   CHECK(&sph::kernel_named("cubic") == &sph::cubic);
-  CHECK_THROWS_WITH_AS(sph::kernel_named("gaussian"), doctest::Contains(("unknown kernel 'gaussian' (known: " + known + ")").c_str()),
+  CHECK_THROWS_WITH_AS(sph::kernel_named("nosuch"), doctest::Contains(("unknown kernel 'nosuch' (known: " + known + ")").c_str()),
                        std::invalid_argument);
   for (const sph::Kernel* K : sph::kernels())  // each name appears in the message
     CHECK_THROWS_WITH_AS(sph::kernel_named("Cubic"), doctest::Contains(K->name), std::invalid_argument);
