@@ -495,7 +495,7 @@ inline void check_msph_quadratics(const sph::Kernel& K) {
         const double rxx = std::abs(u_xx[I] + 4.2) / (eps * row_scale(M.second, I, v) * cond);
         if (worse(std::max(rx, rxx), worst)) worst = std::max(rx, rxx), at = I;
       }
-      CHECK_MESSAGE(worst <= 64, "MSPH, " << K.name << ", " << L.name << ", h/Δx = " << q << ": worst row " << at
+      CHECK_MESSAGE(worst <= 64, "MSPH, " << std::string(K.name) << ", " << L.name << ", h/Δx = " << q << ": worst row " << at
                                           << " off by " << worst << " eps·Σ|c u|·condition (allowed 64); u_x "
                                           << u_x[at] << ", u_xx " << u_xx[at] << ", condition " << msph_condition(P, at));
     }

@@ -125,7 +125,7 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
     cfg.method = c.method, cfg.h_ratio = c.h, cfg.layout.jitter = c.jitter, cfg.layout.seed = 3, cfg.modes = 0, cfg.n = 201;
     cfg.t_end = 20 * cfg.L / bar::wave_speed(cfg);
     const bar::Result R = bar::run(cfg);
-    CAPTURE(c.method); CAPTURE(c.jitter);
+    CAPTURE(std::string(c.method)); CAPTURE(c.jitter);
     REQUIRE_FALSE(R.blew_up);
     REQUIRE(R.ledger);
     CHECK(std::abs(R.dissipated) <= 1e-10 * R.work);

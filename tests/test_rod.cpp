@@ -93,8 +93,8 @@ TEST_CASE("rod: with mirrors H K is symmetric (H the cells) with Gershgorin disc
             disc = std::max(disc, entry(S.K, I, I) + off);
             keep_max(scale, std::abs(entry(S.K, I, I)));
           }
-          INFO(std::string(K->name) << (ends == rod::Case::insulated ? ", insulated" : ", both hot") << ", h/dx = " << h_ratio
-               << (weight == sph::Weight::kernel ? ", kernel" : ", absgrad") << ": max |HK - (HK)^T|/H = " << asym
+          INFO(std::string(K->name) << std::string(ends == rod::Case::insulated ? ", insulated" : ", both hot") << ", h/dx = "
+               << h_ratio << std::string(weight == sph::Weight::kernel ? ", kernel" : ", absgrad") << ": max |HK - (HK)^T|/H = " << asym
                << ", rightmost Gershgorin edge " << disc << " (diagonal scale " << scale << ")");
           CHECK(asym < 1e-12 * scale);
           CHECK(disc < 1e-12 * scale);

@@ -108,7 +108,7 @@ TEST_CASE("Eq. 12 with Weight::absgrad is 0 at both ends for any u, every kernel
           for (double v : u) keep_max(max_u, std::abs(v));
           const double tol = 10 * eps * max_u / (P.h * P.h);
           for (std::size_t I : {std::size_t(0), N - 1}) {
-            INFO(std::string(K->name) << ", " << L.name << ", h/Δx = " << q << ", u = " << F.name << ", end I = " << I
+            INFO(std::string(K->name) << ", " << L.name << ", h/Δx = " << q << ", u = " << std::string(F.name) << ", end I = " << I
                                       << ": absgrad " << a[I] << " (allowed ±" << tol << "), kernel " << k[I]
                                       << ", exact u_xx " << F.u_xx(L.x[I]));
             CHECK(std::abs(a[I]) <= tol);
