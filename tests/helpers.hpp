@@ -253,7 +253,7 @@ inline double grid_max(const std::function<double(double)>& g, double support) {
 }
 
 // w, dw/ds and d²w/ds² are continuous at every joint: the one-sided values at s0 ∓ δ may differ
-// by at most 2δ·max|next derivative| plus round-off (the third derivative's maximum taken from
+// by at most 2δ·max|next derivative| (allowed: twice that) plus round-off (the third derivative's maximum taken from
 // differences of d²w/ds² on the grid, which exist since d²w/ds² is piecewise smooth). δ = 1e-9:
 // a jump of a millionth of the function's size fails. At the support this says f, f', f'' → 0,
 // which Eq. 6 and Eq. 11 need: their continuum forms come from integrating by parts over the
@@ -273,7 +273,9 @@ inline void check_continuity(const sph::Kernel& K) {
       for (int o = 0; o < 3; ++o) {
         const double s0 = q / 4.0;
         const double l = kernel_derivative(K, o, s0 - delta, d), r = kernel_derivative(K, o, s0 + delta, d);
-        const double tol = 2 * delta * next[o] + 16 * eps * size[o];
+        // twice the bound 2δ·max|next|: the grid's max of the next derivative can miss its peak,
+        // which for a spline lies at a joint (the quartic M5's third derivative at s = 0.5)
+        const double tol = 4 * delta * next[o] + 16 * eps * size[o];
         const bool edge = s0 == K.support;
         CHECK_MESSAGE(std::abs(l - r) <= tol,
                       std::string(K.name) << ", " << d << "D, derivative " << o << " at s = " << s0 << ": left " << l << ", right "
