@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     cli.choice("--boundary", boundary, {"paper", "ghost"},
                "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp and sbp2 close their ends themselves)");
     cli.choice("--weight", weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
-    cli.choice("--method", method, {"cspm", "fd", "sbp", "sbp2"},
+    cli.choice("--method", method, methods::dxx_names(),
                "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp (sbp2) = the summation-by-parts "
                "first derivative applied twice (sbp2: the one exact for quadratics, damped; needs --h-ratio 2.5 or so)");
     ex::EstimateFlags est;

@@ -337,4 +337,19 @@ inline sph::Builder dx_builder(const std::string& name) {
   throw std::invalid_argument("unknown derivative method '" + name + "'");
 }
 
+// The second-derivative methods a scene offers by name (the rod's --method): Eq. 12 (cspm, with
+// its weight S), three-point differences (fd), and the summation-by-parts first derivative
+// applied twice (sbp, sbp2), which close their own ends and so are built by sbp_dxx from the
+// end conditions, not from a builder and mirrors.
+inline const std::vector<std::string>& dxx_names() {
+  static const std::vector<std::string> names = {"cspm", "fd", "sbp", "sbp2"};
+  return names;
+}
+inline sph::Builder dxx_builder(const std::string& name, sph::Weight S = sph::Weight::absgrad) {
+  if (name == "cspm") return [S](const sph::Particles& P) { return sph::cspm_dxx(P, S); };  // Eq. 12
+  if (name == "fd") return fd_dxx;
+  if (own_ends(name)) throw std::invalid_argument("'" + name + "' closes its own ends: build it with methods::sbp_dxx");
+  throw std::invalid_argument("unknown second-derivative method '" + name + "'");
+}
+
 }  // namespace methods

@@ -119,16 +119,11 @@ inline double T_exact(const Config& cfg, double x, double t) {
 // T_,xx on the scene's particles with its ends closed (Eq. 12, three-point differences, or the
 // summation-by-parts first derivative twice, sbp or sbp2, which close their ends: methods::sbp_dxx).
 inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
-  if (cfg.method != "cspm" && cfg.method != "fd" && !methods::own_ends(cfg.method))
-    throw std::invalid_argument("unknown method '" + cfg.method + "'");
   const bool insulated = cfg.ends == Case::insulated;
   const double h = cfg.h_ratio * spacing(cfg);
   if (methods::own_ends(cfg.method))
     return methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), insulated, cfg.method == "sbp2" ? 2 : 1);
-  const sph::Weight S = cfg.weight;
-  const sph::Builder D2 = [&](const sph::Particles& P) {
-    return cfg.method == "fd" ? methods::fd_dxx(P) : sph::cspm_dxx(P, S);
-  };
+  const sph::Builder D2 = methods::dxx_builder(cfg.method, cfg.weight);  // throws for an unknown name
   // Mirrors: T odd about T_hot at x = 0; odd or even at x = L. Three-point differences have no
   // one-sided slope closure, so their insulated end is the mirror with either boundary.
   if (cfg.boundary == Boundary::ghost || cfg.method == "fd")
@@ -136,7 +131,8 @@ inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
                                  insulated ? sph::Reflect::even : sph::Reflect::odd);
   // The paper's ends: one-sided rows; the insulated end's slope 0 enters Eq. 12 as (∂T/∂x)_N
   // (Eq. 17, datum gR).
-  return sph::cspm_dxx(sph::Particles(x, h, cfg.kernel), S, sph::End::free, insulated ? sph::End::slope : sph::End::free);
+  return sph::cspm_dxx(sph::Particles(x, h, cfg.kernel), cfg.weight, sph::End::free,
+                       insulated ? sph::End::slope : sph::End::free);
 }
 
 // The assembled semi-discrete system of Eq. 16 on n particles, built once.

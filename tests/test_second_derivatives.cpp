@@ -213,3 +213,20 @@ TEST_CASE("methods::fd_dxx by hand on x = {0, 1, 3, 4}: the second derivative of
   const Vec expected = {0, 4 * (3 - 8 + 2), 4 * (4 - 4 + 8), 4 * (2 - 16 + 5), 4 * (8 - 10 + 8)};
   CHECK_MESSAGE(max_abs_diff(v, expected) <= 1e-13, v[0] << " " << v[1] << " " << v[2] << " " << v[3] << " " << v[4]);
 }
+
+TEST_CASE("methods::dxx_builder: the rod's second derivatives by name, and a clear refusal otherwise") {
+  const Vec x = sph::uniform_layout(0, 1, 21);
+  const sph::Particles P(x, 1.5 * 0.05);
+  const Vec u = sample(x, [](double s) { return 1 + s - 2 * s * s; });  // u_xx = -4
+  for (const std::string name : {"cspm", "fd"}) {
+    CAPTURE(name);
+    const Vec d2 = methods::dxx_builder(name)(P).apply(u);
+    for (std::size_t I = 3; I + 3 < x.size(); ++I) CHECK(d2[I] == doctest::Approx(-4).epsilon(1e-9));  // inside
+  }
+  const Vec a = methods::dxx_builder("cspm", sph::Weight::kernel)(P).apply(u), b = sph::cspm_dxx(P, sph::Weight::kernel).apply(u);
+  CHECK(a == b);
+  CHECK_THROWS_WITH_AS(methods::dxx_builder("sbp2"), doctest::Contains("methods::sbp_dxx"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(methods::dxx_builder("nosuch"), doctest::Contains("unknown second-derivative method 'nosuch'"),
+                       std::invalid_argument);
+  CHECK(methods::dxx_names() == std::vector<std::string>{"cspm", "fd", "sbp", "sbp2"});
+}

@@ -1,0 +1,163 @@
+// answer/scene.hpp — exercise 13's reference answer (docs/answers.md): the starter
+// docs/skeleton/scene.hpp with its TODOs filled for the string, nothing else changed, so that
+// the starter's scene.cpp and test_scene.cpp build against it as they are (scripts/skeleton).
+// The starter's banner follows.
+//
+// scene.hpp — the starter of docs/recipes.md "Add a scene", for a problem second order in time,
+//   u_tt = c² u_xx on [0, L],  u = 0 at x = 0 and x = L,  u(x, 0) = u0(x),  u_t(x, 0) = 0
+// (a string fixed at both ends), written as the two fields sph::march takes, p = u_t, q = u:
+//   kick   p += a·c² D2 q   (D2 the second derivative with the ends closed),
+//   drift  q += a·p.
+// Copy it to examples/NAME.hpp, rename the namespace, and fill each TODO; the recipe's step is
+// named at each. As it is it compiles and runs, and does nothing: u0, u_exact and D2 are zero.
+// (A first-order form, two fields v = u_t and ε = u_x with Eq. 10 twice, is the bar's shape:
+// examples/bar_scene.hpp.) The worked answer of a one-field scene is examples/advection.hpp.
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "methods.hpp"
+#include "sph.hpp"
+
+namespace scene {
+
+using sph::Vec;
+
+// Step 2. The choices, one line of meaning per value. Mirrors by default: with u odd about 0 at
+// both ends, Eq. 12 on a uniform layout is symmetric in the cells (H·D2 = (H·D2)ᵀ, as the rod's),
+// so the spectrum is real and negative and leapfrog's march of the string is bounded.
+enum class Boundary {
+  mirror,    // mirror particles: u odd about 0 at both ends (the reflection that keeps u = 0)
+  one_sided  // the operator's own rows near the ends, the end values imposed
+};
+
+// Step 3. The parameters: the problem in SI units, then the discretisation.
+struct Config {
+  double c = 1;       // wave speed [m/s]
+  double L = 1;       // length [m]
+  double A = 1e-2;    // amplitude of the initial shape [m]
+  std::size_t n = 101;                 // particles on [0, L], both ends included
+  methods::Layout layout;              // uniform unless told otherwise
+  double h_ratio = 1.5;                // h / mean spacing
+  sph::Kernel kernel = sph::cubic;
+  std::string method = "cspm";         // one of methods::dxx_names()
+  sph::Weight weight = sph::Weight::absgrad;  // Eq. 12's S
+  Boundary boundary = Boundary::mirror;
+  // Leapfrog: bounded on an imaginary spectrum, which a fixed string has (λ = ±iω, ω² the
+  // eigenvalues of −c² D2). Stable while Δt·ω_max < 2, ω_max = √ρ(c² D2): the square root,
+  // because the equation is second order in time (a first-order scene takes ρ itself).
+  sph::Integrator integrator = sph::Integrator::leapfrog;
+  double cfl = 0.5;     // c·Δt/Δx
+  double t_end = 2;     // [s] (one period of the fundamental is 2L/c)
+  double blowup = 10;   // |u| > blowup·A (or not finite) stops the run
+};
+inline double spacing(const Config& cfg) { return cfg.L / double(cfg.n - 1); }  // mean Δx
+inline double time_step(const Config& cfg) { return cfg.cfl * spacing(cfg) / cfg.c; }
+
+// Step 4. The initial shape and the exact solution, with its derivation in a comment.
+inline double u0(const Config& cfg, double x) {
+  const double pi = 3.14159265358979323846;
+  return cfg.A * std::sin(pi * x / cfg.L);  // the fundamental mode
+}
+inline double u_exact(const Config& cfg, double x, double t) {
+  // d'Alembert: u = ½[U(x − ct) + U(x + ct)], U the odd 2L-periodic extension of u0 (u_t = 0 at
+  // t = 0); for the fundamental U = u0 and the halves add to a standing wave.
+  const double pi = 3.14159265358979323846;
+  return u0(cfg, x) * std::cos(pi * cfg.c * t / cfg.L);
+}
+
+// Step 5. The assembled system, built once.
+inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
+  const double h = cfg.h_ratio * sph::mean_spacing(x);
+  if (methods::own_ends(cfg.method))  // sbp, sbp2: D twice, the end values imposed
+    return methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), false, cfg.method == "sbp2" ? 2 : 1);
+  const sph::Builder D2 = methods::dxx_builder(cfg.method, cfg.weight);
+  if (cfg.boundary == Boundary::mirror || cfg.method == "fd")  // fd has no one-sided rows
+    return methods::with_mirrors(cfg.method, D2, x, h, cfg.kernel, sph::Reflect::odd, sph::Reflect::odd);
+  return D2(sph::Particles(x, h, cfg.kernel));
+}
+
+class System {
+ public:
+  Config cfg;
+  Vec x;            // particle positions [m]
+  sph::Operator K;  // c²·D2: the whole per-step work
+  double dt;        // time step [s]
+
+  explicit System(const Config& cfg_)
+      : cfg(cfg_), x(cfg_.layout.on(0, cfg_.L, cfg_.n)), K(second_derivative(cfg_, x)), dt(time_step(cfg_)) {
+    K.scale(cfg.c * cfg.c);
+  }
+  System(const System&) = delete;  // fields() refers to *this
+  System& operator=(const System&) = delete;
+
+  sph::TwoFields fields() const {
+    sph::TwoFields F;
+    F.kick = [this](double, const Vec& q, double a, Vec& p) { K.apply_add(q, p, a, 0, 0); };  // data: u = 0
+    F.drift = [](double, const Vec& p, double a, Vec& q) {
+      for (std::size_t I = 0; I < q.size(); ++I) q[I] += a * p[I];
+    };
+    F.fix_p = [](double, Vec& p) { p.front() = p.back() = 0; };  // the ends do not move
+    F.fix_q = [](double, Vec& q) { q.front() = q.back() = 0; };
+    return F;
+  }
+};
+
+// Step 6. The stable step: ρ(c² D2) by power iteration on the map q → c² D2 q with the end
+// rows zero (they are prescribed), and Δt·√ρ < 2 for leapfrog. (Not the bar's linear_rhs: that
+// one is for its fast operators and 2n unknowns.)
+inline double stable_cfl(const System& S) {
+  const auto A = [&S](const Vec& in, Vec& out) {
+    Vec q = in;
+    q.front() = q.back() = 0;
+    S.K.apply(q, out, 0, 0);
+    out.front() = out.back() = 0;
+  };
+  const double rho = methods::spectral_radius(A, S.x.size());
+  return rho > 0 ? 2 / std::sqrt(rho) * S.cfg.c / spacing(S.cfg) : INFINITY;  // c·Δt/Δx
+}
+inline std::string blowup_cause(const Config& cfg) {
+  const double limit = stable_cfl(System(cfg));
+  if (cfg.cfl > limit) return "dt above the limit c*dt/dx <= " + std::to_string(limit) + " (dt*omega_max < 2); lower --cfl";
+  return "growth below the predicted limit: an operator whose spectrum is not real and negative (a jittered "
+         "layout, the one-sided ends); try --boundary mirror or --method sbp";
+}
+
+// Step 7. The march, its checks and its distance from the exact solution. Writes no file.
+struct Result {
+  Vec x;                       // particle positions [m]
+  std::size_t steps = 0;       // levels reached
+  double max_error = 0;        // max over every level and particle of |u − u_exact|
+  Vec u;                       // u at the last level
+  bool blew_up = false;
+  std::size_t blowup_step = 0;
+  double blowup_time = 0;      // [s]
+};
+inline Result run(const Config& cfg) {
+  const System S(cfg);
+  Result R;
+  R.x = S.x;
+  Vec p(cfg.n, 0), q(cfg.n);
+  for (std::size_t I = 0; I < cfg.n; ++I) q[I] = u0(cfg, S.x[I]);
+  const std::size_t steps = std::size_t(std::floor(cfg.t_end / S.dt * (1 + 1e-12)));
+  const double limit = cfg.blowup * std::abs(cfg.A);
+  const auto level = [&](std::size_t n, double t, const Vec&, const Vec& u) {
+    for (std::size_t I = 0; I < cfg.n; ++I) {
+      if (!(std::abs(u[I]) <= limit)) {  // nan counts as grown
+        R.blew_up = true, R.blowup_step = n, R.blowup_time = t;
+        return false;
+      }
+      R.max_error = std::max(R.max_error, std::abs(u[I] - u_exact(cfg, S.x[I], t)));
+    }
+    R.steps = n;
+    return true;
+  };
+  sph::march(cfg.integrator, S.fields(), 0, S.dt, steps, p, q, level);
+  R.u = q;
+  return R;
+}
+
+}  // namespace scene

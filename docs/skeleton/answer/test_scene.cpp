@@ -1,0 +1,62 @@
+// answer/test_scene.cpp — exercise 13's reference tests (docs/answers.md): the starter's
+// test_scene.cpp with its TODOs written out for the string, against answer/scene.hpp.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "examples/scene.hpp"
+#include "sph.hpp"
+
+TEST_CASE("scene: the exact solution meets its initial and boundary conditions") {
+  const scene::Config cfg;
+  for (double t : {0.0, 0.3, 1.7}) {
+    CAPTURE(t);
+    CHECK(std::abs(scene::u_exact(cfg, 0, t)) <= 1e-15);      // u = 0 at x = 0
+    CHECK(std::abs(scene::u_exact(cfg, cfg.L, t)) <= 1e-15);  // and at x = L
+  }
+  for (double x : {0.1, 0.5, 0.9}) CHECK(scene::u_exact(cfg, x, 0) == doctest::Approx(scene::u0(cfg, x)));
+  // u_tt = c² u_xx by central differences (δ = 1e-3: truncation δ²/12·|u''''|·(1 + c²) ≈ 2e-8,
+  // round-off 4ε|u|/δ² ≈ 1e-11, against terms of size π²A ≈ 0.1), and u_t(x, 0) = 0.
+  const double d = 1e-3;
+  for (double x : {0.13, 0.5, 0.77})
+    for (double t : {0.2, 0.9}) {
+      const auto u = [&](double xx, double tt) { return scene::u_exact(cfg, xx, tt); };
+      const double u_tt = (u(x, t + d) - 2 * u(x, t) + u(x, t - d)) / (d * d);
+      const double u_xx = (u(x + d, t) - 2 * u(x, t) + u(x - d, t)) / (d * d);
+      CAPTURE(x);
+      CAPTURE(t);
+      CHECK(std::abs(u_tt - cfg.c * cfg.c * u_xx) <= 1e-6);
+      CHECK(std::abs(u(x, d) - u(x, -d)) / (2 * d) <= 1e-12);
+    }
+}
+
+TEST_CASE("scene: c^2 D2 is exact for quadratics inside, the run converges at second order, the limit holds") {
+  scene::Config cfg;
+  cfg.n = 41;
+  {
+    const scene::System S(cfg);
+    sph::Vec u, out;
+    for (double x : S.x) u.push_back(x * x);
+    S.K.apply(u, out, 0, 0);
+    for (std::size_t I = 4; I + 4 < cfg.n; ++I) CHECK(out[I] == doctest::Approx(2 * cfg.c * cfg.c).epsilon(1e-9));
+  }
+  // Taylor: Eq. 12 and leapfrog are both second order, so the error falls four times when the
+  // spacing halves (Δt with it, at a fixed c·Δt/Δx).
+  double previous = 0;
+  for (std::size_t n : {21, 41, 81}) {
+    cfg.n = n;
+    const scene::Result R = scene::run(cfg);
+    REQUIRE_FALSE(R.blew_up);
+    if (previous > 0) {
+      CAPTURE(n);
+      CHECK(std::log2(previous / R.max_error) == doctest::Approx(2).epsilon(0.05));
+    }
+    previous = R.max_error;
+  }
+  cfg.n = 41;
+  const double limit = scene::stable_cfl(scene::System(cfg));
+  cfg.cfl = 0.98 * limit;
+  CHECK_FALSE(scene::run(cfg).blew_up);
+  cfg.cfl = 1.05 * limit, cfg.t_end = 20;
+  CHECK(scene::run(cfg).blew_up);
+}

@@ -1,0 +1,74 @@
+// scene — the starter program of docs/recipes.md "Add a scene" (step 8), around scene.hpp: a
+// string u_tt = c² u_xx fixed at both ends. Copy it to examples/NAME.cpp and fill the TODOs;
+// the Makefile builds every examples/*.cpp.
+//
+// What to look at: TODO (what the run shows, and which flag to try).
+//
+// Build and run:   make && ./examples/NAME
+// Writes CSV:      x,u,u_exact   (one row per particle, at t_end)
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "common.hpp"
+#include "scene.hpp"
+#include "sph.hpp"
+#include "work.hpp"
+
+int main(int argc, char** argv) {
+  return ex::run("scene", [&] {
+    // 1. Parameters: a flag per Config field, units in the help; est: --kernel and the layout.
+    scene::Config cfg;
+    long n = long(cfg.n);
+    double h_ratio = cfg.h_ratio, cfl = cfg.cfl, t_end = cfg.t_end;
+    std::string method = cfg.method, boundary = "mirror", output = "out/scene.csv";
+    ex::Cli cli("scene", "A string u_tt = c^2 u_xx fixed at both ends, against its exact solution.\nUsage: scene [options]");
+    cli.integer("--n", n, 3, 10000000, "particles on [0, L], both ends included");
+    cli.real("--h-ratio", h_ratio, 0.5, 10, "smoothing length h / dx", true);
+    cli.choice("--method", method, methods::dxx_names(), "u_xx: cspm = Eq. 12, fd = three-point, sbp/sbp2 = D twice");
+    cli.choice("--boundary", boundary, {"mirror", "one-sided"}, "ends: mirror particles (u odd) or one-sided rows");
+    cli.real("--cfl", cfl, 0, 100, "c * dt / dx", true);
+    cli.real("--t-end", t_end, 0, 1e6, "last time [s]", true);
+    ex::EstimateFlags est;
+    est.add(cli);
+    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
+    cli.parse(argc, argv);
+    cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.cfl = cfl, cfg.t_end = t_end, cfg.method = method;
+    cfg.boundary = boundary == "mirror" ? scene::Boundary::mirror : scene::Boundary::one_sided;
+    cfg.kernel = est.K(), cfg.layout = est.layout(cli);
+
+    // 2. The output, opened before any computing (a path that cannot be written fails now), and
+    //    the work estimated: one pass over the band of neighbours a step (work.hpp's Work: its
+    //    particle_steps at ~10 ns each give the time it announces, rows and bytes the CSV, memory
+    //    what is held; check() refuses what cannot fit and announces a long run).
+    ex::Output out(output);
+    const std::size_t steps = ex::step_count(cfg.t_end, scene::time_step(cfg), "--t-end / --cfl");
+    const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
+    ex::Work work;
+    work.particle_steps = N * double(steps) * W / 5;  // a band of W neighbours costs about W/5 particle-steps
+    work.rows = N;
+    work.bytes = ex::Work::csv_bytes(work.rows, 3);
+    work.memory = ex::operator_bytes(N, W) * 3 + N * 8 * 6;
+    work.progress_flag = "";
+    work.check("scene", output);
+
+    // 3. Run; warn above the predicted limit, stop with status 3 on growth.
+    if (const double limit = scene::stable_cfl(scene::System(cfg)); cfg.cfl > limit)
+      std::fprintf(stderr, "scene: warning: --cfl %g exceeds the predicted limit %.4g; expect growth\n", cfg.cfl, limit);
+    const scene::Result R = scene::run(cfg);
+    if (R.blew_up) {
+      std::fprintf(stderr, "scene: the solution grew without bound at step %zu (t = %.4g s).\nLikely cause: %s\n",
+                   R.blowup_step, R.blowup_time, scene::blowup_cause(cfg).c_str());
+      throw ex::Exit{3};
+    }
+
+    // 4. Write, then the summary: how far from the exact solution.
+    out.line("x,u,u_exact");
+    const double t = double(R.steps) * scene::time_step(cfg);
+    for (std::size_t I = 0; I < cfg.n; ++I) out.row({R.x[I], R.u[I], scene::u_exact(cfg, R.x[I], t)});
+    const std::string path = out.commit();
+    std::fprintf(out.report(), "scene: %zu particles, h = %g dx, method %s, %zu steps to t = %g s; max |u - u_exact| = %.4g\n",
+                 cfg.n, cfg.h_ratio, cfg.method.c_str(), R.steps, t, R.max_error);
+    if (path != "-") std::printf("wrote %s\n", path.c_str());
+  });
+}
