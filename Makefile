@@ -56,8 +56,13 @@ examples/%: examples/%.cpp sph.o examples/pages.o $(SHARED)
 doctest:
 	@scripts/need-doctest
 
+# The test files at -O1 (TEST_OPT, after CXXFLAGS: the last -O wins): they are compiled far more
+# often than they run long, and the code they time or march is in the objects above, built with
+# CXXFLAGS. -O1 takes a third less to compile and the suite a second more to run; every result is
+# the same bits (no -ffast-math: no reordering at any level). make TEST_OPT= keeps CXXFLAGS' level.
+TEST_OPT ?= -O1
 tests/%.o: tests/%.cpp | doctest
-	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
+	$(CXX) $(FLAGS) $(TEST_OPT) $(DEP) -I. -c $< -o $@
 
 tests/run_tests: $(TEST_OBJ) sph.o $(SHARED)
 	$(CXX) $(FLAGS) $^ -o $@
