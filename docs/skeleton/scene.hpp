@@ -3,8 +3,9 @@
 // (a string fixed at both ends), written as the two fields sph::march takes, p = u_t, q = u:
 //   kick   p += a·c² D2 q   (D2 the second derivative with the ends closed),
 //   drift  q += a·p.
-// Copy it to examples/NAME.hpp, rename the namespace, and fill each TODO; the recipe's step is
-// named at each. As it is it compiles and runs, and does nothing: u0, u_exact and D2 are zero.
+// Copy it to examples/NAME.hpp, rename the namespace, and fill each TODO (the recipe's step is
+// named at each; replace what lies between "TODO begin" and "TODO end"). As it is it compiles
+// and runs, and does nothing: u0, u_exact and D2 are zero.
 // (A first-order form, two fields v = u_t and ε = u_x with Eq. 10 twice, is the bar's shape:
 // examples/bar_scene.hpp.) The worked answer of a one-field scene is examples/advection.hpp.
 #pragma once
@@ -52,23 +53,29 @@ inline double time_step(const Config& cfg) { return cfg.cfl * spacing(cfg) / cfg
 
 // Step 4. The initial shape and the exact solution, with its derivation in a comment.
 inline double u0(const Config& cfg, double x) {
+  // TODO begin u0: a shape with u0(0) = u0(L) = 0 (a sine mode, or a plucked triangle)
   (void)cfg, (void)x;
-  return 0;  // TODO: a shape with u0(0) = u0(L) = 0 (a sine mode, or a plucked triangle)
+  return 0;
+  // TODO end
 }
 inline double u_exact(const Config& cfg, double x, double t) {
+  // TODO begin u_exact: d'Alembert's two travelling halves of the odd 2L-periodic u0, or its Fourier series
   (void)t;
-  return u0(cfg, x);  // TODO: d'Alembert's two travelling halves of the odd 2L-periodic u0, or its Fourier series
+  return u0(cfg, x);
+  // TODO end
 }
 
 // Step 5. The assembled system, built once.
 inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
   const double h = cfg.h_ratio * sph::mean_spacing(x);
+  // TODO begin D2: the second derivative with the ends closed
+  //   mirrors:   methods::with_mirrors(cfg.method, methods::dxx_builder(cfg.method, cfg.weight), x, h,
+  //                                    cfg.kernel, sph::Reflect::odd, sph::Reflect::odd)
+  //   one-sided: methods::dxx_builder(cfg.method, cfg.weight)(sph::Particles(x, h, cfg.kernel))
+  //   sbp, sbp2: methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), false, cfg.method == "sbp2" ? 2 : 1)
   (void)h;
-  // TODO: mirrors:   methods::with_mirrors(cfg.method, methods::dxx_builder(cfg.method, cfg.weight), x, h,
-  //                                        cfg.kernel, sph::Reflect::odd, sph::Reflect::odd)
-  //       one-sided: methods::dxx_builder(cfg.method, cfg.weight)(sph::Particles(x, h, cfg.kernel))
-  //       sbp, sbp2: methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), false, cfg.method == "sbp2" ? 2 : 1)
   return sph::Operator(std::vector<std::size_t>(x.size(), 0), 1);  // a placeholder: all zero
+  // TODO end
 }
 
 class System {
@@ -111,7 +118,9 @@ inline double stable_cfl(const System& S) {
   return rho > 0 ? 2 / std::sqrt(rho) * S.cfg.c / spacing(S.cfg) : INFINITY;  // c·Δt/Δx
 }
 inline std::string blowup_cause(const Config& cfg) {
-  return "TODO: say which flag to change (--cfl above the limit " + std::to_string(stable_cfl(System(cfg))) + "?)";
+  // TODO begin blowup_cause: say which flag to change, in words
+  return "--cfl above the limit " + std::to_string(stable_cfl(System(cfg))) + "?";
+  // TODO end
 }
 
 // Step 7. The march, its checks and its distance from the exact solution. Writes no file.

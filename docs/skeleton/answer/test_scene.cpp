@@ -1,5 +1,6 @@
-// answer/test_scene.cpp — exercise 13's reference tests (docs/answers.md): the starter's
-// test_scene.cpp with its TODOs written out for the string, against answer/scene.hpp.
+// answer/test_scene.cpp — exercise 13's reference tests (docs/answers.md): the starter's TODOs
+// in test_scene.cpp written out for the string, run with the starter's own tests against the
+// answer's header (scripts/skeleton makes it from scene.hpp and answer/scene.fill).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -7,14 +8,8 @@
 #include "examples/scene.hpp"
 #include "sph.hpp"
 
-TEST_CASE("scene: the exact solution meets its initial and boundary conditions") {
+TEST_CASE("scene (answer): the exact solution satisfies the equation and starts at rest") {
   const scene::Config cfg;
-  for (double t : {0.0, 0.3, 1.7}) {
-    CAPTURE(t);
-    CHECK(std::abs(scene::u_exact(cfg, 0, t)) <= 1e-15);      // u = 0 at x = 0
-    CHECK(std::abs(scene::u_exact(cfg, cfg.L, t)) <= 1e-15);  // and at x = L
-  }
-  for (double x : {0.1, 0.5, 0.9}) CHECK(scene::u_exact(cfg, x, 0) == doctest::Approx(scene::u0(cfg, x)));
   // u_tt = c² u_xx by central differences (δ = 1e-3: truncation δ²/12·|u''''|·(1 + c²) ≈ 2e-8,
   // round-off 4ε|u|/δ² ≈ 1e-11, against terms of size π²A ≈ 0.1), and u_t(x, 0) = 0.
   const double d = 1e-3;
@@ -27,10 +22,11 @@ TEST_CASE("scene: the exact solution meets its initial and boundary conditions")
       CAPTURE(t);
       CHECK(std::abs(u_tt - cfg.c * cfg.c * u_xx) <= 1e-6);
       CHECK(std::abs(u(x, d) - u(x, -d)) / (2 * d) <= 1e-12);
+      CHECK(std::abs(u(x, t)) > 0);  // not the starter's placeholder
     }
 }
 
-TEST_CASE("scene: c^2 D2 is exact for quadratics inside, the run converges at second order, the limit holds") {
+TEST_CASE("scene (answer): c^2 D2 is exact for quadratics inside, the run converges at second order, the limit holds") {
   scene::Config cfg;
   cfg.n = 41;
   {
