@@ -1,6 +1,7 @@
 // scene — the starter program of docs/recipes.md "Add a scene" (step 8), around scene.hpp: a
-// string u_tt = c² u_xx fixed at both ends. Copy it to examples/NAME.cpp and fill the TODOs;
-// the Makefile builds every examples/*.cpp.
+// string u_tt = c² u_xx fixed at both ends. Copy it to examples/NAME.cpp, change `program`
+// below, the include of "scene.hpp" and `scene::` to your names, and fill the TODOs; the
+// Makefile builds every examples/*.cpp.
 //
 // What to look at: TODO (what the run shows, and which flag to try).
 //
@@ -15,18 +16,22 @@
 #include "sph.hpp"
 #include "work.hpp"
 
+static const char* const program = "scene";  // the program's name in every message and file name
+
 int main(int argc, char** argv) {
-  return ex::run("scene", [&] {
+  return ex::run(program, [&] {
     // 1. Parameters: a flag per Config field, units in the help; est: --kernel and the layout.
     scene::Config cfg;
     long n = long(cfg.n);
     double h_ratio = cfg.h_ratio, cfl = cfg.cfl, t_end = cfg.t_end;
-    std::string method = cfg.method, boundary = "mirror", output = "out/scene.csv";
-    ex::Cli cli("scene", "A string u_tt = c^2 u_xx fixed at both ends, against its exact solution.\nUsage: scene [options]");
+    std::string method = cfg.method, boundary = "mirror", output = std::string("out/") + program + ".csv";
+    ex::Cli cli(program, "A string u_tt = c^2 u_xx fixed at both ends, against its exact solution.\nUsage: " +
+                             std::string(program) + " [options]");
     cli.integer("--n", n, 3, 10000000, "particles on [0, L], both ends included");
     cli.real("--h-ratio", h_ratio, 0.5, 10, "smoothing length h / dx", true);
     cli.choice("--method", method, methods::dxx_names(), "u_xx: cspm = Eq. 12, fd = three-point, sbp/sbp2 = D twice");
-    cli.choice("--boundary", boundary, {"mirror", "one-sided"}, "ends: mirror particles (u odd) or one-sided rows");
+    cli.choice("--boundary", boundary, {"mirror", "one-sided"},
+               "ends: mirror particles (u odd) or one-sided rows (fd always mirrors; sbp and sbp2 close their own ends)");
     cli.real("--cfl", cfl, 0, 100, "c * dt / dx", true);
     cli.real("--t-end", t_end, 0, 1e6, "last time [s]", true);
     ex::EstimateFlags est;
@@ -50,14 +55,15 @@ int main(int argc, char** argv) {
     work.bytes = ex::Work::csv_bytes(work.rows, 3);
     work.memory = ex::operator_bytes(N, W) * 3 + N * 8 * 6;
     work.progress_flag = "";
-    work.check("scene", output);
+    work.check(program, output);
 
     // 3. Run; warn above the predicted limit, stop with status 3 on growth.
-    if (const double limit = scene::stable_cfl(scene::System(cfg)); cfg.cfl > limit)
-      std::fprintf(stderr, "scene: warning: --cfl %g exceeds the predicted limit %.4g; expect growth\n", cfg.cfl, limit);
+    const double limit = scene::stable_cfl(scene::System(cfg));
+    if (cfg.cfl > limit)
+      std::fprintf(stderr, "%s: warning: --cfl %g exceeds the predicted limit %.4g; expect growth\n", program, cfg.cfl, limit);
     const scene::Result R = scene::run(cfg);
     if (R.blew_up) {
-      std::fprintf(stderr, "scene: the solution grew without bound at step %zu (t = %.4g s).\nLikely cause: %s\n",
+      std::fprintf(stderr, "%s: the solution grew without bound at step %zu (t = %.4g s).\nLikely cause: %s\n", program,
                    R.blowup_step, R.blowup_time, scene::blowup_cause(cfg).c_str());
       throw ex::Exit{3};
     }
@@ -67,8 +73,9 @@ int main(int argc, char** argv) {
     const double t = double(R.steps) * scene::time_step(cfg);
     for (std::size_t I = 0; I < cfg.n; ++I) out.row({R.x[I], R.u[I], scene::u_exact(cfg, R.x[I], t)});
     const std::string path = out.commit();
-    std::fprintf(out.report(), "scene: %zu particles, h = %g dx, method %s, %zu steps to t = %g s; max |u - u_exact| = %.4g\n",
-                 cfg.n, cfg.h_ratio, cfg.method.c_str(), R.steps, t, R.max_error);
+    std::fprintf(out.report(), "%s: %zu particles, h = %g dx, method %s, c*dt/dx = %g (stable below %.4g), %zu steps to "
+                 "t = %g s; max |u - u_exact| = %.4g\n", program, cfg.n, cfg.h_ratio, cfg.method.c_str(), cfg.cfl, limit,
+                 R.steps, t, R.max_error);
     if (path != "-") std::printf("wrote %s\n", path.c_str());
   });
 }

@@ -26,7 +26,9 @@ TEST_CASE("scene: a run stays bounded below the stable step") {
   cfg.n = 41;
   const scene::Result R = scene::run(cfg);
   CHECK_FALSE(R.blew_up);
-  // TODO: the second derivative is exact for quadratics inside (mirrors: at the ends too, for
-  // an odd u); the error at t_end falls at the order Taylor predicts when n doubles (a band);
-  // a --cfl just above scene::stable_cfl is stopped.
+  // TODO: c² D2 is exact for quadratics on the rows whose support does not reach an end (cspm,
+  // fd, sbp2; not sbp, which is D twice with D exact for linears only); the error falls at the
+  // order Taylor predicts when n doubles, for a smooth solution (a band; a plucked shape has a
+  // kink and converges more slowly in the max norm); a --cfl a few per cent above
+  // scene::stable_cfl is stopped over many periods (just above it, growth takes long to show).
 }
