@@ -31,10 +31,12 @@
 #if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__)) && !defined(FAST_WIDE_ONLY)
 #define FAST_NARROW_VECTORS __attribute__((target("prefer-vector-width=256"), noinline))  // (inlined, it would take its caller's options)
 #define FAST_INLINE __attribute__((always_inline)) inline  // into both versions, each vectorized with its options
+#define FAST_LAMBDA __attribute__((always_inline))  // a lambda inlined the same way
 #define FAST_HAS_NARROW 1
 #else
 #define FAST_NARROW_VECTORS
 #define FAST_INLINE inline
+#define FAST_LAMBDA
 #define FAST_HAS_NARROW 0
 #endif
 
@@ -194,17 +196,25 @@ class Operator {
     const double* __restrict uI = u.data() + (long(run_first_) + offset_);  // u and out do not overlap
     double* __restrict o = out.data();
     std::uint64_t big = 0;
-    // hot loop: shared stencil (scripts/bench reports whether it vectorized)
-    for (std::size_t I = run_first_; I < run_last_; ++I, ++uI) {
+    const auto row = [&](std::size_t I, const double* ui) FAST_LAMBDA {  // out_I += a (stencil · u)
       double sum = 0;
       if (odd)
-        for (std::size_t k = 0; k < w / 2; ++k) sum += sp[w - 1 - k] * (uI[w - 1 - k] - uI[k]);
+        for (std::size_t k = 0; k < w / 2; ++k) sum += sp[w - 1 - k] * (ui[w - 1 - k] - ui[k]);
       else
-        for (std::size_t k = 0; k < w; ++k) sum += sp[k] * uI[k];
+        for (std::size_t k = 0; k < w; ++k) sum += sp[k] * ui[k];
       const double v = o[I] + scale * sum;
       o[I] = v;
       if (track) big = std::max(big, magnitude_bits(v));
-    }
+    };
+    // The first few rows one by one, until the window's first load is 64-byte aligned: the
+    // vector loop then reads u from aligned addresses (sbp's run starting at row 43 was 12 %
+    // slower at 10⁶ than cspm's at row 2, only for that). Each row's sum is the same either way.
+    const std::size_t misaligned = (reinterpret_cast<std::uintptr_t>(uI) / sizeof(double)) % 8;
+    const std::size_t head = std::min(run_last_, run_first_ + (8 - misaligned) % 8);
+    std::size_t I = run_first_;
+    for (; I < head; ++I, ++uI) row(I, uI);
+    // hot loop: shared stencil (scripts/bench reports whether it vectorized)
+    for (; I < run_last_; ++I, ++uI) row(I, uI);
     return from_magnitude_bits(big);
   }
 };
