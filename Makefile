@@ -20,7 +20,7 @@ MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
 CXX      ?= g++
 NATIVE   := $(if $(PORTABLE),,$(shell $(CXX) -march=native -x c++ -fsyntax-only /dev/null 2>/dev/null && echo -march=native))
 # No -g by default: debug information is a third of the compile time here; for gdb,
-# make clean && make CXXFLAGS="-O0 -g".
+# make clean && make CXXFLAGS="-O0 -g" TEST_OPT= (the tests at -O0 too).
 CXXFLAGS ?= -O3 $(NATIVE)
 WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
 FLAGS     = $(WARN) $(CXXFLAGS)
@@ -47,10 +47,13 @@ SHARED   := examples/common.o examples/methods.o examples/fast.o examples/bar.o
 examples/%.o: examples/%.cpp
 	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
 
-# (named here so that make keeps it: an object only a pattern rule mentions is deleted after the build)
-.SECONDARY: examples/pages.o
-examples/%: examples/%.cpp sph.o examples/pages.o $(SHARED)
-	$(CXX) $(FLAGS) $(DEP) -I. $< sph.o examples/pages.o $(SHARED) -o $@
+# A program is its own object linked with the shared ones: an edit of shared code recompiles that
+# code and relinks the programs, and recompiles only the programs that include what was edited.
+# (The objects are named here so that make keeps them: an object only a pattern rule mentions
+# is deleted after the build, and the next make would compile every program again.)
+.SECONDARY: examples/pages.o $(EXAMPLES:=.o)
+examples/%: examples/%.o sph.o examples/pages.o $(SHARED)
+	$(CXX) $(FLAGS) $< sph.o examples/pages.o $(SHARED) -o $@
 
 # doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
 doctest:
