@@ -200,19 +200,31 @@ Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const S
   cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3}, cfg.method = method;
   cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.integrator = setup.rod_integrator;
   if (cfg.method == std::string("sbp2")) cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
-  double near = 0, inner = NAN;  // nan: no particle is that far from both ends
-  for (long s = 0; s < (cfg.layout.jitter > 0 ? setup.seeds : 1); ++s, ++cfg.layout.seed) {
-    const rod::Result R = rod::run(cfg);
-    if (R.blew_up) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
+  // The draws on every core (methods::parallel_for), each its own run; their largest errors are
+  // then taken in order, so the result does not depend on which thread ran which draw.
+  const std::size_t draws = std::size_t(cfg.layout.jitter > 0 ? setup.seeds : 1);
+  std::vector<double> near(draws, 0), inner(draws, NAN);  // nan: no particle is that far from both ends
+  std::vector<char> grew(draws, 0);
+  methods::parallel_for(draws, [&](std::size_t s) {
+    rod::Config c = cfg;
+    c.layout.seed = cfg.layout.seed + unsigned(s);
+    const rod::Result R = rod::run(c);
+    if (R.blew_up) return void(grew[s] = 1);
     const rod::Profile& P = R.profiles.back();
-    const double support = cfg.kernel.support * cfg.h_ratio * rod::spacing(cfg);
+    const double support = c.kernel.support * c.h_ratio * rod::spacing(c);
     for (std::size_t I = 0; I < n; ++I) {
       const double e = std::abs(P.T[I] - P.T_exact[I]);
-      double& m = R.x[I] < support || cfg.L - R.x[I] < support ? near : inner;
+      double& m = R.x[I] < support || c.L - R.x[I] < support ? near[s] : inner[s];
       m = std::isnan(m) ? e : std::max(m, e);
     }
+  });
+  double worst_near = 0, worst_inner = NAN;
+  for (std::size_t s = 0; s < draws; ++s) {
+    if (grew[s]) return {{"near_ends", INFINITY}, {"interior", INFINITY}};
+    worst_near = std::max(worst_near, near[s]);
+    if (!std::isnan(inner[s])) worst_inner = std::isnan(worst_inner) ? inner[s] : std::max(worst_inner, inner[s]);
   }
-  return {{"near_ends", near}, {"interior", inner}};
+  return {{"near_ends", worst_near}, {"interior", worst_inner}};
 }
 
 }  // namespace
