@@ -42,7 +42,7 @@ sph.o: sph.cpp
 # The examples' shared code, compiled once and linked into every program (and, but for
 # pages.o, into the test runner): the command line and safe output (common.cpp), the
 # summation-by-parts construction (methods.cpp), the bar's march (fast.cpp, bar.cpp), and
-# large blocks on huge pages (pages.cpp). A program's own file holds only its scene's flags.
+# large blocks on huge pages (pages.cpp).
 SHARED   := examples/common.o examples/methods.o examples/fast.o examples/bar.o
 examples/%.o: examples/%.cpp
 	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@

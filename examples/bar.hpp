@@ -19,8 +19,8 @@
 // summation by parts, H_v D_σ = −(H_σ D_v)ᵀ (H the cells): the energy ½ Σ H (ρv² + σ²/E) is kept.
 //
 // In three parts, in the order of the scene: bar_scene.hpp (Config, p(t), the operators, System),
-// bar_exact.hpp (the method of images, the modal sum) and bar_run.hpp (run: the march, its checks
-// and the energy ledger).
+// bar_exact.hpp (the method of images, the modal sum) and bar_run.hpp (Result, run). The bodies of
+// System and run (the march, its checks and the energy ledger) are in bar.cpp, compiled once.
 #pragma once
 #include "bar_exact.hpp"
 #include "bar_run.hpp"

@@ -120,8 +120,9 @@ TEST_CASE("the Gaussian cut at 3h without the correction: unit mass holds, the m
   // The jump at the cut, against check_continuity's allowance there (2δ·max|w'| + round-off).
   const double jump = gauss_cut.w(3 - 1e-9, 1) - gauss_cut.w(3 + 1e-9, 1);
   CHECK(jump == doctest::Approx(cut_a1 * e9).epsilon(1e-6));
-  // The corrected kernel's jump is 0 to round-off: its first two derivatives vanish too.
-  CHECK(std::abs(gauss_c2.w(3 - 1e-9, 1)) < 1e-20);
+  // The corrected kernel's jump is 0 to round-off (e⁻⁹ P(s) and e^{−s²}, each about 1.2e-4,
+  // cancel to a few ε of that), 10¹⁴ times below the cut one's.
+  CHECK(std::abs(gauss_c2.w(3 - 1e-9, 1)) < 1e-18);
 }
 
 TEST_CASE("a kernel defined in a test (Wendland C4) with a wrong alpha_1 fails the unit-mass check") {
