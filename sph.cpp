@@ -490,14 +490,6 @@ void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflec
   D.width = Wn, D.first.resize(N), D.c.resize(N * Wn);
   D.bL = std::move(bL), D.bR = std::move(bR);
 }
-}  // namespace
-
-Operator fold_ghosts(Operator E, std::size_t kL, std::size_t kR, Reflect left, Reflect right) {
-  fold_into(E, kL, kR, left, right);
-  return E;
-}
-
-namespace {
 // The particles of x and their mirrors at both ends, kL and kR of them (sph::assemble).
 Particles with_mirrors(const Vec& x, double h, const Kernel& K, std::size_t& kL, std::size_t& kR) {
   const double r = K.support * h, length = x.back() - x.front();
@@ -508,6 +500,11 @@ Particles with_mirrors(const Vec& x, double h, const Kernel& K, std::size_t& kL,
   return Particles(mirrored(x, kL, kR), h, K);
 }
 }  // namespace
+
+Operator fold_ghosts(Operator E, std::size_t kL, std::size_t kR, Reflect left, Reflect right) {
+  fold_into(E, kL, kR, left, right);
+  return E;
+}
 
 Operator assemble(const Builder& build, const Vec& x, double h, const Kernel& K, Reflect left,
                   Reflect right) {
