@@ -16,7 +16,7 @@ System::System(const Config& cfg_)
                                                  [&C](double t) { return p(C, t); });
     upwind->primitive = cfg.primitive;
     norm = upwind->H;
-    sigma_max = NAN;  // the level scans σ itself
+    sigma_max = NAN;  // the first level scans σ itself, each step then tallies it (riemann.hpp)
     return;
   }
   // One operator at a time, each kept only in its fast form: at 10⁶ particles a full operator
@@ -102,8 +102,11 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
   // 32nd level (every level with viscosity or riemann) the run stops once the energy exceeds
   // twice the energy at the start plus the work done so far (the guard of the square pulse
   // with the paper's ends, which peaks at 8 GPa by 78 µs, below the 10 GPa amplitude test).
-  // riemann: E = ½ Σ H (ρv² + σ²/E) at each level and the work its own quadrature of p's power.
+  // riemann: E = ½ Σ H (ρv² + σ²/E), its change over each step as the step summed it from the
+  // faces (riemann.hpp; directly at the first and the last level, and after a viscous kick), and
+  // the work its own quadrature of p's power.
   const bool ledger_lf = staggered, ledger_rk = is_riemann(cfg);
+  double rk_change = 0;  // riemann: the energy change of the step just taken
   const bool per_step = ledger_rk || (ledger_lf && !S.viscous.empty());  // the least step's too
   R.ledger = ledger_lf || ledger_rk;
   double energy_prev = 0, step_work = 0;
@@ -161,7 +164,7 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     if (R.ledger) {  // the energy ledger (above)
       double energy = NAN, W = 0;
       if (ledger_rk) {
-        energy = energy_plain(v_, sigma_);
+        energy = n == 0 || n == steps || !S.viscous.empty() ? energy_plain(v_, sigma_) : energy_prev + rk_change;
         W = step_work;
         step_work = 0;
       } else if (n == 0) {  // E⁰: v^{±½} = ±(Δt/2) g, g = A_v σ⁰ + bL p⁰ (v⁰ = 0)
@@ -201,10 +204,12 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     if (on_level) on_level(n);
     return true;
   };
-  if (S.upwind) {  // riemann: three-stage Runge–Kutta steps, each level after its step
+  if (S.upwind) {  // riemann: one pass a step, each level after its step
+    riemann::Acoustic::Tally T;
     for (std::size_t n = 0; level(n, double(n) * S.dt, v, sigma) && n < steps; ++n) {
-      S.upwind->step(double(n) * S.dt, S.dt, v, sigma, &step_work);
+      S.upwind->step(double(n) * S.dt, S.dt, v, sigma, &step_work, &T);
       if (!S.viscous.empty()) S.viscous_kick(S.dt, v);
+      S.sigma_max = T.sigma_max, rk_change = T.energy_change;  // what the level would scan for
     }
   } else {
     sph::march(cfg.integrator, S.fields(), 0, S.dt, steps, v, sigma, level);

@@ -25,7 +25,7 @@
 //        triad      — the bandwidth bound (Triad below): two passes a step of y = y + s·x over two
 //                     arrays of n, the 48 bytes per particle-step any march of the bar moves;
 //        riemann-run — with --riemann only: bar::run with method riemann (the Riemann flux, limiter
-//                     mc, three stages a step), in a table of its own against cspm-run.
+//                     mc, one MUSCL-Hancock pass a step), in a table of its own against cspm-run.
 //      fused and cspm-march must end on the same σ to round-off; the output says how close.
 //      Building bar::System is timed apart (the build column).
 //   2. The whole program a user runs: examples/fig4_stress_wave --n N (otherwise its defaults)
@@ -383,7 +383,7 @@ int main(int argc, char** argv) {
     constexpr double variants = 7;
     double march_memory = 0, child_memory = 0, timings = 0;
     for (std::size_t n : ns) {
-      const double riemann = with_riemann ? 4 : 0;  // (riemann: about four times the others a particle-step)
+      const double riemann = with_riemann ? 3 : 0;  // (riemann: about three times the others a particle-step)
       estimate.particle_steps += (variants + riemann) * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
       march_memory += (176 + riemann * 16) * double(n), timings += (variants + (with_riemann ? 1 : 0)) * double(repeats);
       estimate.rows += variants;
@@ -494,7 +494,7 @@ int main(int argc, char** argv) {
                  "   particle); GB/s: 48 B / its time. In a cache it is that cache's rate; the state of 1e6 particles\n"
                  "   (16 MB) may still fit in the last level; at 1e7 (160 MB) it is main memory's.\n");
     if (with_riemann) {
-      std::fprintf(r, "\n   riemann (--riemann: the Riemann flux, limiter mc, SSP-RK3) against cspm, both bar::run\n"
+      std::fprintf(r, "\n   riemann (--riemann: the Riemann flux, limiter mc, MUSCL-Hancock) against cspm, both bar::run\n"
                    "   %8s %6s | %11s %8s | %8s\n", "n", "steps", "riemann-run", "cspm-run", "ratio");
       for (std::size_t i = 0; i < S.size(); ++i) {
         const Size& s = *S[i];

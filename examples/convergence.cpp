@@ -331,7 +331,7 @@ int main(int argc, char** argv) {
                              std::string(method) == "cspm" ? "cspm_ghost" : method, 51, sl,
                              std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
                              [setup, method, pulse](std::size_t n) { return bar_errors(n, method, pulse, setup); },
-                             [bar_cost, method](std::size_t n) {  // riemann: three stages a step
+                             [bar_cost, method](std::size_t n) {  // riemann: about three cspm steps a step
                                return (std::string(method).rfind("riemann", 0) == 0 ? 3 : 1) * bar_cost(n);
                              }});
       rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     cli.choice("--method", method, method_names,
                "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, "
                "sbp2 = the same exact for quadratics (needs --h-ratio 2.5 or so), riemann = the exact acoustic Riemann "
-               "flux between neighbours on a limited reconstruction (its own three-stage Runge-Kutta; no ringing)");
+               "flux between neighbours on a limited reconstruction (its own one-pass MUSCL-Hancock step; no ringing)");
     cli.choice("--limiter", limiter, {"minmod", "vanleer", "mc", "superbee", "none"},
                "riemann: the slope limiter of its reconstruction (none: first order)");
     std::string variables = "characteristic";
@@ -115,9 +115,9 @@ int main(int argc, char** argv) {
     if (method == "riemann")
       for (const char* flag : {"--integrator", "--boundary"})
         if (ex::given(argc, argv, flag))
-          cli.error(std::string(flag) + " does not apply to --method riemann (its own three-stage Runge-Kutta steps, "
+          cli.error(std::string(flag) + " does not apply to --method riemann (its own one-pass MUSCL-Hancock steps, "
                     "its ends closed by their Riemann states): drop it");
-    if (method == "riemann") integrator = "ssp-rk3";
+    if (method == "riemann") integrator = "muscl-hancock";
     const double c = bar::wave_speed(cfg), transit = cfg.L / c;
     if (field_every > 0 && field.empty()) cli.error("--field-every needs --field FILE");
     if (!field.empty() && field_every == 0)  // t = T/2 + k·L/(2c): the pulse whole, at mid-bar or overlapping an end
@@ -141,7 +141,8 @@ int main(int argc, char** argv) {
     const double N = double(cfg.n), levels = double(steps) + 1, snaps = double(cfg.snapshots.size());
     // The march, plus the modal reference at every level: about 25 ns a mode (square pulse; the
     // smooth one's closed form about 45), i.e. 3 or 5 of the estimate's 10-ns units.
-    // (riemann: three stages of a few passes each, about 3 units a particle-step)
+    // (riemann: one pass of two limited slopes and a face per particle, about 3 units a
+    // particle-step: make bench's riemann table)
     work.particle_steps = (cfg.method == "riemann" ? 3 : 1) * N * double(steps) +
                           (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
     work.rows = levels / double(every) + snaps * N;
@@ -156,14 +157,16 @@ int main(int argc, char** argv) {
     //    iteration that finds the limit itself. Forward Euler has no stable step on a wave.
     const bar::System S(cfg);
     if (bar::is_riemann(cfg)) {
-      // SSP-RK3 with a limited reconstruction makes no new extrema while c·Δt ≤ ½ H_I in every
-      // reconstructed cell (its forward Euler step's bound, and the method's SSP coefficient is
-      // 1); the two end cells are not reconstructed (first order: c·Δt ≤ H there, always met).
+      // The one-pass step upwinds each characteristic variable: a cell may pass on at most what
+      // it holds, c·Δt ≤ H_I, in every reconstructed cell (on equal cells that is the bound under
+      // which the limiters make no new extrema; the two end cells take their outflow implicitly
+      // and have none). Measured: bounded up to about 1.1 on jitter 0.3, growth at 1.4.
       const double smallest = *std::min_element(S.upwind->H.begin() + 1, S.upwind->H.end() - 1);
-      if (cfg.cfl * bar::spacing(cfg) > 0.5 * smallest * (1 + 1e-12))
-        std::fprintf(stderr, "fig4_stress_wave: note: c*dt = %.3g of the smallest cell (%.3g dx): above 1/2 the "
-                     "limiter's no-new-extrema bound may not hold there\n", cfg.cfl * bar::spacing(cfg) / smallest,
-                     smallest / bar::spacing(cfg));
+      if (cfg.cfl * bar::spacing(cfg) > smallest * (1 + 1e-12))
+        std::fprintf(stderr, "fig4_stress_wave: warning: c*dt = %.3g of the smallest cell (%.3g dx): above 1 the "
+                     "upwind step passes on more than a cell holds; expect new extrema or growth (lower --cfl below "
+                     "%.3g)\n", cfg.cfl * bar::spacing(cfg) / smallest, smallest / bar::spacing(cfg),
+                     cfg.cfl * smallest / (cfg.cfl * bar::spacing(cfg)));
     } else if (cfg.integrator == sph::Integrator::euler) {
       std::fprintf(stderr, "fig4_stress_wave: warning: forward Euler grows on an undamped wave for every dt (its "
                            "stability region misses the imaginary axis), so --cfl %g will too; use --integrator "

@@ -23,24 +23,31 @@
 //   at x = 0, σ* = p(t) (the applied stress) and b from the first cell: v* = (b_1 − p)/Z;
 //   at x = L, v* = 0 (fixed) and a from the last cell: σ* = a_N. Then, in conservation form,
 //     H_I v̇_I = (σ*_{I+½} − σ*_{I−½}) / ρ,   H_I σ̇_I = E (v*_{I+½} − v*_{I−½}),
-//   marched by the three-stage strong-stability-preserving Runge–Kutta method (Shu and Osher),
-//   which keeps the limiter's no-new-extrema property of a forward Euler step up to the same Δt.
+//   marched in one pass a step (MUSCL–Hancock, see step: each face takes its values half a step
+//   upstream, which makes the one pass second order in time).
 // Energy: first order (no reconstruction), summation by parts gives exactly
 //   d/dt ½ Σ H (ρv² + σ²/E) = −σ*_0 v*_0 (the work of p at x = 0) − Σ_faces (Δa² + Δb²)/(4Z)
 //                              − (σ_1 − p)²/Z − Z v_N²,
 // Δa, Δb the jumps of a and b between the two particles of a face, the last two the jumps
 // between the end particles and their boundary data: upwinding dissipates jumps and nothing
 // else (tests/test_riemann.cpp checks the identity). With a reconstruction the faces see
-// smaller jumps, so it dissipates less; the limiter, not that identity, keeps it stable.
+// smaller jumps, so it dissipates less; the limiter, not that identity, keeps it stable. It does
+// not keep every step dissipative: where the particles sit off their cells' centres (jitter 0.3
+// and more) a compressive limiter (mc, vanleer, superbee) can steepen a front by a little more
+// than the upwinding removes, and a step then gains up to a few 1e-5 of the work done (minmod
+// and no reconstruction never do; docs/findings.md, finding 9, measures it and two remedies
+// that cost the order).
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "fast.hpp"
 #include "sph.hpp"
 
 namespace riemann {
@@ -57,71 +64,86 @@ inline Limiter limiter_named(const std::string& s) {
   throw std::invalid_argument("unknown limiter '" + s + "' (minmod, vanleer, mc, superbee, none)");
 }
 
-// The limiters, as compile-time choices (the per-particle loop below is instantiated for each).
-// minmod(a, b) written without branches: ½(sign a + sign b)·min(|a|, |b|).
-inline double minmod(double a, double b) { return 0.5 * (std::copysign(1.0, a) + std::copysign(1.0, b)) * std::min(std::abs(a), std::abs(b)); }
+// The limiters, as compile-time choices (the per-particle loop below is instantiated for each),
+// written with min and max only, which the vector units do in one instruction each:
+//   minmod(a, b) = max(0, min(a, b)) + min(0, max(a, b)) (the smaller in size when the signs
+//   agree, else 0), and minmod of three likewise.
+inline double minmod(double a, double b) { return std::max(0.0, std::min(a, b)) + std::min(0.0, std::max(a, b)); }
+inline double minmod(double a, double b, double c) {
+  return std::max(0.0, std::min(a, std::min(b, c))) + std::min(0.0, std::max(a, std::max(b, c)));
+}
 template <Limiter L>
 inline double slope(double sm, double sp, double central) {
   if constexpr (L == Limiter::minmod) return minmod(sm, sp);
   if constexpr (L == Limiter::vanleer) return sm * sp > 0 ? 2 * sm * sp / (sm + sp) : 0.0;
-  if constexpr (L == Limiter::mc) return minmod(central, minmod(2 * sm, 2 * sp));
-  if constexpr (L == Limiter::superbee) {
-    const double s1 = minmod(2 * sm, sp), s2 = minmod(sm, 2 * sp);
-    return std::abs(s1) > std::abs(s2) ? s1 : s2;
-  }
+  if constexpr (L == Limiter::mc) return minmod(central, 2 * sm, 2 * sp);
+  if constexpr (L == Limiter::superbee)  // the larger in size of minmod(2s⁻, s⁺) and minmod(s⁻, 2s⁺)
+    return std::max(0.0, std::max(std::min(2 * sm, sp), std::min(sm, 2 * sp))) +
+           std::min(0.0, std::min(std::max(2 * sm, sp), std::max(sm, 2 * sp)));
   return 0.0;  // none
 }
 
-// The semi-discrete scheme on fixed particles. primitive: limit σ and v themselves instead of
-// a and b (the faces still solve the same Riemann problem) — the wrong variables, kept to show
-// why: a front carries a jump in both σ and v, tied by σ = ∓Zv; limited apart, each slope is
-// cut where the other's is not, and the pair a face sees is no longer one wave (docs/findings.md,
-// finding 9, measures the overshoot that makes).
+// The scheme on fixed particles. primitive: limit σ and v themselves instead of a and b (the
+// faces still solve the same Riemann problem) — the wrong variables, kept to show why: a front
+// carries a jump in both σ and v, tied by σ = ∓Zv; limited apart, each slope is cut where the
+// other's is not, and the pair a face sees is no longer one wave (docs/findings.md, finding 9,
+// measures the overshoot that makes).
 struct Acoustic {
   Vec x, H;            // positions and cells [m]
-  double rho, E, Z;    // density, Young's modulus, impedance ρc
+  double rho, E, Z, c; // density, Young's modulus, impedance ρc, wave speed
   Limiter limiter;
   bool primitive = false;
   std::function<double(double)> p;  // the stress applied at x = 0 at time t [Pa]
 
   Acoustic(const Vec& positions, double rho_, double E_, Limiter L, std::function<double(double)> p_)
-      : x(positions), H(sph::Particles(positions, 1).dx), rho(rho_), E(E_), Z(std::sqrt(rho_ * E_)), limiter(L),
-        p(std::move(p_)) {
+      : x(positions), H(sph::Particles(positions, 1).dx), rho(rho_), E(E_), Z(std::sqrt(rho_ * E_)),
+        c(std::sqrt(E_ / rho_)), limiter(L), p(std::move(p_)) {
     const std::size_t N = x.size();
     if (N < 3) throw std::invalid_argument("riemann: needs at least 3 particles");
-    // The geometry the passes need, once (padded with zeros beyond the ends, see pass): inverse
-    // gaps and inverse two-gap spans for the slopes, half gaps (a face at a midpoint lies half a
-    // gap from both particles), the rates' factors.
-    gap_pad.assign(N + 4, 0), span_pad.assign(N + 4, 0), half_pad.assign(N + 2, 0), kv.resize(N), ks.resize(N);
-    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = 1 / (x[J] - x[J - 1]), half_pad[J] = (x[J] - x[J - 1]) / 2;
-    for (std::size_t J = 1; J + 1 < N; ++J) span_pad[J + 1] = 1 / (x[J + 1] - x[J - 1]);
-    for (std::size_t I = 0; I < N; ++I) kv[I] = 1 / (rho * H[I]), ks[I] = E / H[I];
+    // The geometry a pass reads, once, padded with zeros beyond the ends (see pass): inverse gaps
+    // for the one-sided slopes, half gaps (a face at a midpoint lies half a gap from both
+    // particles), and 1/(2H_J), which is the inverse two-gap span of the central slope inside
+    // (H_J = (x_{J+1} − x_{J−1})/2) and gives ν_J = c·Δt/H_J at the ends too.
+    gap_pad.assign(N + 4, 0), half_pad.assign(N + 4, 0), half_inv_H.assign(N + 4, 0);
+    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = 1 / (x[J] - x[J - 1]), half_pad[J + 1] = (x[J] - x[J - 1]) / 2;
+    for (std::size_t J = 0; J < N; ++J) half_inv_H[J + 1] = 1 / (2 * H[J]);
   }
 
-  // The rates at t (the faces: 0 at x_1, I + 1 between I and I + 1, N at x_N, each solved as it
-  // is reached, in one pass); power, when given, receives −σ*_0 v*_0, the work of p at x = 0 per
-  // unit time.
+  // The semi-discrete rates at t (the faces' values at the faces themselves, no step taken: the
+  // limit Δt → 0 of step's, with both ends explicit); power, when given, receives −σ*_0 v*_0,
+  // the work of p at x = 0 per unit time.
   void rates(double t, const Vec& v, const Vec& sigma, Vec& v_dot, Vec& sigma_dot, double* power = nullptr) const {
     v_dot.resize(x.size()), sigma_dot.resize(x.size());
-    stage(t, v, sigma, {nullptr, nullptr, 0, 1, 0}, v_dot, sigma_dot, power);  // out = L(w)
+    const double P = dispatch<false>({p(t), 0.0, v.data(), sigma.data(), v_dot.data(), sigma_dot.data(), nullptr});
+    if (power) *power = P;
   }
 
-  // One step of the three-stage SSP Runge–Kutta method from t (Shu and Osher):
-  //   u1 = u + Δt L(u, t),  u2 = ¾u + ¼(u1 + Δt L(u1, t + Δt)),  u = ⅓u + ⅔(u2 + Δt L(u2, t + Δt/2)).
-  // work, when given, gains the work of p over the step by the method's own quadrature of the
-  // stages' powers, Δt (P_0 + P_1 + 4 P_2)/6.
-  // Each stage is one pass that writes its result directly (no rate arrays: the state is read
-  // and written once a stage, which is what the time of a large run is made of).
-  void step(double t, double dt, Vec& v, Vec& sigma, double* work = nullptr) const {
-    const std::size_t N = x.size();
-    thread_local Vec v1, s1, v2, s2;
-    v1.resize(N), s1.resize(N), v2.resize(N), s2.resize(N);
-    double P0 = 0, P1 = 0, P2 = 0;
-    stage(t, v, sigma, {nullptr, nullptr, 0, 1, dt}, v1, s1, &P0);                       // u1
-    stage(t + dt, v1, s1, {&v, &sigma, 0.75, 0.25, dt}, v2, s2, &P1);                    // u2
-    stage(t + dt / 2, v2, s2, {&v, &sigma, 1.0 / 3, 2.0 / 3, dt}, v1, s1, &P2);          // u, into u1's
-    v.swap(v1), sigma.swap(s1);  // storage (no pass reads and writes one array), then swapped in
-    if (work) *work += dt * (P0 + P1 + 4 * P2) / 6;
+  // What a step reports of itself, so that the ledger and the amplitude test need no pass of
+  // their own: the change of the energy ½ Σ H (ρv² + σ²/E) over the step, summed from the faces
+  // (see advance: no cell size is needed), and the largest |σ| after it (nan if one is not finite).
+  struct Tally {
+    double energy_change = 0, sigma_max = 0;
+  };
+
+  // One step from t to t + Δt, in one pass, in place (the MUSCL–Hancock form of Godunov's method;
+  // van Leer 1979, Toro's book, ch. 14). In the characteristic variables the bar is two
+  // advections, a to the right and b to the left at speed c, coupled only at the ends, so a face
+  // receives over the step the average of what crosses it, which for the linear reconstruction is
+  // its value half a step upstream: at x_face − c·Δt/2 for a, x_face + c·Δt/2 for b. That is the
+  // reconstruction of the rates with each face's half gap shortened by c·Δt/2, and p taken at the
+  // half step: second order in space and time from one evaluation of the faces, where a method of
+  // lines needs a Runge–Kutta stage per order (SSP-RK3 on the rates: three times the work, and a
+  // larger error on every layout; docs/findings.md, finding 9).
+  // The two end cells are half cells, not reconstructed; at a graded layout's ends c·Δt exceeds
+  // them (ν = 1.19 at the default step), past forward Euler's bound for upwinding, so each end
+  // cell takes its own outflow implicitly (backward Euler), which is stable and dissipative for
+  // any ν, and conservative: the face passes on the value the cell ends with.
+  // work, when given, gains the work of p over the step, −Δt σ*_0 v*_0 at the half step.
+  void step(double t, double dt, Vec& v, Vec& sigma, double* work = nullptr, Tally* tally = nullptr) const {
+    Tally T;
+    const double P = dispatch<true>({p(t + dt / 2), dt, v.data(), sigma.data(), v.data(), sigma.data(), &T});
+    if (work) *work += dt * P;
+    if (tally) *tally = T;
   }
 
   // The energy ½ Σ H (ρv² + σ²/E) [J per unit area].
@@ -132,124 +154,188 @@ struct Acoustic {
   }
 
  private:
-  Vec kv, ks;  // 1/(ρ H_I), E/H_I
-  // Padded for the tiles: gap_pad[J + 1] = 1/(x_J − x_{J−1}) for J = 1 … N − 1, and 0 for
-  // J ≤ 0 and J ≥ N; span_pad[J + 1] = 1/(x_{J+1} − x_{J−1}) for J = 1 … N − 2, else 0;
-  // half_pad[f] = (x_f − x_{f−1})/2 for the faces f = 1 … N − 1, 0 at f = 0 and N (with room
-  // for the last tile).
-  Vec gap_pad, span_pad, half_pad;
+  // Padded for the tiles: gap_pad[J + 1] = 1/(x_J − x_{J−1}) and half_pad[J + 1] = (x_J − x_{J−1})/2
+  // for J = 1 … N − 1 (the face between J − 1 and J), 0 for J ≤ 0 and J ≥ N; half_inv_H[J + 1] =
+  // 1/(2 H_J) for J = 0 … N − 1, else 0.
+  Vec gap_pad, half_pad, half_inv_H;
 
-  // What a pass writes: out = c0·u + c1·(w + dt·L(w)) (u null: c0 is 0), or L(w) itself when dt is
-  // 0 (rates). out is neither u nor w (the loops take it as not aliased).
-  struct Out {
-    const Vec *u_v, *u_s;
-    double c0, c1, dt;
+  // What a pass reads and writes. step: v, σ advanced by dt into out_v, out_s, which are v and σ
+  // themselves (tally filled); rates (dt = 0): the rates into out_v, out_s.
+  struct Job {
+    double p0, dt;  // p at the half step (the rates: at t), the step
+    const double *v, *sigma;
+    double *out_v, *out_s;
+    Tally* tally;
   };
-  void stage(double t, const Vec& v, const Vec& sigma, const Out& o, Vec& out_v, Vec& out_s, double* power) const {
-    const double p0 = p(t);
-    if (power) *power = -p0 * (sigma[0] + Z * v[0] - p0) / Z;
+  // The pass for this limiter and these variables; returns −σ*_0 v*_0.
+  template <bool step>
+  double dispatch(const Job& j) const { return primitive ? by_limiter<true, step>(j) : by_limiter<false, step>(j); }
+  template <bool prim, bool step>
+  double by_limiter(const Job& j) const {
     switch (limiter) {
-      case Limiter::minmod: return primitive ? pass<Limiter::minmod, true>(p0, v, sigma, o, out_v, out_s)
-                                             : pass<Limiter::minmod, false>(p0, v, sigma, o, out_v, out_s);
-      case Limiter::vanleer: return primitive ? pass<Limiter::vanleer, true>(p0, v, sigma, o, out_v, out_s)
-                                              : pass<Limiter::vanleer, false>(p0, v, sigma, o, out_v, out_s);
-      case Limiter::mc: return primitive ? pass<Limiter::mc, true>(p0, v, sigma, o, out_v, out_s)
-                                         : pass<Limiter::mc, false>(p0, v, sigma, o, out_v, out_s);
-      case Limiter::superbee: return primitive ? pass<Limiter::superbee, true>(p0, v, sigma, o, out_v, out_s)
-                                               : pass<Limiter::superbee, false>(p0, v, sigma, o, out_v, out_s);
-      case Limiter::none: return pass<Limiter::none, false>(p0, v, sigma, o, out_v, out_s);
+      case Limiter::minmod: return pass<Limiter::minmod, prim, step>(j);
+      case Limiter::vanleer: return pass<Limiter::vanleer, prim, step>(j);
+      case Limiter::mc: return pass<Limiter::mc, prim, step>(j);
+      case Limiter::superbee: return pass<Limiter::superbee, prim, step>(j);
+      case Limiter::none: break;
     }
+    return pass<Limiter::none, prim, step>(j);
+  }
+  // pass_any, compiled a second time with vectors of at most 256 bits, for a large bar (fast.hpp's
+  // banner: 512-bit loads that span two cache lines cost more than they give once the state is
+  // out of the caches); the same operations in the same order, so the same bits.
+  template <Limiter L, bool prim, bool step>
+  FAST_NARROW_VECTORS double pass_narrow(const Job& j) const { return pass_any<L, prim, step>(j); }
+  template <Limiter L, bool prim, bool step>
+  double pass(const Job& j) const {
+    if (FAST_HAS_NARROW && x.size() >= fast::narrow_from) return pass_narrow<L, prim, step>(j);
+    return pass_any<L, prim, step>(j);
   }
 
-  // One stage, in tiles of T particles so that the work stays in the cache and each loop below
-  // runs over contiguous arrays with no dependence from one particle to the next (the compiler
-  // vectorizes them): the characteristic variables a, b of the tile and two beyond each side,
-  // their limited slopes, the faces, then each particle's rates. The end cells get slope 0 and
-  // the boundary faces their Riemann states from zero-padded geometry (an inverse gap of 0 beyond
-  // the ends makes both one-sided slopes 0, so every limiter returns 0), with no branch per particle.
+  // One step (or the rates), in tiles of T particles so that the work stays in the cache and each
+  // loop runs over contiguous arrays with no dependence from one particle to the next (the
+  // compiler vectorizes them): the characteristic variables a, b of the tile and two beyond each
+  // side; then, for each cell J, the a its right face receives, α_J = a_J + s_J (half gap − c·Δt/2),
+  // and the b its left face receives, β_J = b_J − s_J (half gap − c·Δt/2), s_J the limited slopes;
+  // then each particle's change. The end cells get slope 0 from zero-padded geometry (an inverse
+  // gap of 0 beyond the ends makes both one-sided slopes 0, so every limiter returns 0), with no
+  // branch per particle. Each face's exact Riemann solution takes α from its left and β from its
+  // right: σ* = (α + β)/2, v* = (β − α)/(2Z); in conservation form H_I v̇_I = (σ*_{I+½} − σ*_{I−½})/ρ
+  // and H_I σ̇_I = E (v*_{I+½} − v*_{I−½}), which is, with ν_I = c·Δt/H_I,
+  //   a_I gains −ν_I (α_I − α_{I−1}),   b_I gains ν_I (β_{I+1} − β_I)
+  // (σ = (a + b)/2, v = (b − a)/(2Z)). The ends: σ* = p at x = 0, so the a entering there is
+  // 2p − β_1; v* = 0 at x = L, so the b entering there is α_N.
+  // In place: a tile overwrites its particles only after reading them, and hands the next tile
+  // the two old values it needs from before its start (carry). The state is then read and written
+  // once a step, 32 bytes a particle, which is what a step of a large bar costs.
   // prim: the slopes of σ and Zv instead of a and b (the comparison of the banner).
-  template <Limiter L, bool prim>
-  void pass(double p0, const Vec& v, const Vec& sigma, const Out& o, Vec& out_v, Vec& out_s) const {
+  template <Limiter L, bool prim, bool step>
+  FAST_INLINE double pass_any(const Job& j) const {
     const std::size_t N = x.size();
+    const double p0 = j.p0, dt = j.dt;
     constexpr std::size_t T = 512;
-    thread_local Vec ta, tb, sa, sb, fs, fv;
-    ta.resize(T + 4), tb.resize(T + 4), sa.resize(T + 2), sb.resize(T + 2), fs.resize(T + 1), fv.resize(T + 1);
-    const double half_over_Z = 0.5 / Z;
+    thread_local Vec ta, tb, fa, fb;
+    ta.resize(T + 4), tb.resize(T + 4), fa.resize(T + 2), fb.resize(T + 2);
+    const double shift = step ? c * dt / 2 : 0, nu2 = 2 * c * (step ? dt : 1);  // ν_I = nu2 / (2 H_I)
+    double carry[4] = {0, 0, 0, 0}, power = 0;
+    Lanes lanes;
     for (std::size_t I0 = 0; I0 < N; I0 += T) {
       const std::size_t n = std::min(N, I0 + T) - I0;
       // a, b at J = I0 − 2 … I0 + n + 1 (local m = J − I0 + 2), zero outside the bar: the
-      // entries inside in one contiguous loop, those beyond an end set apart
+      // entries inside in one contiguous loop, those before (carried, or beyond the end) and
+      // those beyond the other end set apart
       double* __restrict A = ta.data();
       double* __restrict B = tb.data();
-      const std::size_t m0 = I0 >= 2 ? 0 : 2 - I0, m1 = std::min(n + 4, N + 2 - I0);  // J in [0, N)
+      std::size_t m0 = I0 >= 2 ? 0 : 2 - I0;
+      const std::size_t m1 = std::min(n + 4, N + 2 - I0);  // J in [0, N)
       for (std::size_t m = 0; m < m0; ++m) A[m] = B[m] = 0;
+      if (step && I0 > 0) A[0] = carry[0], A[1] = carry[1], B[0] = carry[2], B[1] = carry[3], m0 = 2;
       for (std::size_t m = m1; m < n + 4; ++m) A[m] = B[m] = 0;
-      const double* sg = sigma.data() + (I0 + m0 - 2);
-      const double* vv = v.data() + (I0 + m0 - 2);
+      const double* sg = j.sigma + (I0 + m0 - 2);
+      const double* vv = j.v + (I0 + m0 - 2);
       for (std::size_t m = 0; m < m1 - m0; ++m) {
         const double sj = sg[m], zv = Z * vv[m];
         A[m0 + m] = prim ? sj : sj - zv, B[m0 + m] = prim ? zv : sj + zv;
       }
-      // slopes at J = I0 − 1 … I0 + n (local k = J − I0 + 1), from a at J − 1, J, J + 1
-      const double* gl = &gap_pad[I0];      // 1/(x_J − x_{J−1}), padded: index J − I0 + 1 ↔ gap_pad[J + 1]
-      const double* gr = &gap_pad[I0 + 1];  // 1/(x_{J+1} − x_J)
-      const double* gc = &span_pad[I0];     // 1/(x_{J+1} − x_{J−1})
-      double* __restrict SA = sa.data();
-      double* __restrict SB = sb.data();
-      for (std::size_t k = 0; k < n + 2; ++k) {
-        SA[k] = slope<L>((A[k + 1] - A[k]) * gl[k], (A[k + 2] - A[k + 1]) * gr[k], (A[k + 2] - A[k]) * gc[k]);
-        SB[k] = slope<L>((B[k + 1] - B[k]) * gl[k], (B[k + 2] - B[k + 1]) * gr[k], (B[k + 2] - B[k]) * gc[k]);
+      carry[0] = A[n], carry[1] = A[n + 1], carry[2] = B[n], carry[3] = B[n + 1];  // J = I0 + n − 2, I0 + n − 1
+      // α, β at J = I0 − 1 … I0 + n (local k = J − I0 + 1)
+      double* FA = fa.data();
+      double* FB = fb.data();
+      const double* hi = &half_inv_H[I0];
+      cells<L, prim>(n + 2, A, B, &gap_pad[I0], &gap_pad[I0 + 1], hi, &half_pad[I0], &half_pad[I0 + 1], shift, FA, FB);
+      // the characteristic variables of cell m (A, B hold σ and Zv when prim)
+      const auto a_of = [&](std::size_t m) { return prim ? A[m] - B[m] : A[m]; };
+      const auto b_of = [&](std::size_t m) { return prim ? A[m] + B[m] : B[m]; };
+      if (I0 == 0) {  // x = 0: σ* = p, b from the bar; step: cell 0's outflow implicit
+        const double nu0 = nu2 * hi[1];
+        if (step) FB[1] = (b_of(2) + nu0 * FB[2]) / (1 + nu0);
+        FA[0] = 2 * p0 - FB[1];
+        if (step) FA[1] = (a_of(2) + nu0 * FA[0]) / (1 + nu0);
+        power = -p0 * (FB[1] - p0) / Z;  // v* = (β_1 − p)/Z
       }
-      // faces f = I0 … I0 + n (local q), between particles f − 1 (local k = q, m = q + 1) and f
-      double* FS = fs.data();
-      double* FV = fv.data();
-      faces<prim>(n, A, B, SA, SB, &half_pad[I0], half_over_Z, FS, FV);
-      if (I0 == 0) FS[0] = p0, FV[0] = (sigma[0] + Z * v[0] - p0) / Z;  // x = 0: σ = p, b from the bar
-      if (I0 + n == N) FS[n] = sigma[N - 1] - Z * v[N - 1], FV[n] = 0;  // x = L: v = 0, a from the bar
-      // the rates, and what the stage writes
-      if (o.dt == 0) {
-        rates_of(n, FS, &kv[I0], &out_v[I0]);
-        rates_of(n, FV, &ks[I0], &out_s[I0]);
-      } else {
-        const double* uv = o.u_v ? &(*o.u_v)[I0] : nullptr;
-        const double* us = o.u_s ? &(*o.u_s)[I0] : nullptr;
-        update(n, uv, &v[I0], FS, &kv[I0], o, &out_v[I0]);
-        update(n, us, &sigma[I0], FV, &ks[I0], o, &out_s[I0]);
+      if (I0 + n == N) {  // x = L: v* = 0, a from the bar; step: cell N's outflow implicit
+        const double nuN = nu2 * hi[n];
+        if (step) FA[n] = (a_of(n + 1) + nuN * FA[n - 1]) / (1 + nuN);
+        FB[n + 1] = FA[n];
+        if (step) FB[n] = (b_of(n + 1) + nuN * FB[n + 1]) / (1 + nuN);
       }
+      if (step)
+        advance(n, j.out_s + I0, j.out_v + I0, FA, FB, hi + 1, nu2, Z, lanes);
+      else
+        rates_of(n, FA, FB, hi + 1, nu2, 0.5 / Z, j.out_s + I0, j.out_v + I0);
     }
+    if (j.tally) *j.tally = lanes.tally(c * dt / (4 * E));
+    return power;
   }
 
   // The loops of a tile that read several arrays and write others, as functions of their own:
   // restrict on parameters (unlike on local pointers) tells the compiler the arrays do not
-  // overlap, so it vectorizes them without run-time overlap tests (it allows ten; the faces
-  // would need more, and ran scalar).
-  // The faces q = 0 … n: aL from the cell on the left, bR from the one on the right.
-  template <bool prim>
-  static void faces(std::size_t n, const double* __restrict A, const double* __restrict B,
-                    const double* __restrict SA, const double* __restrict SB, const double* __restrict hg,
-                    double half_over_Z, double* __restrict FS, double* __restrict FV) {
-    for (std::size_t q = 0; q <= n; ++q) {
-      double aL = A[q + 1] + SA[q] * hg[q], bR = B[q + 2] - SB[q + 1] * hg[q];
+  // overlap, so it vectorizes them without run-time overlap tests (it allows ten).
+  // The cells k = 0 … n − 1 (A, B at k, k + 1, k + 2; gl, gr the inverse gaps left and right,
+  // hi = 1/(2H), the inverse span; hl, hr the half gaps).
+  template <Limiter L, bool prim>
+  static FAST_INLINE void cells(std::size_t n, const double* __restrict A, const double* __restrict B,
+                                const double* __restrict gl, const double* __restrict gr, const double* __restrict hi,
+                                const double* __restrict hl, const double* __restrict hr, double shift,
+                                double* __restrict FA, double* __restrict FB) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double sa = slope<L>((A[k + 1] - A[k]) * gl[k], (A[k + 2] - A[k + 1]) * gr[k], (A[k + 2] - A[k]) * hi[k]);
+      const double sb = slope<L>((B[k + 1] - B[k]) * gl[k], (B[k + 2] - B[k + 1]) * gr[k], (B[k + 2] - B[k]) * hi[k]);
+      const double wr = hr[k] - shift, wl = hl[k] - shift;  // from the particle to where a, b are read
       if (prim) {
-        aL = (A[q + 1] + SA[q] * hg[q]) - (B[q + 1] + SB[q] * hg[q]);
-        bR = (A[q + 2] - SA[q + 1] * hg[q]) + (B[q + 2] - SB[q + 1] * hg[q]);
+        FA[k] = (A[k + 1] + sa * wr) - (B[k + 1] + sb * wr);
+        FB[k] = (A[k + 1] - sa * wl) + (B[k + 1] - sb * wl);
+      } else {
+        FA[k] = A[k + 1] + sa * wr;
+        FB[k] = B[k + 1] - sb * wl;
       }
-      FS[q] = 0.5 * (aL + bR);
-      FV[q] = (bR - aL) * half_over_Z;
     }
   }
-  // The rate of each particle from its two faces, out_q = (F_{q+1} − F_q)·k_q.
-  static void rates_of(std::size_t n, const double* __restrict F, const double* __restrict k, double* __restrict out) {
-    for (std::size_t q = 0; q < n; ++q) out[q] = (F[q + 1] - F[q]) * k[q];
+
+  // The step's tally, in W lanes of a fixed-width inner loop, so that the loop vectorizes (a
+  // single running sum is a chain the compiler may not reorder): the energy change and max |σ|,
+  // the latter as magnitude bits (fast.hpp: an integer max keeps a nan and vectorizes).
+  static constexpr std::size_t W = 8;
+  struct Lanes {
+    double e[W] = {};
+    std::uint64_t m[W] = {};
+    Tally tally(double scale) const {
+      double de = 0;
+      std::uint64_t big = 0;
+      for (std::size_t l = 0; l < W; ++l) de += e[l], big = std::max(big, m[l]);
+      return {scale * de, fast::from_magnitude_bits(big)};
+    }
+  };
+  // Each particle q = 0 … n − 1 (α at q, q + 1; β at q + 1, q + 2) advanced in place, with
+  // k = ν_I: a gains k·da, b gains k·db. Its energy ½ H (ρv² + σ²/E) = H (a² + b²)/(4E) changes by
+  // H·k·da (2a + k·da)/(4E) + the same in b, and H·k = c·Δt: lanes.e sums da(2a + k·da) +
+  // db(2b + k·db), which the tally scales by c·Δt/(4E).
+  static FAST_INLINE void advance(std::size_t n, double* __restrict s, double* __restrict v,
+                                  const double* __restrict FA, const double* __restrict FB,
+                                  const double* __restrict hi, double nu2, double Z, Lanes& lanes) {
+    const double half_over_Z = 0.5 / Z;
+    const auto one = [&](std::size_t q, double& e, std::uint64_t& m) FAST_LAMBDA {
+      const double k = nu2 * hi[q], da = FA[q] - FA[q + 1], db = FB[q + 2] - FB[q + 1];
+      const double a = s[q] - Z * v[q], b = s[q] + Z * v[q];
+      e += da * (2 * a + k * da) + db * (2 * b + k * db);
+      s[q] += k * ((da + db) * 0.5);
+      v[q] += k * ((db - da) * half_over_Z);
+      m = std::max(m, fast::magnitude_bits(s[q]));
+    };
+    std::size_t q = 0;
+    for (; q + W <= n; q += W)
+      for (std::size_t l = 0; l < W; ++l) one(q + l, lanes.e[l], lanes.m[l]);
+    for (; q < n; ++q) one(q, lanes.e[0], lanes.m[0]);
   }
-  // What a stage writes, out = c0·u + c1·(w + Δt·rate) (u null: no c0 term).
-  static void update(std::size_t n, const double* __restrict u, const double* __restrict w, const double* __restrict F,
-                     const double* __restrict k, const Out& o, double* __restrict out) {
-    const double c0 = o.c0, c1 = o.c1, dt = o.dt;
-    if (u)
-      for (std::size_t q = 0; q < n; ++q) out[q] = c0 * u[q] + c1 * (w[q] + dt * ((F[q + 1] - F[q]) * k[q]));
-    else
-      for (std::size_t q = 0; q < n; ++q) out[q] = c1 * (w[q] + dt * ((F[q + 1] - F[q]) * k[q]));
+  // The rates of each particle q = 0 … n − 1.
+  static FAST_INLINE void rates_of(std::size_t n, const double* __restrict FA, const double* __restrict FB,
+                       const double* __restrict hi, double nu2, double half_over_Z, double* __restrict out_s,
+                       double* __restrict out_v) {
+    for (std::size_t q = 0; q < n; ++q) {
+      const double k = nu2 * hi[q], da = FA[q] - FA[q + 1], db = FB[q + 2] - FB[q + 1];
+      out_s[q] = k * ((da + db) * 0.5);
+      out_v[q] = k * ((db - da) * half_over_Z);
+    }
   }
 };
 

@@ -439,7 +439,7 @@ int main(int argc, char** argv) {
     const std::string rod_scene = rod_case == "both-hot" ? "rod" : "rod-insulated";
     // The methods of each scene: the scene's own, then literal (the paper's sums, timed).
     // The bar also runs the sharp-front remedies (docs/findings.md, finding 9): riemann (its own
-    // Runge–Kutta steps and ends: once, whatever --bar-integrators and --boundaries say), and
+    // one-pass steps and ends: once, whatever --bar-integrators and --boundaries say), and
     // cspm and sbp with the artificial viscosity at their best α for L1 on the square pulse
     // (0.5 and 0.25 on the uniform layout: ./examples/fronts).
     std::vector<std::string> bar_methods = methods::dx_names(), rod_methods = {"cspm", "fd", "sbp", "sbp2"};
@@ -485,10 +485,10 @@ int main(int argc, char** argv) {
                   cfg.method = method == "literal" ? "cspm" : method.substr(0, method.find('+'));
                   if (method.find("+v") != std::string::npos) cfg.viscosity = std::stod(method.substr(method.find("+v") + 2));
                   const bool riemann = method == "riemann";
-                  j.row = Row{"bar", L.name, method, riemann ? "riemann" : boundary, riemann ? "ssp-rk3" : name(integrator), n, h};
+                  j.row = Row{"bar", L.name, method, riemann ? "riemann" : boundary, riemann ? "hancock" : name(integrator), n, h};
                   j.row.t_end = cfg.t_end;
                   j.steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--bar-t-end / --bar-n");
-                  j.units = double(n) * double(j.steps) * (method == "literal" ? double(n) : riemann ? 13 : 1);
+                  j.units = double(n) * double(j.steps) * (method == "literal" ? double(n) : riemann ? 3 : 1);
                   jobs.push_back(j);
                 }
               }

@@ -54,7 +54,127 @@ TEST_CASE("riemann: at rest nothing moves; the first-order energy identity holds
   }
 }
 
-TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 1.01 GPa on uniform, graded and jittered layouts; smooth pulse L1 <= 0.015, order >= 1.6") {
+// The one-pass step written plainly from riemann.hpp's banner and step(): whole arrays, no tiles,
+// no carry, no lanes, and the limiters in their textbook forms (sign tests, not min/max sums).
+namespace {
+double textbook_minmod(double a, double b) { return a * b <= 0 ? 0.0 : (std::abs(a) < std::abs(b) ? a : b); }
+double textbook_slope(const std::string& L, double sm, double sp, double central) {
+  if (L == "minmod") return textbook_minmod(sm, sp);
+  if (L == "vanleer") return sm * sp > 0 ? 2 * sm * sp / (sm + sp) : 0.0;
+  if (L == "mc") return textbook_minmod(central, textbook_minmod(2 * sm, 2 * sp));
+  if (L == "superbee") {
+    const double s1 = textbook_minmod(2 * sm, sp), s2 = textbook_minmod(sm, 2 * sp);
+    return std::abs(s1) > std::abs(s2) ? s1 : s2;
+  }
+  return 0.0;
+}
+// One step of size dt with p_half = p(t + Δt/2); returns the work −Δt σ*_0 v*_0.
+double plain_step(const riemann::Acoustic& S, const std::string& L, bool prim, double p_half, double dt, Vec& v, Vec& s) {
+  const std::size_t N = S.x.size();
+  const Vec& x = S.x;
+  const double Z = S.Z, shift = S.c * dt / 2;
+  Vec P(N), Q(N), a(N), b(N), alpha(N), beta(N), nu(N);  // P, Q: the variables limited
+  for (std::size_t I = 0; I < N; ++I) {
+    a[I] = s[I] - Z * v[I], b[I] = s[I] + Z * v[I], nu[I] = S.c * dt / S.H[I];
+    P[I] = prim ? s[I] : a[I], Q[I] = prim ? Z * v[I] : b[I];
+  }
+  for (std::size_t J = 1; J + 1 < N; ++J) {
+    const double gl = x[J] - x[J - 1], gr = x[J + 1] - x[J];
+    const auto limited = [&](const Vec& q) {
+      return textbook_slope(L, (q[J] - q[J - 1]) / gl, (q[J + 1] - q[J]) / gr, (q[J + 1] - q[J - 1]) / (gl + gr));
+    };
+    const double sp = limited(P), sq = limited(Q), wr = gr / 2 - shift, wl = gl / 2 - shift;
+    alpha[J] = prim ? (P[J] + sp * wr) - (Q[J] + sq * wr) : P[J] + sp * wr;  // the a the right face receives
+    beta[J] = prim ? (P[J] - sp * wl) + (Q[J] - sq * wl) : Q[J] - sq * wl;   // the b the left face receives
+  }
+  // the end cells, not reconstructed, their outflow implicit
+  const double b0 = (b[0] + nu[0] * beta[1]) / (1 + nu[0]), a_in = 2 * p_half - b0;
+  const double a0 = (a[0] + nu[0] * a_in) / (1 + nu[0]);
+  const double aN = (a[N - 1] + nu[N - 1] * alpha[N - 2]) / (1 + nu[N - 1]), b_in = aN;
+  const double bN = (b[N - 1] + nu[N - 1] * b_in) / (1 + nu[N - 1]);
+  alpha[0] = a0, beta[0] = b0, alpha[N - 1] = aN, beta[N - 1] = bN;
+  for (std::size_t I = 0; I < N; ++I) {
+    const double a1 = a[I] - nu[I] * (alpha[I] - (I == 0 ? a_in : alpha[I - 1]));
+    const double b1 = b[I] + nu[I] * ((I + 1 == N ? b_in : beta[I + 1]) - beta[I]);
+    s[I] = (a1 + b1) / 2, v[I] = (b1 - a1) / (2 * Z);
+  }
+  return -dt * p_half * (b0 - p_half) / Z;
+}
+}  // namespace
+
+TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme written plainly, every limiter and both variables; its tally is the energy change and max |sigma|") {
+  // 1300 particles: three tiles of the pass (512, 512, 276), so the carry between tiles is used.
+  const std::size_t N = 1300;
+  const double rho = 7800, E = 227e9, dt = 0.3 * (0.1 / (N - 1)) / std::sqrt(E / rho);
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const char* layout : {"jitter", "uniform"}) {
+    const Vec x = std::string(layout) == "jitter" ? sph::jittered_layout(0, 0.1, N, 0.45, 4) : sph::jittered_layout(0, 0.1, N, 0, 1);
+    for (const char* L : {"minmod", "vanleer", "mc", "superbee", "none"})
+      for (bool prim : {false, true}) {
+        if (prim && std::string(L) == "none") continue;
+        riemann::Acoustic S(x, rho, E, riemann::limiter_named(L), [](double t) { return -1e9 * (1 + 1e5 * t); });
+        S.primitive = prim;
+        Vec v(N), s(N);
+        for (std::size_t I = 0; I < N; ++I)  // a smooth wave, a step and noise
+          s[I] = 1e8 * (std::sin(60 * x[I]) + (x[I] > 0.05) + 0.1 * u(gen)), v[I] = 20 * std::cos(40 * x[I]) + u(gen);
+        Vec v_ref = v, s_ref = s;
+        const double t = 3e-6, E0 = S.energy(v, s);
+        double work = 0;
+        riemann::Acoustic::Tally T;
+        S.step(t, dt, v, s, &work, &T);
+        const double work_ref = plain_step(S, L, prim, S.p(t + dt / 2), dt, v_ref, s_ref);
+        CAPTURE(std::string(layout)); CAPTURE(std::string(L)); CAPTURE(prim);
+        double worst_s = 0, worst_v = 0, largest = 0;
+        for (std::size_t I = 0; I < N; ++I) {
+          worst_s = std::max(worst_s, std::abs(s[I] - s_ref[I])), worst_v = std::max(worst_v, std::abs(v[I] - v_ref[I]));
+          largest = std::max(largest, std::abs(s[I]));
+        }
+        CHECK(worst_s <= 1e-13 * 1e9);  // round-off of sums of terms of 1e9 (the reference orders them differently)
+        CHECK(worst_v <= 1e-13 * 60);
+        CHECK(work == doctest::Approx(work_ref).epsilon(1e-13));
+        CHECK(T.sigma_max == largest);
+        // the tally's energy change, summed from the faces, against the energies themselves
+        // (of about 1e4 J/m², their difference of about 1e2: a relative 1e-11 is round-off)
+        CHECK(T.energy_change == doctest::Approx(S.energy(v, s) - E0).epsilon(1e-9));
+      }
+  }
+}
+
+TEST_CASE("riemann, first order (no reconstruction), one step from any state with c dt <= H in every cell: the energy gains at most the work done") {
+  // Each variable's update is a convex combination of its own and its upwind neighbour's values
+  // (weights 1 − ν_I and ν_I), so by Jensen the energy can only fall, but for what enters
+  // through the ends; the end cells' implicit outflow keeps that for any ν there.
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (double jitter : {0.0, 0.3, 0.49}) {
+    const std::size_t N = 61;
+    const Vec x = sph::jittered_layout(0, 0.1, N, jitter, 3);
+    const double rho = 7800, E = 227e9;
+    const double p_end = -4e8;
+    const riemann::Acoustic S(x, rho, E, riemann::Limiter::none, [p_end](double) { return p_end; });
+    const double smallest = *std::min_element(S.H.begin() + 1, S.H.end() - 1);
+    for (double fraction : {0.5, 1.0}) {  // c·Δt as a fraction of the smallest inner cell (the ends: 2 to 6 times theirs)
+      const double dt = fraction * smallest / S.c;
+      double least = INFINITY;
+      for (int trial = 0; trial < 400; ++trial) {
+        // random everywhere, or (every other trial) at rest inside and random at the two end
+        // particles only, where the interior's dissipation cannot hide what the ends do
+        Vec v(N, 0), s(N, 0);
+        for (std::size_t I = 0; I < N; ++I)
+          if (trial % 2 == 0 || I == 0 || I + 1 == N) v[I] = 30 * u(gen), s[I] = 5e8 * u(gen);
+        const double E0 = S.energy(v, s);
+        double work = 0;
+        S.step(0, dt, v, s, &work);
+        least = std::min(least, (work - (S.energy(v, s) - E0)) / E0);
+      }
+      CAPTURE(jitter); CAPTURE(fraction);
+      CHECK(least >= -1e-13);
+    }
+  }
+}
+
+TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 1.01 GPa on uniform, graded and jittered layouts; smooth pulse L1 <= 0.015, order >= 1.6 on the same") {
   struct Layout { double jitter; unsigned seed; bool graded; };
   for (const Layout& L : {Layout{0, 1, false}, Layout{0, 1, true}, Layout{0.2, 7, false}, Layout{0.45, 11, false}}) {
     bar::Config cfg;
@@ -66,25 +186,32 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
     CHECK(R.max_probe <= 1.01e9);
     CHECK(R.max_bar <= 2.02e9);
   }
-  std::vector<double> l1;
-  for (std::size_t n : {126, 251, 501, 1001}) {
-    bar::Config cfg;
-    cfg.method = "riemann", cfg.modes = 0, cfg.pulse = bar::Pulse::smooth, cfg.n = n, cfg.layout.jitter = 0.45, cfg.layout.seed = 11;
-    l1.push_back(bar::run(cfg).l1);
-  }
-  CHECK(l1[2] <= 0.015);
-  for (std::size_t k = 1; k < l1.size(); ++k) {
-    CAPTURE(k);
-    CHECK(std::log2(l1[k - 1] / l1[k]) >= 1.6);
+  for (const Layout& L : {Layout{0, 1, false}, Layout{0, 1, true}, Layout{0.2, 5, false}, Layout{0.45, 11, false}}) {
+    std::vector<double> l1;
+    for (std::size_t n : {126, 251, 501, 1001}) {
+      bar::Config cfg;
+      cfg.method = "riemann", cfg.modes = 0, cfg.pulse = bar::Pulse::smooth, cfg.n = n;
+      cfg.layout.jitter = L.jitter, cfg.layout.seed = L.seed, cfg.layout.graded = L.graded;
+      l1.push_back(bar::run(cfg).l1);
+    }
+    CAPTURE(L.jitter); CAPTURE(L.graded);
+    CHECK(l1[2] <= 0.015);
+    for (std::size_t k = 1; k < l1.size(); ++k) {
+      CAPTURE(k);
+      CHECK(std::log2(l1[k - 1] / l1[k]) >= 1.6);
+    }
   }
   // The controls: first order (no reconstruction) smears the step (L1 above 0.3), and superbee,
-  // the most compressive limiter, squares off the smooth pulse (L1 above 0.03 at n = 501).
+  // the most compressive limiter, squares off the smooth pulse (L1 at n = 501 more than five
+  // times mc's on the same layout).
   bar::Config none;
   none.method = "riemann", none.limiter = "none", none.modes = 0;
   CHECK(bar::run(none).l1 > 0.3);
   bar::Config sb;
   sb.method = "riemann", sb.limiter = "superbee", sb.modes = 0, sb.pulse = bar::Pulse::smooth, sb.layout.jitter = 0.45, sb.layout.seed = 11;
-  CHECK(bar::run(sb).l1 > 0.03);
+  const double l1_superbee = bar::run(sb).l1;
+  sb.limiter = "mc";
+  CHECK(l1_superbee > 5 * bar::run(sb).l1);
 }
 
 TEST_CASE("artificial viscosity: only removes energy, none at alpha = 0, and the overshoot falls as alpha grows") {
@@ -132,17 +259,37 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
     CHECK(R.energy_end == doctest::Approx(R.energy_start + R.work).epsilon(1e-10));
   }
   // Dissipative: the energy removed by every step is >= 0 (to round-off of the work), and in all
-  // a few per cent of the work.
-  for (const char* m : {"riemann", "viscosity"}) {
+  // a few per cent of the work: viscosity on any layout; riemann with mc (the default) on the
+  // uniform, graded and jitter-0.2 layouts, with minmod and with no reconstruction on jitter
+  // 0.45 and 0.49. (graded: the end cells are a quarter spacing, c·Δt is 1.19 of them, and they
+  // take their outflow implicitly; an explicit end gained 4e-4 of the work in one step there.)
+  struct Dissipative { const char* method; const char* limiter; double jitter; bool graded; std::size_t n; unsigned seed; };
+  for (const Dissipative& d : {Dissipative{"viscosity", "", 0.3, false, 201, 2}, Dissipative{"riemann", "mc", 0, false, 201, 1},
+                               Dissipative{"riemann", "mc", 0, true, 501, 1}, Dissipative{"riemann", "mc", 0.2, false, 501, 8},
+                               Dissipative{"riemann", "mc", 0.2, false, 201, 9}, Dissipative{"riemann", "minmod", 0.45, false, 501, 8},
+                               Dissipative{"riemann", "none", 0.49, false, 201, 9}}) {
     bar::Config cfg;
-    cfg.modes = 0, cfg.n = 201, cfg.layout.jitter = 0.3, cfg.layout.seed = 2;
-    if (std::string(m) == "riemann") cfg.method = "riemann";
+    cfg.modes = 0, cfg.n = d.n, cfg.layout.jitter = d.jitter, cfg.layout.graded = d.graded, cfg.layout.seed = d.seed;
+    if (std::string(d.method) == "riemann") cfg.method = "riemann", cfg.limiter = d.limiter;
     else cfg.method = "sbp", cfg.viscosity = 1;
     const bar::Result R = bar::run(cfg);
-    CAPTURE(std::string(m));
+    CAPTURE(std::string(d.method)); CAPTURE(std::string(d.limiter)); CAPTURE(d.jitter); CAPTURE(d.graded); CAPTURE(d.n);
     REQUIRE_FALSE(R.blew_up);
     CHECK(R.least_step >= -1e-12 * R.work);
     CHECK(R.dissipated > 0.01 * R.work);
+  }
+  // What the compressive limiter does where the particles sit off their cells' centres (riemann.hpp,
+  // docs/findings.md, finding 9): mc on jitter 0.45 has steps that gain energy, a few 1e-5 of the
+  // work at the most, while the run as a whole removes 4 % of it. (A guard on the size of a known
+  // defect: it fails if the defect grows tenfold, or if it is gone and the docs are stale.)
+  {
+    bar::Config cfg;
+    cfg.method = "riemann", cfg.modes = 0, cfg.layout.jitter = 0.45, cfg.layout.seed = 3;
+    const bar::Result R = bar::run(cfg);
+    REQUIRE_FALSE(R.blew_up);
+    CHECK(R.least_step < 0);
+    CHECK(R.least_step > -3e-4 * R.work);
+    CHECK(R.dissipated > 0.03 * R.work);
   }
   // The paper's one-sided ends: the amplitude stays below the 10 GPa test up to 78 µs (it peaks
   // near 8), but the energy passes twice the work done much earlier.
