@@ -76,11 +76,11 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
   Vec v(N, 0), sigma(N, 0);
   if (!is_riemann(cfg)) sigma[0] = p(cfg, 0);  // riemann: p enters through the face at x = 0
   Result R;
-  R.x = S.x;
+  R.x = S.upwind ? S.upwind->centre : S.x;  // riemann's values are its cells' averages (riemann.hpp)
   R.dt = S.dt;
-  // 2. The probe: linear interpolation between the particles i and i + 1 around it.
-  const std::size_t i = std::min(std::size_t(std::upper_bound(S.x.begin(), S.x.end(), cfg.probe) - S.x.begin()), N - 1) - 1;
-  const double theta = (cfg.probe - S.x[i]) / (S.x[i + 1] - S.x[i]);
+  // 2. The probe: linear interpolation between the values i and i + 1 around it.
+  const std::size_t i = std::min(std::size_t(std::upper_bound(R.x.begin(), R.x.end(), cfg.probe) - R.x.begin()), N - 1) - 1;
+  const double theta = (cfg.probe - R.x[i]) / (R.x[i + 1] - R.x[i]);
   const Modal modal(cfg, cfg.probe, cfg.modes);
   std::vector<std::size_t> snap_steps;
   for (double ts : cfg.snapshots) snap_steps.push_back(std::min(steps, std::size_t(std::llround(std::max(0.0, ts) / S.dt))));

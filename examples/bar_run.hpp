@@ -16,7 +16,7 @@ namespace bar {
 
 struct Snapshot { double t; Vec sigma, v; };  // the bar at the level nearest a requested time [s], [Pa], [m/s]
 struct Result {
-  Vec x;                         // particle positions [m]
+  Vec x;                         // where the values belong [m]: the particles (riemann: its cells' centres)
   double dt = 0;                 // time step [s]
   std::size_t steps = 0;         // steps taken
   Vec t, sigma, sigma_exact, sigma_modal;  // at the probe, one entry per level n·dt (σ interpolated)

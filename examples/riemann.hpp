@@ -9,13 +9,16 @@
 // a limited reconstruction keeps it second order where the solution is smooth.
 //
 // The scheme on the particles x_I and their cells H_I (the cells of sph::Particles: faces at the
-// midpoints, x_1 and x_N the outer faces), with Z = ρc the impedance:
+// midpoints, x_1 and x_N the outer faces), with Z = ρc the impedance. It is a finite-volume
+// scheme on those cells: a particle's value is its cell's average, which belongs to the cell's
+// centre x̄_I (the midpoint of its faces; on a jittered layout not the particle), and that is
+// where bar::run reads it (the probe, the snapshots: Result::x).
 //   characteristic variables  a = σ − Z v (carried right at speed c), b = σ + Z v (left);
-//   each reconstructed linearly in its cell, q(x) = q_I + s_I (x − x_I), the slope s_I limited
-//   from the two one-sided slopes s⁻ = (q_I − q_{I−1})/(x_I − x_{I−1}) and s⁺ likewise:
+//   each reconstructed linearly in its cell, q(x) = q_I + s_I (x − x̄_I), the slope s_I limited
+//   from the two one-sided slopes s⁻ = (q_I − q_{I−1})/(x̄_I − x̄_{I−1}) and s⁺ likewise:
 //     minmod     the smaller of s⁻, s⁺ in size when they agree in sign, else 0;
 //     vanleer    2 s⁻ s⁺ / (s⁻ + s⁺) when they agree, else 0 (their harmonic mean);
-//     mc         minmod of the central slope (q_{I+1} − q_{I−1})/(x_{I+1} − x_{I−1}), 2s⁻, 2s⁺;
+//     mc         minmod of the central slope (q_{I+1} − q_{I−1})/(x̄_{I+1} − x̄_{I−1}), 2s⁻, 2s⁺;
 //     superbee   the larger of minmod(2s⁻, s⁺) and minmod(s⁻, 2s⁺) (the most compressive);
 //   (slope 0 in the two end cells). At a face between I and I + 1 the exact acoustic Riemann
 //   solution takes a from the left and b from the right:
@@ -31,12 +34,12 @@
 // Δa, Δb the jumps of a and b between the two particles of a face, the last two the jumps
 // between the end particles and their boundary data: upwinding dissipates jumps and nothing
 // else (tests/test_riemann.cpp checks the identity). With a reconstruction the faces see
-// smaller jumps, so it dissipates less; the limiter, not that identity, keeps it stable. It does
-// not keep every step dissipative: where the particles sit off their cells' centres (jitter 0.3
-// and more) a compressive limiter (mc, vanleer, superbee) can steepen a front by a little more
-// than the upwinding removes, and a step then gains up to a few 1e-5 of the work done (minmod
-// and no reconstruction never do; docs/findings.md, finding 9, measures it and two remedies
-// that cost the order).
+// smaller jumps, so it dissipates less; the limiter, not that identity, keeps it stable, and
+// every step removes energy on every layout measured (docs/findings.md, finding 9). Why the
+// centres: reconstructed about the particle instead, a cell's reconstruction no longer averages
+// to its value, and on jittered layouts (0.3 and more) a compressive limiter then made steps
+// that gained energy, up to 3e-5 of the work done in one step; read at the particles instead
+// of the centres, the same averages are first order.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -100,13 +103,18 @@ struct Acoustic {
         c(std::sqrt(E_ / rho_)), limiter(L), p(std::move(p_)) {
     const std::size_t N = x.size();
     if (N < 3) throw std::invalid_argument("riemann: needs at least 3 particles");
-    // The geometry a pass reads, once, padded with zeros beyond the ends (see pass): inverse gaps
-    // for the one-sided slopes, half gaps (a face at a midpoint lies half a gap from both
-    // particles), and 1/(2H_J), which is the inverse two-gap span of the central slope inside
-    // (H_J = (x_{J+1} − x_{J−1})/2) and gives ν_J = c·Δt/H_J at the ends too.
-    gap_pad.assign(N + 4, 0), half_pad.assign(N + 4, 0), half_inv_H.assign(N + 4, 0);
-    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = 1 / (x[J] - x[J - 1]), half_pad[J + 1] = (x[J] - x[J - 1]) / 2;
-    for (std::size_t J = 0; J < N; ++J) half_inv_H[J + 1] = 1 / (2 * H[J]);
+    // The geometry a pass reads, once, padded with zeros beyond the ends (see pass): the inverse
+    // distances between centres for the one-sided and the central slopes, H/2 (from a centre to
+    // either face of its cell), 1/H for ν_J = c·Δt/H_J.
+    centre.resize(N);
+    for (std::size_t J = 0; J < N; ++J) {  // the cell of J: from the midpoint before it to the one after
+      const double left = J == 0 ? x[0] : (x[J - 1] + x[J]) / 2, right = J + 1 == N ? x[N - 1] : (x[J] + x[J + 1]) / 2;
+      centre[J] = (left + right) / 2;
+    }
+    gap_pad.assign(N + 4, 0), span_pad.assign(N + 4, 0), half_H.assign(N + 4, 0), inv_H.assign(N + 4, 0);
+    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = 1 / (centre[J] - centre[J - 1]);
+    for (std::size_t J = 1; J + 1 < N; ++J) span_pad[J + 1] = 1 / (centre[J + 1] - centre[J - 1]);
+    for (std::size_t J = 0; J < N; ++J) half_H[J + 1] = H[J] / 2, inv_H[J + 1] = 1 / H[J];
   }
 
   // The semi-discrete rates at t (the faces' values at the faces themselves, no step taken: the
@@ -130,10 +138,10 @@ struct Acoustic {
   // advections, a to the right and b to the left at speed c, coupled only at the ends, so a face
   // receives over the step the average of what crosses it, which for the linear reconstruction is
   // its value half a step upstream: at x_face − c·Δt/2 for a, x_face + c·Δt/2 for b. That is the
-  // reconstruction of the rates with each face's half gap shortened by c·Δt/2, and p taken at the
-  // half step: second order in space and time from one evaluation of the faces, where a method of
-  // lines needs a Runge–Kutta stage per order (SSP-RK3 on the rates: three times the work, and a
-  // larger error on every layout; docs/findings.md, finding 9).
+  // reconstruction of the rates with each face's distance from the centre, H/2, shortened by
+  // c·Δt/2, and p taken at the half step: second order in space and time from one evaluation of
+  // the faces, where a method of lines needs a Runge–Kutta stage per order (SSP-RK3 on the rates:
+  // three times the work, and a larger error on every layout; docs/findings.md, finding 9).
   // The two end cells are half cells, not reconstructed; at a graded layout's ends c·Δt exceeds
   // them (ν = 1.19 at the default step), past forward Euler's bound for upwinding, so each end
   // cell takes its own outflow implicitly (backward Euler), which is stable and dissipative for
@@ -154,10 +162,13 @@ struct Acoustic {
   }
 
  private:
-  // Padded for the tiles: gap_pad[J + 1] = 1/(x_J − x_{J−1}) and half_pad[J + 1] = (x_J − x_{J−1})/2
-  // for J = 1 … N − 1 (the face between J − 1 and J), 0 for J ≤ 0 and J ≥ N; half_inv_H[J + 1] =
-  // 1/(2 H_J) for J = 0 … N − 1, else 0.
-  Vec gap_pad, half_pad, half_inv_H;
+  // Padded for the tiles (x̄ the centres): gap_pad[J + 1] = 1/(x̄_J − x̄_{J−1}) for J = 1 … N − 1,
+  // span_pad[J + 1] = 1/(x̄_{J+1} − x̄_{J−1}) for J = 1 … N − 2, half_H[J + 1] = H_J/2 and
+  // inv_H[J + 1] = 1/H_J for J = 0 … N − 1; 0 elsewhere.
+  Vec gap_pad, span_pad, half_H, inv_H;
+ public:
+  Vec centre;
+ private:
 
   // What a pass reads and writes. step: v, σ advanced by dt into out_v, out_s, which are v and σ
   // themselves (tally filled); rates (dt = 0): the rates into out_v, out_s.
@@ -195,8 +206,8 @@ struct Acoustic {
   // One step (or the rates), in tiles of T particles so that the work stays in the cache and each
   // loop runs over contiguous arrays with no dependence from one particle to the next (the
   // compiler vectorizes them): the characteristic variables a, b of the tile and two beyond each
-  // side; then, for each cell J, the a its right face receives, α_J = a_J + s_J (half gap − c·Δt/2),
-  // and the b its left face receives, β_J = b_J − s_J (half gap − c·Δt/2), s_J the limited slopes;
+  // side; then, for each cell J, the a its right face receives, α_J = a_J + s_J (H_J/2 − c·Δt/2),
+  // and the b its left face receives, β_J = b_J − s_J (H_J/2 − c·Δt/2), s_J the limited slopes;
   // then each particle's change. The end cells get slope 0 from zero-padded geometry (an inverse
   // gap of 0 beyond the ends makes both one-sided slopes 0, so every limiter returns 0), with no
   // branch per particle. Each face's exact Riemann solution takes α from its left and β from its
@@ -216,7 +227,7 @@ struct Acoustic {
     constexpr std::size_t T = 512;
     thread_local Vec ta, tb, fa, fb;
     ta.resize(T + 4), tb.resize(T + 4), fa.resize(T + 2), fb.resize(T + 2);
-    const double shift = step ? c * dt / 2 : 0, nu2 = 2 * c * (step ? dt : 1);  // ν_I = nu2 / (2 H_I)
+    const double shift = step ? c * dt / 2 : 0, cdt = step ? c * dt : c;  // ν_I = cdt / H_I (the rates: Δt = 1)
     double carry[4] = {0, 0, 0, 0}, power = 0;
     Lanes lanes;
     for (std::size_t I0 = 0; I0 < N; I0 += T) {
@@ -241,28 +252,28 @@ struct Acoustic {
       // α, β at J = I0 − 1 … I0 + n (local k = J − I0 + 1)
       double* FA = fa.data();
       double* FB = fb.data();
-      const double* hi = &half_inv_H[I0];
-      cells<L, prim>(n + 2, A, B, &gap_pad[I0], &gap_pad[I0 + 1], hi, &half_pad[I0], &half_pad[I0 + 1], shift, FA, FB);
+      const double* ih = &inv_H[I0];
+      cells<L, prim>(n + 2, A, B, &gap_pad[I0], &gap_pad[I0 + 1], &span_pad[I0], &half_H[I0], shift, FA, FB);
       // the characteristic variables of cell m (A, B hold σ and Zv when prim)
       const auto a_of = [&](std::size_t m) { return prim ? A[m] - B[m] : A[m]; };
       const auto b_of = [&](std::size_t m) { return prim ? A[m] + B[m] : B[m]; };
       if (I0 == 0) {  // x = 0: σ* = p, b from the bar; step: cell 0's outflow implicit
-        const double nu0 = nu2 * hi[1];
+        const double nu0 = cdt * ih[1];
         if (step) FB[1] = (b_of(2) + nu0 * FB[2]) / (1 + nu0);
         FA[0] = 2 * p0 - FB[1];
         if (step) FA[1] = (a_of(2) + nu0 * FA[0]) / (1 + nu0);
         power = -p0 * (FB[1] - p0) / Z;  // v* = (β_1 − p)/Z
       }
       if (I0 + n == N) {  // x = L: v* = 0, a from the bar; step: cell N's outflow implicit
-        const double nuN = nu2 * hi[n];
+        const double nuN = cdt * ih[n];
         if (step) FA[n] = (a_of(n + 1) + nuN * FA[n - 1]) / (1 + nuN);
         FB[n + 1] = FA[n];
         if (step) FB[n] = (b_of(n + 1) + nuN * FB[n + 1]) / (1 + nuN);
       }
       if (step)
-        advance(n, j.out_s + I0, j.out_v + I0, FA, FB, hi + 1, nu2, Z, lanes);
+        advance(n, j.out_s + I0, j.out_v + I0, FA, FB, ih + 1, cdt, Z, lanes);
       else
-        rates_of(n, FA, FB, hi + 1, nu2, 0.5 / Z, j.out_s + I0, j.out_v + I0);
+        rates_of(n, FA, FB, ih + 1, cdt, 0.5 / Z, j.out_s + I0, j.out_v + I0);
     }
     if (j.tally) *j.tally = lanes.tally(c * dt / (4 * E));
     return power;
@@ -271,23 +282,23 @@ struct Acoustic {
   // The loops of a tile that read several arrays and write others, as functions of their own:
   // restrict on parameters (unlike on local pointers) tells the compiler the arrays do not
   // overlap, so it vectorizes them without run-time overlap tests (it allows ten).
-  // The cells k = 0 … n − 1 (A, B at k, k + 1, k + 2; gl, gr the inverse gaps left and right,
-  // hi = 1/(2H), the inverse span; hl, hr the half gaps).
+  // The cells k = 0 … n − 1 (A, B at k, k + 1, k + 2; gl, gr the inverse distances to the centres
+  // left and right, gc to the two beyond; hH = H/2, from the centre to either face).
   template <Limiter L, bool prim>
   static FAST_INLINE void cells(std::size_t n, const double* __restrict A, const double* __restrict B,
-                                const double* __restrict gl, const double* __restrict gr, const double* __restrict hi,
-                                const double* __restrict hl, const double* __restrict hr, double shift,
-                                double* __restrict FA, double* __restrict FB) {
+                                const double* __restrict gl, const double* __restrict gr, const double* __restrict gc,
+                                const double* __restrict hH, double shift, double* __restrict FA,
+                                double* __restrict FB) {
     for (std::size_t k = 0; k < n; ++k) {
-      const double sa = slope<L>((A[k + 1] - A[k]) * gl[k], (A[k + 2] - A[k + 1]) * gr[k], (A[k + 2] - A[k]) * hi[k]);
-      const double sb = slope<L>((B[k + 1] - B[k]) * gl[k], (B[k + 2] - B[k + 1]) * gr[k], (B[k + 2] - B[k]) * hi[k]);
-      const double wr = hr[k] - shift, wl = hl[k] - shift;  // from the particle to where a, b are read
+      const double sa = slope<L>((A[k + 1] - A[k]) * gl[k], (A[k + 2] - A[k + 1]) * gr[k], (A[k + 2] - A[k]) * gc[k]);
+      const double sb = slope<L>((B[k + 1] - B[k]) * gl[k], (B[k + 2] - B[k + 1]) * gr[k], (B[k + 2] - B[k]) * gc[k]);
+      const double w = hH[k] - shift;  // from the centre to where a (right face) and b (left face) are read
       if (prim) {
-        FA[k] = (A[k + 1] + sa * wr) - (B[k + 1] + sb * wr);
-        FB[k] = (A[k + 1] - sa * wl) + (B[k + 1] - sb * wl);
+        FA[k] = (A[k + 1] + sa * w) - (B[k + 1] + sb * w);
+        FB[k] = (A[k + 1] - sa * w) + (B[k + 1] - sb * w);
       } else {
-        FA[k] = A[k + 1] + sa * wr;
-        FB[k] = B[k + 1] - sb * wl;
+        FA[k] = A[k + 1] + sa * w;
+        FB[k] = B[k + 1] - sb * w;
       }
     }
   }
@@ -312,10 +323,10 @@ struct Acoustic {
   // db(2b + k·db), which the tally scales by c·Δt/(4E).
   static FAST_INLINE void advance(std::size_t n, double* __restrict s, double* __restrict v,
                                   const double* __restrict FA, const double* __restrict FB,
-                                  const double* __restrict hi, double nu2, double Z, Lanes& lanes) {
+                                  const double* __restrict ih, double cdt, double Z, Lanes& lanes) {
     const double half_over_Z = 0.5 / Z;
     const auto one = [&](std::size_t q, double& e, std::uint64_t& m) FAST_LAMBDA {
-      const double k = nu2 * hi[q], da = FA[q] - FA[q + 1], db = FB[q + 2] - FB[q + 1];
+      const double k = cdt * ih[q], da = FA[q] - FA[q + 1], db = FB[q + 2] - FB[q + 1];
       const double a = s[q] - Z * v[q], b = s[q] + Z * v[q];
       e += da * (2 * a + k * da) + db * (2 * b + k * db);
       s[q] += k * ((da + db) * 0.5);
@@ -329,10 +340,10 @@ struct Acoustic {
   }
   // The rates of each particle q = 0 … n − 1.
   static FAST_INLINE void rates_of(std::size_t n, const double* __restrict FA, const double* __restrict FB,
-                       const double* __restrict hi, double nu2, double half_over_Z, double* __restrict out_s,
+                       const double* __restrict ih, double cdt, double half_over_Z, double* __restrict out_s,
                        double* __restrict out_v) {
     for (std::size_t q = 0; q < n; ++q) {
-      const double k = nu2 * hi[q], da = FA[q] - FA[q + 1], db = FB[q + 2] - FB[q + 1];
+      const double k = cdt * ih[q], da = FA[q] - FA[q + 1], db = FB[q + 2] - FB[q + 1];
       out_s[q] = k * ((da + db) * 0.5);
       out_v[q] = k * ((db - da) * half_over_Z);
     }

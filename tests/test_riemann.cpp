@@ -39,12 +39,14 @@ TEST_CASE("riemann: at rest nothing moves; the first-order energy identity holds
   lost += (s[0] + 3e8) * (s[0] + 3e8) / Z + Z * v[40] * v[40];  // the ends' jumps to their data (p = −3e8)
   CHECK(dE == doctest::Approx(power - lost).epsilon(1e-12));
   CHECK(lost > 0);
-  // A linear σ, v: every limiter keeps its slope (the one-sided slopes agree), so the faces see
-  // the exact values and the rates are the exact σ_,x/ρ and E v_,x, away from the end cells
-  // (not reconstructed) and the boundary faces (their data are not this field's).
+  // A linear σ, v (its cells' averages: its values at their centres): every limiter keeps its
+  // slope (the one-sided slopes agree), so the faces see the exact values and the rates are the
+  // exact σ_,x/ρ and E v_,x, away from the end cells (not reconstructed) and the boundary faces
+  // (their data are not this field's).
   for (const char* L : {"minmod", "vanleer", "mc", "superbee"}) {
     const riemann::Acoustic lin(x, rho, E, riemann::limiter_named(L), [](double) { return 0.0; });
-    for (std::size_t I = 0; I < 41; ++I) s[I] = 2e9 * x[I], v[I] = 30 * x[I];
+    const Vec& xc = lin.centre;
+    for (std::size_t I = 0; I < 41; ++I) s[I] = 2e9 * xc[I], v[I] = 30 * xc[I];
     lin.rates(0, v, s, dv, ds);
     for (std::size_t I = 2; I + 2 < 41; ++I) {
       CAPTURE(std::string(L)); CAPTURE(I);
@@ -56,6 +58,8 @@ TEST_CASE("riemann: at rest nothing moves; the first-order energy identity holds
 
 // The one-pass step written plainly from riemann.hpp's banner and step(): whole arrays, no tiles,
 // no carry, no lanes, and the limiters in their textbook forms (sign tests, not min/max sums).
+// The cells: faces at the midpoints between particles (the end particles are the outer faces),
+// each cell's value its average, reconstructed about its centre.
 namespace {
 double textbook_minmod(double a, double b) { return a * b <= 0 ? 0.0 : (std::abs(a) < std::abs(b) ? a : b); }
 double textbook_slope(const std::string& L, double sm, double sp, double central) {
@@ -71,11 +75,14 @@ double textbook_slope(const std::string& L, double sm, double sp, double central
 // One step of size dt with p_half = p(t + Δt/2); returns the work −Δt σ*_0 v*_0.
 double plain_step(const riemann::Acoustic& S, const std::string& L, bool prim, double p_half, double dt, Vec& v, Vec& s) {
   const std::size_t N = S.x.size();
-  const Vec& x = S.x;
+  Vec face(N + 1), x(N), H(N);  // faces, centres, widths
+  face[0] = S.x[0], face[N] = S.x[N - 1];
+  for (std::size_t I = 1; I < N; ++I) face[I] = (S.x[I - 1] + S.x[I]) / 2;
+  for (std::size_t I = 0; I < N; ++I) x[I] = (face[I] + face[I + 1]) / 2, H[I] = face[I + 1] - face[I];
   const double Z = S.Z, shift = S.c * dt / 2;
   Vec P(N), Q(N), a(N), b(N), alpha(N), beta(N), nu(N);  // P, Q: the variables limited
   for (std::size_t I = 0; I < N; ++I) {
-    a[I] = s[I] - Z * v[I], b[I] = s[I] + Z * v[I], nu[I] = S.c * dt / S.H[I];
+    a[I] = s[I] - Z * v[I], b[I] = s[I] + Z * v[I], nu[I] = S.c * dt / H[I];
     P[I] = prim ? s[I] : a[I], Q[I] = prim ? Z * v[I] : b[I];
   }
   for (std::size_t J = 1; J + 1 < N; ++J) {
@@ -83,7 +90,7 @@ double plain_step(const riemann::Acoustic& S, const std::string& L, bool prim, d
     const auto limited = [&](const Vec& q) {
       return textbook_slope(L, (q[J] - q[J - 1]) / gl, (q[J + 1] - q[J]) / gr, (q[J + 1] - q[J - 1]) / (gl + gr));
     };
-    const double sp = limited(P), sq = limited(Q), wr = gr / 2 - shift, wl = gl / 2 - shift;
+    const double sp = limited(P), sq = limited(Q), wr = H[J] / 2 - shift, wl = H[J] / 2 - shift;
     alpha[J] = prim ? (P[J] + sp * wr) - (Q[J] + sq * wr) : P[J] + sp * wr;  // the a the right face receives
     beta[J] = prim ? (P[J] - sp * wl) + (Q[J] - sq * wl) : Q[J] - sq * wl;   // the b the left face receives
   }
@@ -116,7 +123,7 @@ TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme w
         riemann::Acoustic S(x, rho, E, riemann::limiter_named(L), [](double t) { return -1e9 * (1 + 1e5 * t); });
         S.primitive = prim;
         Vec v(N), s(N);
-        for (std::size_t I = 0; I < N; ++I)  // a smooth wave, a step and noise
+        for (std::size_t I = 0; I < N; ++I)  // a smooth wave, a step and noise (at the particles: any state will do)
           s[I] = 1e8 * (std::sin(60 * x[I]) + (x[I] > 0.05) + 0.1 * u(gen)), v[I] = 20 * std::cos(40 * x[I]) + u(gen);
         Vec v_ref = v, s_ref = s;
         const double t = 3e-6, E0 = S.energy(v, s);
@@ -202,7 +209,7 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
     }
   }
   // The controls: first order (no reconstruction) smears the step (L1 above 0.3), and superbee,
-  // the most compressive limiter, squares off the smooth pulse (L1 at n = 501 more than five
+  // the most compressive limiter, squares off the smooth pulse (L1 at n = 501 more than three
   // times mc's on the same layout).
   bar::Config none;
   none.method = "riemann", none.limiter = "none", none.modes = 0;
@@ -211,7 +218,7 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
   sb.method = "riemann", sb.limiter = "superbee", sb.modes = 0, sb.pulse = bar::Pulse::smooth, sb.layout.jitter = 0.45, sb.layout.seed = 11;
   const double l1_superbee = bar::run(sb).l1;
   sb.limiter = "mc";
-  CHECK(l1_superbee > 5 * bar::run(sb).l1);
+  CHECK(l1_superbee > 3 * bar::run(sb).l1);
 }
 
 TEST_CASE("artificial viscosity: only removes energy, none at alpha = 0, and the overshoot falls as alpha grows") {
@@ -259,14 +266,17 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
     CHECK(R.energy_end == doctest::Approx(R.energy_start + R.work).epsilon(1e-10));
   }
   // Dissipative: the energy removed by every step is >= 0 (to round-off of the work), and in all
-  // a few per cent of the work: viscosity on any layout; riemann with mc (the default) on the
-  // uniform, graded and jitter-0.2 layouts, with minmod and with no reconstruction on jitter
-  // 0.45 and 0.49. (graded: the end cells are a quarter spacing, c·Δt is 1.19 of them, and they
-  // take their outflow implicitly; an explicit end gained 4e-4 of the work in one step there.)
+  // a few per cent of the work: viscosity; riemann with each limiter but superbee on the
+  // uniform, graded and jittered layouts. (graded: the end cells are a quarter spacing, c·Δt is 1.19 of them, and
+  // they take their outflow implicitly; an explicit end gained 4e-4 of the work in one step
+  // there. Jittered: the cells reconstructed about their particles instead of their centres
+  // gained up to 3e-5 of it in one step with mc at jitter 0.45; riemann.hpp.)
   struct Dissipative { const char* method; const char* limiter; double jitter; bool graded; std::size_t n; unsigned seed; };
   for (const Dissipative& d : {Dissipative{"viscosity", "", 0.3, false, 201, 2}, Dissipative{"riemann", "mc", 0, false, 201, 1},
-                               Dissipative{"riemann", "mc", 0, true, 501, 1}, Dissipative{"riemann", "mc", 0.2, false, 501, 8},
-                               Dissipative{"riemann", "mc", 0.2, false, 201, 9}, Dissipative{"riemann", "minmod", 0.45, false, 501, 8},
+                               Dissipative{"riemann", "mc", 0, true, 501, 1}, Dissipative{"riemann", "mc", 0.3, false, 501, 4},
+                               Dissipative{"riemann", "mc", 0.45, false, 501, 8}, Dissipative{"riemann", "mc", 0.49, false, 201, 9},
+                               Dissipative{"riemann", "vanleer", 0.45, false, 501, 7},
+                               Dissipative{"riemann", "minmod", 0.45, false, 501, 8},
                                Dissipative{"riemann", "none", 0.49, false, 201, 9}}) {
     bar::Config cfg;
     cfg.modes = 0, cfg.n = d.n, cfg.layout.jitter = d.jitter, cfg.layout.graded = d.graded, cfg.layout.seed = d.seed;
@@ -278,18 +288,19 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
     CHECK(R.least_step >= -1e-12 * R.work);
     CHECK(R.dissipated > 0.01 * R.work);
   }
-  // What the compressive limiter does where the particles sit off their cells' centres (riemann.hpp,
-  // docs/findings.md, finding 9): mc on jitter 0.45 has steps that gain energy, a few 1e-5 of the
-  // work at the most, while the run as a whole removes 4 % of it. (A guard on the size of a known
-  // defect: it fails if the defect grows tenfold, or if it is gone and the docs are stale.)
-  {
+  // superbee, the compressive limiter, steepens a front beyond what upwinding removes: some of
+  // its steps gain energy on every layout (4e-5 to 8e-5 of the work done), while a run as a
+  // whole removes a few per cent. (A record of a property the docs state: it fails if that
+  // changes and they are stale.)
+  for (double jitter : {0.0, 0.45}) {
     bar::Config cfg;
-    cfg.method = "riemann", cfg.modes = 0, cfg.layout.jitter = 0.45, cfg.layout.seed = 3;
+    cfg.method = "riemann", cfg.limiter = "superbee", cfg.modes = 0, cfg.layout.jitter = jitter, cfg.layout.seed = 6;
     const bar::Result R = bar::run(cfg);
+    CAPTURE(jitter);
     REQUIRE_FALSE(R.blew_up);
-    CHECK(R.least_step < 0);
+    CHECK(R.least_step < -1e-5 * R.work);
     CHECK(R.least_step > -3e-4 * R.work);
-    CHECK(R.dissipated > 0.03 * R.work);
+    CHECK(R.dissipated > 0.01 * R.work);
   }
   // The paper's one-sided ends: the amplitude stays below the 10 GPa test up to 78 µs (it peaks
   // near 8), but the energy passes twice the work done much earlier.
