@@ -18,7 +18,7 @@
 //   from the two one-sided slopes s⁻ = (q_I − q_{I−1})/(x̄_I − x̄_{I−1}) and s⁺ likewise:
 //     minmod     the smaller of s⁻, s⁺ in size when they agree in sign, else 0;
 //     vanleer    2 s⁻ s⁺ / (s⁻ + s⁺) when they agree, else 0 (their harmonic mean);
-//     mc         minmod of the central slope (q_{I+1} − q_{I−1})/(x̄_{I+1} − x̄_{I−1}), 2s⁻, 2s⁺;
+//     mc         minmod of the central slope (s⁻ + s⁺)/2, 2s⁻ and 2s⁺;
 //     superbee   the larger of minmod(2s⁻, s⁺) and minmod(s⁻, 2s⁺) (the most compressive);
 //   (slope 0 in the two end cells). At a face between I and I + 1 the exact acoustic Riemann
 //   solution takes a from the left and b from the right:
@@ -103,18 +103,17 @@ struct Acoustic {
         c(std::sqrt(E_ / rho_)), limiter(L), p(std::move(p_)) {
     const std::size_t N = x.size();
     if (N < 3) throw std::invalid_argument("riemann: needs at least 3 particles");
-    // The geometry a pass reads, once, padded with zeros beyond the ends (see pass): the inverse
-    // distances between centres for the one-sided and the central slopes, H/2 (from a centre to
-    // either face of its cell), 1/H for ν_J = c·Δt/H_J.
+    // The geometry a pass reads, once, padded beyond the ends (see pass and cells): each face's
+    // share r_J = H_J/(H_{J−1} + H_J) for the slopes, and 1/H for ν_J = c·Δt/H_J.
     centre.resize(N);
     for (std::size_t J = 0; J < N; ++J) {  // the cell of J: from the midpoint before it to the one after
       const double left = J == 0 ? x[0] : (x[J - 1] + x[J]) / 2, right = J + 1 == N ? x[N - 1] : (x[J] + x[J + 1]) / 2;
       centre[J] = (left + right) / 2;
     }
-    gap_pad.assign(N + 4, 0), span_pad.assign(N + 4, 0), half_H.assign(N + 4, 0), inv_H.assign(N + 4, 0);
-    for (std::size_t J = 1; J < N; ++J) gap_pad[J + 1] = 1 / (centre[J] - centre[J - 1]);
-    for (std::size_t J = 1; J + 1 < N; ++J) span_pad[J + 1] = 1 / (centre[J + 1] - centre[J - 1]);
-    for (std::size_t J = 0; J < N; ++J) half_H[J + 1] = H[J] / 2, inv_H[J + 1] = 1 / H[J];
+    share_pad.assign(N + 4, 1), inv_H.assign(N + 4, 0);
+    share_pad[0] = share_pad[1] = 0;
+    for (std::size_t J = 1; J < N; ++J) share_pad[J + 1] = H[J] / (H[J - 1] + H[J]);
+    for (std::size_t J = 0; J < N; ++J) inv_H[J + 1] = 1 / H[J];
   }
 
   // The semi-discrete rates at t (the faces' values at the faces themselves, no step taken: the
@@ -162,10 +161,10 @@ struct Acoustic {
   }
 
  private:
-  // Padded for the tiles (x̄ the centres): gap_pad[J + 1] = 1/(x̄_J − x̄_{J−1}) for J = 1 … N − 1,
-  // span_pad[J + 1] = 1/(x̄_{J+1} − x̄_{J−1}) for J = 1 … N − 2, half_H[J + 1] = H_J/2 and
-  // inv_H[J + 1] = 1/H_J for J = 0 … N − 1; 0 elsewhere.
-  Vec gap_pad, span_pad, half_H, inv_H;
+  // Padded for the tiles: share_pad[J + 1] = H_J/(H_{J−1} + H_J) for J = 1 … N − 1 (the face
+  // between J − 1 and J), 0 for J ≤ 0 and 1 for J ≥ N; inv_H[J + 1] = 1/H_J for J = 0 … N − 1,
+  // 0 elsewhere.
+  Vec share_pad, inv_H;
  public:
   Vec centre;
  private:
@@ -227,7 +226,7 @@ struct Acoustic {
     constexpr std::size_t T = 512;
     thread_local Vec ta, tb, fa, fb;
     ta.resize(T + 4), tb.resize(T + 4), fa.resize(T + 2), fb.resize(T + 2);
-    const double shift = step ? c * dt / 2 : 0, cdt = step ? c * dt : c;  // ν_I = cdt / H_I (the rates: Δt = 1)
+    const double cdt = step ? c * dt : c;  // ν_I = cdt / H_I (the rates: Δt = 1)
     double carry[4] = {0, 0, 0, 0}, power = 0;
     Lanes lanes;
     for (std::size_t I0 = 0; I0 < N; I0 += T) {
@@ -253,7 +252,7 @@ struct Acoustic {
       double* FA = fa.data();
       double* FB = fb.data();
       const double* ih = &inv_H[I0];
-      cells<L, prim>(n + 2, A, B, &gap_pad[I0], &gap_pad[I0 + 1], &span_pad[I0], &half_H[I0], shift, FA, FB);
+      cells<L, prim>(n + 2, A, B, &share_pad[I0], &share_pad[I0 + 1], ih, step ? cdt : 0, FA, FB);
       // the characteristic variables of cell m (A, B hold σ and Zv when prim)
       const auto a_of = [&](std::size_t m) { return prim ? A[m] - B[m] : A[m]; };
       const auto b_of = [&](std::size_t m) { return prim ? A[m] + B[m] : B[m]; };
@@ -282,23 +281,31 @@ struct Acoustic {
   // The loops of a tile that read several arrays and write others, as functions of their own:
   // restrict on parameters (unlike on local pointers) tells the compiler the arrays do not
   // overlap, so it vectorizes them without run-time overlap tests (it allows ten).
-  // The cells k = 0 … n − 1 (A, B at k, k + 1, k + 2; gl, gr the inverse distances to the centres
-  // left and right, gc to the two beyond; hH = H/2, from the centre to either face).
+  // The cells k = 0 … n − 1 (A, B at k, k + 1, k + 2; rl, rr the shares of the faces left and
+  // right, ih = 1/H; shift = c·Δt, 0 for the rates). The limiters scale with their arguments
+  // (slope(λs⁻, λs⁺, λs) = λ slope(s⁻, s⁺, s) for λ > 0), so each cell limits its half-increments
+  // instead of its slopes, s·H/2: the distance between two centres is (H_{J−1} + H_J)/2, so
+  // s⁻ H_J/2 = (q_J − q_{J−1}) r_J with r_J = H_J/(H_{J−1} + H_J), the share of that face, and
+  // s⁺ H_J/2 = (q_{J+1} − q_J)(1 − r_{J+1}); the central slope is their mean (a first-order
+  // accurate slope is all a second-order reconstruction needs). The value a face reads half a
+  // step upstream, c·Δt/2 short of it, is then q ± (s H/2)(1 − ν), ν = c·Δt/H: two numbers a
+  // particle (r, 1/H) are all the geometry a step reads.
   template <Limiter L, bool prim>
   static FAST_INLINE void cells(std::size_t n, const double* __restrict A, const double* __restrict B,
-                                const double* __restrict gl, const double* __restrict gr, const double* __restrict gc,
-                                const double* __restrict hH, double shift, double* __restrict FA,
-                                double* __restrict FB) {
+                                const double* __restrict rl, const double* __restrict rr, const double* __restrict ih,
+                                double shift, double* __restrict FA, double* __restrict FB) {
     for (std::size_t k = 0; k < n; ++k) {
-      const double sa = slope<L>((A[k + 1] - A[k]) * gl[k], (A[k + 2] - A[k + 1]) * gr[k], (A[k + 2] - A[k]) * gc[k]);
-      const double sb = slope<L>((B[k + 1] - B[k]) * gl[k], (B[k + 2] - B[k + 1]) * gr[k], (B[k + 2] - B[k]) * gc[k]);
-      const double w = hH[k] - shift;  // from the centre to where a (right face) and b (left face) are read
+      const double left = rl[k], right = 1 - rr[k];
+      const double am = (A[k + 1] - A[k]) * left, ap = (A[k + 2] - A[k + 1]) * right;
+      const double bm = (B[k + 1] - B[k]) * left, bp = (B[k + 2] - B[k + 1]) * right;
+      const double f = 1 - shift * ih[k];  // (1 − ν)
+      const double da = slope<L>(am, ap, (am + ap) * 0.5) * f, db = slope<L>(bm, bp, (bm + bp) * 0.5) * f;
       if (prim) {
-        FA[k] = (A[k + 1] + sa * w) - (B[k + 1] + sb * w);
-        FB[k] = (A[k + 1] - sa * w) + (B[k + 1] - sb * w);
+        FA[k] = (A[k + 1] + da) - (B[k + 1] + db);
+        FB[k] = (A[k + 1] - da) + (B[k + 1] - db);
       } else {
-        FA[k] = A[k + 1] + sa * w;
-        FB[k] = B[k + 1] - sb * w;
+        FA[k] = A[k + 1] + da;
+        FB[k] = B[k + 1] - db;
       }
     }
   }

@@ -88,7 +88,8 @@ double plain_step(const riemann::Acoustic& S, const std::string& L, bool prim, d
   for (std::size_t J = 1; J + 1 < N; ++J) {
     const double gl = x[J] - x[J - 1], gr = x[J + 1] - x[J];
     const auto limited = [&](const Vec& q) {
-      return textbook_slope(L, (q[J] - q[J - 1]) / gl, (q[J + 1] - q[J]) / gr, (q[J + 1] - q[J - 1]) / (gl + gr));
+      const double sm = (q[J] - q[J - 1]) / gl, sp = (q[J + 1] - q[J]) / gr;
+      return textbook_slope(L, sm, sp, (sm + sp) / 2);
     };
     const double sp = limited(P), sq = limited(Q), wr = H[J] / 2 - shift, wl = H[J] / 2 - shift;
     alpha[J] = prim ? (P[J] + sp * wr) - (Q[J] + sq * wr) : P[J] + sp * wr;  // the a the right face receives
