@@ -34,12 +34,13 @@
 // Δa, Δb the jumps of a and b between the two particles of a face, the last two the jumps
 // between the end particles and their boundary data: upwinding dissipates jumps and nothing
 // else (tests/test_riemann.cpp checks the identity). With a reconstruction the faces see
-// smaller jumps, so it dissipates less; the limiter, not that identity, keeps it stable, and
-// every step removes energy on every layout measured (docs/findings.md, finding 9). Why the
-// centres: reconstructed about the particle instead, a cell's reconstruction no longer averages
-// to its value, and on jittered layouts (0.3 and more) a compressive limiter then made steps
-// that gained energy, up to 3e-5 of the work done in one step; read at the particles instead
-// of the centres, the same averages are first order.
+// smaller jumps, so it dissipates less; the limiter, not that identity, keeps it stable, and on
+// the square pulse every step removes energy on every layout measured, but with superbee
+// (docs/findings.md, finding 9: also where a smooth wave on a graded layout gains 2e-8 of the
+// work in a step). Why the centres: reconstructed about the particle instead, a cell's
+// reconstruction no longer averages to its value, and on jittered layouts (0.3 and more) a
+// compressive limiter then made steps that gained energy, up to 3e-5 of the work done in one
+// step; read at the particles instead of the centres, the same averages are first order.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -127,7 +128,8 @@ struct Acoustic {
 
   // What a step reports of itself, so that the ledger and the amplitude test need no pass of
   // their own: the change of the energy ½ Σ H (ρv² + σ²/E) over the step, summed from the faces
-  // (see advance: no cell size is needed), and the largest |σ| after it (nan if one is not finite).
+  // (see advance: H·ν = c·Δt, so no cell width enters the sum), and the largest |σ| after it (nan
+  // if one is not finite).
   struct Tally {
     double energy_change = 0, sigma_max = 0;
   };
@@ -263,11 +265,14 @@ struct Acoustic {
         if (step) FA[1] = (a_of(2) + nu0 * FA[0]) / (1 + nu0);
         power = -p0 * (FB[1] - p0) / Z;  // v* = (β_1 − p)/Z
       }
-      if (I0 + n == N) {  // x = L: v* = 0, a from the bar; step: cell N's outflow implicit
-        const double nuN = cdt * ih[n];
-        if (step) FA[n] = (a_of(n + 1) + nuN * FA[n - 1]) / (1 + nuN);
-        FB[n + 1] = FA[n];
-        if (step) FB[n] = (b_of(n + 1) + nuN * FB[n + 1]) / (1 + nuN);
+      // x = L: v* = 0, a from the bar; step: cell N's outflow implicit. Cell N is local k = N − I0,
+      // in this tile's cells (k ≤ n + 1) in the last tile and, when the last tile holds cell N
+      // alone, in the one before, whose last particle reads that cell's β too.
+      if (const std::size_t kN = N - I0; kN <= n + 1) {
+        const double nuN = cdt * ih[kN];
+        const double aN = step ? (a_of(kN + 1) + nuN * FA[kN - 1]) / (1 + nuN) : FA[kN];
+        if (step) FA[kN] = aN, FB[kN] = (b_of(kN + 1) + nuN * aN) / (1 + nuN);
+        if (kN == n) FB[n + 1] = aN;  // the b entering at x = L
       }
       if (step)
         advance(n, j.out_s + I0, j.out_v + I0, FA, FB, ih + 1, cdt, Z, lanes);

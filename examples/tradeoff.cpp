@@ -485,7 +485,7 @@ int main(int argc, char** argv) {
                   cfg.method = method == "literal" ? "cspm" : method.substr(0, method.find('+'));
                   if (method.find("+v") != std::string::npos) cfg.viscosity = std::stod(method.substr(method.find("+v") + 2));
                   const bool riemann = method == "riemann";
-                  j.row = Row{"bar", L.name, method, riemann ? "riemann" : boundary, riemann ? "hancock" : name(integrator), n, h};
+                  j.row = Row{"bar", L.name, method, riemann ? "riemann" : boundary, riemann ? "muscl-hancock" : name(integrator), n, h};
                   j.row.t_end = cfg.t_end;
                   j.steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--bar-t-end / --bar-n");
                   j.units = double(n) * double(j.steps) * (method == "literal" ? double(n) : riemann ? 3 : 1);

@@ -111,12 +111,14 @@ double plain_step(const riemann::Acoustic& S, const std::string& L, bool prim, d
 }  // namespace
 
 TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme written plainly, every limiter and both variables; its tally is the energy change and max |sigma|") {
-  // 1300 particles: three tiles of the pass (512, 512, 276), so the carry between tiles is used.
-  const std::size_t N = 1300;
-  const double rho = 7800, E = 227e9, dt = 0.3 * (0.1 / (N - 1)) / std::sqrt(E / rho);
+  // 1300 particles: three tiles of the pass (512, 512, 276), so the carry between tiles is used;
+  // 513: a last tile of one particle, the fixed end's cell alone, whose implicit β the tile
+  // before reads too.
   std::mt19937 gen(11);
   std::uniform_real_distribution<double> u(-1, 1);
+  for (const std::size_t N : {std::size_t(1300), std::size_t(513)})
   for (const char* layout : {"jitter", "uniform"}) {
+    const double rho = 7800, E = 227e9, dt = 0.3 * (0.1 / (N - 1)) / std::sqrt(E / rho);
     const Vec x = std::string(layout) == "jitter" ? sph::jittered_layout(0, 0.1, N, 0.45, 4) : sph::jittered_layout(0, 0.1, N, 0, 1);
     for (const char* L : {"minmod", "vanleer", "mc", "superbee", "none"})
       for (bool prim : {false, true}) {
@@ -132,7 +134,7 @@ TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme w
         riemann::Acoustic::Tally T;
         S.step(t, dt, v, s, &work, &T);
         const double work_ref = plain_step(S, L, prim, S.p(t + dt / 2), dt, v_ref, s_ref);
-        CAPTURE(std::string(layout)); CAPTURE(std::string(L)); CAPTURE(prim);
+        CAPTURE(N); CAPTURE(std::string(layout)); CAPTURE(std::string(L)); CAPTURE(prim);
         double worst_s = 0, worst_v = 0, largest = 0;
         for (std::size_t I = 0; I < N; ++I) {
           worst_s = std::max(worst_s, std::abs(s[I] - s_ref[I])), worst_v = std::max(worst_v, std::abs(v[I] - v_ref[I]));
@@ -193,6 +195,7 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
     CHECK(R.l1 <= 0.08);
     CHECK(R.max_probe <= 1.01e9);
     CHECK(R.max_bar <= 2.02e9);
+    CHECK(R.max_bar >= 1.99e9);  // the fixed end doubles the 1 GPa pulse: the step's tally of max |σ| reaches the run
   }
   for (const Layout& L : {Layout{0, 1, false}, Layout{0, 1, true}, Layout{0.2, 5, false}, Layout{0.45, 11, false}}) {
     std::vector<double> l1;
@@ -267,27 +270,48 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
     CHECK(R.energy_end == doctest::Approx(R.energy_start + R.work).epsilon(1e-10));
   }
   // Dissipative: the energy removed by every step is >= 0 (to round-off of the work), and in all
-  // a few per cent of the work: viscosity; riemann with each limiter but superbee on the
-  // uniform, graded and jittered layouts. (graded: the end cells are a quarter spacing, c·Δt is 1.19 of them, and
-  // they take their outflow implicitly; an explicit end gained 4e-4 of the work in one step
-  // there. Jittered: the cells reconstructed about their particles instead of their centres
-  // gained up to 3e-5 of it in one step with mc at jitter 0.45; riemann.hpp.)
-  struct Dissipative { const char* method; const char* limiter; double jitter; bool graded; std::size_t n; unsigned seed; };
+  // a few per cent of the work: viscosity; riemann on the square pulse with each limiter but
+  // superbee, on the uniform, graded and jittered layouts, and on the smooth pulse with minmod and
+  // with no reconstruction on the graded one. (graded: the end cells are a quarter spacing, c·Δt is
+  // 1.19 of them, and they take their outflow implicitly; an explicit end gained 4e-4 of the work
+  // in one step there. Jittered: the cells reconstructed about their particles instead of their
+  // centres gained up to 3e-5 of it in one step with mc at jitter 0.45; riemann.hpp.)
+  struct Dissipative {
+    const char* method; const char* limiter; double jitter; bool graded; std::size_t n; unsigned seed;
+    bool smooth = false;
+  };
   for (const Dissipative& d : {Dissipative{"viscosity", "", 0.3, false, 201, 2}, Dissipative{"riemann", "mc", 0, false, 201, 1},
                                Dissipative{"riemann", "mc", 0, true, 501, 1}, Dissipative{"riemann", "mc", 0.3, false, 501, 4},
                                Dissipative{"riemann", "mc", 0.45, false, 501, 8}, Dissipative{"riemann", "mc", 0.49, false, 201, 9},
-                               Dissipative{"riemann", "vanleer", 0.45, false, 501, 7},
-                               Dissipative{"riemann", "minmod", 0.45, false, 501, 8},
-                               Dissipative{"riemann", "none", 0.49, false, 201, 9}}) {
+                               Dissipative{"riemann", "vanleer", 0, false, 501, 1}, Dissipative{"riemann", "vanleer", 0, true, 501, 1},
+                               Dissipative{"riemann", "vanleer", 0.3, false, 501, 5}, Dissipative{"riemann", "vanleer", 0.45, false, 501, 7},
+                               Dissipative{"riemann", "minmod", 0, false, 501, 1}, Dissipative{"riemann", "minmod", 0, true, 501, 1},
+                               Dissipative{"riemann", "minmod", 0.45, false, 501, 8}, Dissipative{"riemann", "none", 0, true, 201, 1},
+                               Dissipative{"riemann", "none", 0.49, false, 201, 9},
+                               Dissipative{"riemann", "minmod", 0, true, 1001, 1, true},
+                               Dissipative{"riemann", "none", 0, true, 501, 1, true}}) {
     bar::Config cfg;
     cfg.modes = 0, cfg.n = d.n, cfg.layout.jitter = d.jitter, cfg.layout.graded = d.graded, cfg.layout.seed = d.seed;
+    if (d.smooth) cfg.pulse = bar::Pulse::smooth;
     if (std::string(d.method) == "riemann") cfg.method = "riemann", cfg.limiter = d.limiter;
     else cfg.method = "sbp", cfg.viscosity = 1;
     const bar::Result R = bar::run(cfg);
     CAPTURE(std::string(d.method)); CAPTURE(std::string(d.limiter)); CAPTURE(d.jitter); CAPTURE(d.graded); CAPTURE(d.n);
+    CAPTURE(d.smooth);
     REQUIRE_FALSE(R.blew_up);
     CHECK(R.least_step >= -1e-12 * R.work);
-    CHECK(R.dissipated > 0.01 * R.work);
+    CHECK(R.dissipated > (d.smooth ? 1e-3 : 0.01) * R.work);  // a smooth wave loses less
+  }
+  // mc on the smooth pulse on the graded layout, whose cells widen smoothly: where the wave is
+  // smooth its steps can gain a little, 2e-8 of the work at n = 501 and less on finer layouts
+  // (7.7e-10 at 2001), far below what the fronts remove. (A record of a property the docs state.)
+  {
+    bar::Config cfg;
+    cfg.method = "riemann", cfg.modes = 0, cfg.layout.graded = true, cfg.pulse = bar::Pulse::smooth;
+    const bar::Result R = bar::run(cfg);
+    REQUIRE_FALSE(R.blew_up);
+    CHECK(R.least_step < 0);
+    CHECK(R.least_step > -1e-7 * R.work);
   }
   // superbee, the compressive limiter, steepens a front beyond what upwinding removes: some of
   // its steps gain energy on every layout (4e-5 to 8e-5 of the work done), while a run as a
