@@ -53,6 +53,27 @@ TEST_CASE("riemann: at rest nothing moves; the first-order energy identity holds
       CHECK(dv[I] == doctest::Approx(2e9 / rho).epsilon(1e-9));
       CHECK(ds[I] == doctest::Approx(E * 30).epsilon(1e-9));
     }
+    // The end cells are not reconstructed: each passes on its own value, while its neighbour
+    // passes on the field's exact value at their common face. By hand, with p = 0 (ν = c/H): at
+    // x = 0 the face receives a = 2p − b_1 = −b_1, so
+    //   σ̇_1 = (c/H_1)(−(a_1 + b_1) + b(x_{3/2}) − b_1)/2,  v̇_1 = (c/H_1)(b(x_{3/2}) − b_1 + a_1 + b_1)/(2Z);
+    // at x = L the b entering is a_N, so σ̇_N = (c/H_N)(a(x_{N−1/2}) − a_N + a_N − b_N)/2 and
+    // v̇_N = (c/H_N)(a_N − b_N − a(x_{N−1/2}) + a_N)/(2Z). The field is chosen so that a slope in
+    // an end cell, if one were taken (from the zero padding beyond the end, say), would agree in
+    // sign with the one inside and be kept: a rises from a positive value at x = 0, b falls to a
+    // positive value at x = L.
+    const double Z = lin.Z, c = lin.c;
+    const auto a = [&](double y) { return 1e9 * (1 + 10 * y); };
+    const auto b = [&](double y) { return 1e9 * (2 - 10 * y); };
+    for (std::size_t I = 0; I < 41; ++I) s[I] = (a(xc[I]) + b(xc[I])) / 2, v[I] = (b(xc[I]) - a(xc[I])) / (2 * Z);
+    lin.rates(0, v, s, dv, ds);
+    const double f0 = (x[0] + x[1]) / 2, fN = (x[39] + x[40]) / 2, a1 = a(xc[0]), b1 = b(xc[0]);
+    const double aN = a(xc[40]), bN = b(xc[40]);
+    CAPTURE(std::string(L));
+    CHECK(ds[0] == doctest::Approx(c / lin.H[0] * (-(a1 + b1) + b(f0) - b1) / 2).epsilon(1e-11));
+    CHECK(dv[0] == doctest::Approx(c / lin.H[0] * (b(f0) - b1 + a1 + b1) / (2 * Z)).epsilon(1e-11));
+    CHECK(ds[40] == doctest::Approx(c / lin.H[40] * (a(fN) - aN + aN - bN) / 2).epsilon(1e-11));
+    CHECK(dv[40] == doctest::Approx(c / lin.H[40] * (aN - bN - a(fN) + aN) / (2 * Z)).epsilon(1e-11));
   }
 }
 
