@@ -138,10 +138,7 @@ struct Fused {
     s[-1] = 2 * g - s[1], s[-2] = 2 * g - s[2];
     s[N] = s[N - 2], s[N + 1] = s[N - 3];
     double* u = v.data() + G;
-    const double b1 = a * k1, b2 = a * k2;
-    const double* q = sigma.data();  // q[I + G + k] = σ_{I+k}: unsigned indices only
-    // hot loop: fused kick (scripts/bench reports whether it vectorized)
-    for (std::size_t I = 0; I < N; ++I) u[I] += b1 * (q[I + 3] - q[I + 1]) + b2 * (q[I + 4] - q[I]);
+    stencil(N, a * k1, a * k2, sigma.data(), u);  // σ_{I+k} = sigma[I + G + k]: unsigned indices only
     u[N - 1] = 0;  // fixed at x = L (Eq. 15)
   }
   // σ += a·E D_v v (v's ghosts: even at x = 0, odd about 0 at x = L), then σ_1 = p(t) at the time t
@@ -151,11 +148,16 @@ struct Fused {
     u[-1] = u[1], u[-2] = u[2];
     u[N] = -u[N - 2], u[N + 1] = -u[N - 3];
     double* s = sigma.data() + G;
-    const double b1 = a * s1, b2 = a * s2;
-    const double* p = v.data();  // p[I + G + k] = v_{I+k}
-    // hot loop: fused drift (scripts/bench reports whether it vectorized)
-    for (std::size_t I = 0; I < N; ++I) s[I] += b1 * (p[I + 3] - p[I + 1]) + b2 * (p[I + 4] - p[I]);
+    stencil(N, a * s1, a * s2, v.data(), s);  // v_{I+k} = v[I + G + k]
     s[0] = bar::p(cfg, t);  // σ(0, t) = p(t) (Eq. 14)
+  }
+  // out_I += b1 (q_{I+1} − q_{I−1}) + b2 (q_{I+2} − q_{I−2}), q padded by G: the arrays as restrict
+  // parameters, as a skilled hand writes it (the compiler takes restrict on parameters only, and
+  // guards a loop over local pointers with overlap tests: 0.67 against 0.56–0.6 ns a
+  // particle-step at 10⁶ here); kick and drift are this loop.
+  static FAST_INLINE void stencil(std::size_t N, double b1, double b2, const double* __restrict q, double* __restrict out) {
+    // hot loop: fused stencil (scripts/bench reports whether it vectorized)
+    for (std::size_t I = 0; I < N; ++I) out[I] += b1 * (q[I + 3] - q[I + 1]) + b2 * (q[I + 4] - q[I]);
   }
   // From rest, `steps` steps: the opening half kick, then a drift and a (double) kick a step.
   // From fast::narrow_from particles on with vectors of at most 256 bits, as the program's march

@@ -213,9 +213,35 @@ class Operator {
     const std::size_t head = std::min(run_last_, run_first_ + (8 - misaligned) % 8);
     std::size_t I = run_first_;
     for (; I < head; ++I, ++uI) row(I, uI);
-    // hot loop: shared stencil (scripts/bench reports whether it vectorized)
+    if (W) {
+      big = std::max(big, run_loop<W, odd, track>(run_last_ - I, s, uI, o + I));
+      return from_magnitude_bits(big);
+    }
+    // loop: a stencil of another width (h/Δx beyond 2), its width not known to the compiler
     for (; I < run_last_; ++I, ++uI) row(I, uI);
     return from_magnitude_bits(big);
+  }
+  // The shared stencil's vector loop, its arrays as restrict parameters (see band_loop): the
+  // same sums in the same order as row() above, and the same bits, but the compiler takes
+  // restrict on parameters, not on the local pointers above, and without it guards the loop
+  // with overlap tests; measured here, the march at 10⁶ particles took 0.54–0.59 ns a
+  // particle-step this way against 0.69 (make bench, cspm-march).
+  template <std::size_t W, bool odd, bool track>
+  static FAST_INLINE std::uint64_t run_loop(std::size_t m, const double* __restrict sp, const double* __restrict uI,
+                                            double* __restrict o) {
+    std::uint64_t big = 0;
+    // hot loop: shared stencil (scripts/bench reports whether it vectorized)
+    for (std::size_t e = 0; e < m; ++e) {
+      double sum = 0;
+      if (odd)
+        for (std::size_t k = 0; k < W / 2; ++k) sum += sp[W - 1 - k] * (uI[e + W - 1 - k] - uI[e + k]);
+      else
+        for (std::size_t k = 0; k < W; ++k) sum += sp[k] * uI[e + k];
+      const double v = o[e] + sum;
+      o[e] = v;
+      if (track) big = std::max(big, magnitude_bits(v));
+    }
+    return big;
   }
 };
 
