@@ -161,12 +161,11 @@ int main(int argc, char** argv) {
       // it holds, c·Δt ≤ H_I, in every reconstructed cell (on equal cells that is the bound under
       // which the limiters make no new extrema; the two end cells take their outflow implicitly
       // and have none). Measured: bounded up to about 1.1 on jitter 0.3, growth at 1.4.
-      const double smallest = *std::min_element(S.upwind->H.begin() + 1, S.upwind->H.end() - 1);
-      if (cfg.cfl * bar::spacing(cfg) > smallest * (1 + 1e-12))
+      const double smallest = *std::min_element(S.upwind->H.begin() + 1, S.upwind->H.end() - 1) / bar::spacing(cfg);
+      if (cfg.cfl > smallest * (1 + 1e-12))  // both in spacings
         std::fprintf(stderr, "fig4_stress_wave: warning: c*dt = %.3g of the smallest cell (%.3g dx): above 1 the "
-                     "upwind step passes on more than a cell holds; expect new extrema or growth (lower --cfl below "
-                     "%.3g)\n", cfg.cfl * bar::spacing(cfg) / smallest, smallest / bar::spacing(cfg),
-                     cfg.cfl * smallest / (cfg.cfl * bar::spacing(cfg)));
+                     "upwind step passes on more than a cell holds; expect new extrema or growth (--cfl %.3g or "
+                     "less keeps it)\n", cfg.cfl / smallest, smallest, smallest);
     } else if (cfg.integrator == sph::Integrator::euler) {
       std::fprintf(stderr, "fig4_stress_wave: warning: forward Euler grows on an undamped wave for every dt (its "
                            "stability region misses the imaginary axis), so --cfl %g will too; use --integrator "
