@@ -140,20 +140,25 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     R.blowup_time = t;
     return false;
   };
-  const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_) {
+  // between: the level between step2's two steps, whose σ_1 and σ at the probe come from the pass
+  // (v_, sigma_ are then the state two steps on, and no branch that reads them runs).
+  const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_,
+                         const riemann::Acoustic::Watch* between = nullptr) {
+    const double s_0 = between ? between->sigma[0] : sigma_[0], s_i = between ? between->sigma[1] : sigma_[i],
+                 s_i1 = between ? between->sigma[2] : sigma_[i + 1];
     for (Snapshot& s : pending) {  // leapfrog's v^n, now that v^{n+1/2} is here
       for (std::size_t I = 0; I < N; ++I) s.v[I] = (s.v[I] + v_[I]) / 2;
       R.snapshots.push_back(std::move(s));
     }
     pending.clear();
     // max |σ|: the drift that made this level found it while writing σ (no pass of its own), bar σ_1 = p(t)
-    double largest = std::max(S.sigma_max, std::abs(sigma_[0]));
-    if (n == 0 || S.sigma_max != S.sigma_max) largest = fast::max_abs(sigma_);
+    double largest = std::max(S.sigma_max, std::abs(s_0));
+    if (!between && (n == 0 || S.sigma_max != S.sigma_max)) largest = fast::max_abs(sigma_);
     bool grown = !(largest <= limit);  // nan: grown
     // Forward Euler multiplies each mode's energy by 1 + (ωΔt)² a step: at a small Δt it can stay
     // under the amplitude test for the whole run. The energy ½ Σ H (ρv² + σ²/E) (H: the cells) is
     // constant once the pulse is over, so growth past 1.5 times its value then stops the run too.
-    if (!grown && cfg.integrator == sph::Integrator::euler && t >= cfg.t_pulse) {
+    if (!grown && cfg.integrator == sph::Integrator::euler && !S.upwind && t >= cfg.t_pulse) {  // (not riemann's steps)
       double energy = 0;
       for (std::size_t I = 0; I < N; ++I)
         energy += (S.x[std::min(I + 1, N - 1)] - S.x[I == 0 ? 0 : I - 1]) * (cfg.rho * v_[I] * v_[I] + sigma_[I] * sigma_[I] / cfg.E);
@@ -192,7 +197,7 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
       }
     }
     R.max_bar = std::max(R.max_bar, largest);
-    const double s = (1 - theta) * sigma_[i] + theta * sigma_[i + 1], s_exact = sigma_images(cfg, cfg.probe, t);
+    const double s = (1 - theta) * s_i + theta * s_i1, s_exact = sigma_images(cfg, cfg.probe, t);
     R.t.push_back(t), R.sigma.push_back(s), R.sigma_exact.push_back(s_exact);
     R.max_probe = std::max(R.max_probe, std::abs(s));
     err += std::abs(s - s_exact);
@@ -204,12 +209,33 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     if (on_level) on_level(n);
     return true;
   };
-  if (S.upwind) {  // riemann: one pass a step, each level after its step
-    riemann::Acoustic::Tally T;
+  if (S.upwind) {  // riemann: its own one-pass steps, each level after its step
+    // Two steps a pass (riemann.hpp, step2: the same bits, the state read once) wherever the level
+    // between them reads only σ_1 and σ at the probe's two particles, which the pass watches:
+    // no viscous kick between the steps, no snapshot at that level, and not the last level.
+    riemann::Acoustic::Tally T[2];
+    riemann::Acoustic::Watch between{3, {0, i, i + 1}};
+    const auto took = [&](const riemann::Acoustic::Tally& t, double work) {  // what the next level reads of a step
+      S.sigma_max = t.sigma_max;
+      rk_change = t.energy_change;
+      step_work += work;
+    };
     for (std::size_t n = 0; level(n, double(n) * S.dt, v, sigma) && n < steps; ++n) {
-      S.upwind->step(double(n) * S.dt, S.dt, v, sigma, &step_work, &T);
-      if (!S.viscous.empty()) S.viscous_kick(S.dt, v);
-      S.sigma_max = T.sigma_max, rk_change = T.energy_change;  // what the level would scan for
+      const bool two = n + 2 <= steps && S.viscous.empty() &&
+                       std::find(snap_steps.begin(), snap_steps.end(), n + 1) == snap_steps.end();
+      if (two) {
+        double work[2] = {0, 0};
+        S.upwind->step2(double(n) * S.dt, S.dt, v, sigma, work, T, between);
+        took(T[0], work[0]);
+        ++n;
+        if (!level(n, double(n) * S.dt, v, sigma, &between)) break;
+        took(T[1], work[1]);
+      } else {
+        double work = 0;
+        S.upwind->step(double(n) * S.dt, S.dt, v, sigma, &work, &T[0]);
+        if (!S.viscous.empty()) S.viscous_kick(S.dt, v);
+        took(T[0], work);
+      }
     }
   } else {
     sph::march(cfg.integrator, S.fields(), 0, S.dt, steps, v, sigma, level);

@@ -69,18 +69,17 @@ inline Limiter limiter_named(const std::string& s) {
 }
 
 // The limiters, as compile-time choices (the per-particle loop below is instantiated for each),
-// written with min and max only, which the vector units do in one instruction each:
-//   minmod(a, b) = max(0, min(a, b)) + min(0, max(a, b)) (the smaller in size when the signs
-//   agree, else 0), and minmod of three likewise.
-inline double minmod(double a, double b) { return std::max(0.0, std::min(a, b)) + std::min(0.0, std::max(a, b)); }
-inline double minmod(double a, double b, double c) {
-  return std::max(0.0, std::min(a, std::min(b, c))) + std::min(0.0, std::max(a, std::max(b, c)));
-}
+// written with min and max only, which the vector units do in a few instructions:
+//   minmod(a, b) = max(min(0, max(a, b)), min(a, b)), the median of a, b and 0 (the smaller in
+//   size when the signs agree, else 0); and mc's minmod of three, minmod(c, 2a, 2b) with
+//   c = (a + b)/2, as 2 minmod(c/2, minmod(a, b)): the same number (a minmod of three is a minmod
+//   of a minmod, and doubling is exact) for fewer operations. Either never returns −0.
+inline double minmod(double a, double b) { return std::max(std::min(0.0, std::max(a, b)), std::min(a, b)); }
 template <Limiter L>
-inline double slope(double sm, double sp, double central) {
+inline double slope(double sm, double sp) {
   if constexpr (L == Limiter::minmod) return minmod(sm, sp);
   if constexpr (L == Limiter::vanleer) return sm * sp > 0 ? 2 * sm * sp / (sm + sp) : 0.0;
-  if constexpr (L == Limiter::mc) return minmod(central, 2 * sm, 2 * sp);
+  if constexpr (L == Limiter::mc) return 2 * minmod((sm + sp) * 0.25, minmod(sm, sp));
   if constexpr (L == Limiter::superbee)  // the larger in size of minmod(2s⁻, s⁺) and minmod(s⁻, 2s⁺)
     return std::max(0.0, std::max(std::min(2 * sm, sp), std::min(sm, 2 * sp))) +
            std::min(0.0, std::min(std::max(2 * sm, sp), std::max(sm, 2 * sp)));
@@ -132,6 +131,7 @@ struct Acoustic {
   // if one is not finite).
   struct Tally {
     double energy_change = 0, sigma_max = 0;
+    double power = 0;  // −σ*_0 v*_0 at the half step: the power of p at x = 0 (step2's second step)
   };
 
   // One step from t to t + Δt, in one pass, in place (the MUSCL–Hancock form of Godunov's method;
@@ -155,6 +155,21 @@ struct Acoustic {
     if (tally) *tally = T;
   }
 
+  // σ at chosen particles between the two steps of step2 (bar::run: x = 0 and the probe's two).
+  struct Watch {
+    std::size_t count = 0, at[4] = {};
+    double sigma[4] = {};
+  };
+  // Two steps, t → t + 2Δt, in one sweep of the state (the second a tile behind the first: see
+  // pass): the same bits as step(t, …) then step(t + Δt, …), for half the memory traffic.
+  // work[k] and tally[k] are step k's; watch receives σ at its particles after the first step.
+  void step2(double t, double dt, Vec& v, Vec& sigma, double work[2], Tally tally[2], Watch& watch) const {
+    const Job second{p(t + 3 * dt / 2), dt, v.data(), sigma.data(), v.data(), sigma.data(), &tally[1]};
+    const Job first{p(t + dt / 2), dt, v.data(), sigma.data(), v.data(), sigma.data(), &tally[0], &second, &watch};
+    work[0] += dt * dispatch<true>(first);
+    work[1] += dt * tally[1].power;
+  }
+
   // The energy ½ Σ H (ρv² + σ²/E) [J per unit area].
   double energy(const Vec& v, const Vec& sigma) const {
     double e = 0;
@@ -171,6 +186,20 @@ struct Acoustic {
   Vec centre;
  private:
 
+  // The step's tally, in W lanes of a fixed-width inner loop, so that the loop vectorizes (a
+  // single running sum is a chain the compiler may not reorder): the energy change and max |σ|,
+  // the latter as magnitude bits (fast.hpp: an integer max keeps a nan and vectorizes).
+  static constexpr std::size_t W = 8;
+  struct Lanes {
+    double e[W] = {};
+    std::uint64_t m[W] = {};
+    Tally tally(double scale) const {
+      double de = 0;
+      std::uint64_t big = 0;
+      for (std::size_t l = 0; l < W; ++l) de += e[l], big = std::max(big, m[l]);
+      return {scale * de, fast::from_magnitude_bits(big)};
+    }
+  };
   // What a pass reads and writes. step: v, σ advanced by dt into out_v, out_s, which are v and σ
   // themselves (tally filled); rates (dt = 0): the rates into out_v, out_s.
   struct Job {
@@ -178,6 +207,8 @@ struct Acoustic {
     const double *v, *sigma;
     double *out_v, *out_s;
     Tally* tally;
+    const Job* then = nullptr;  // two steps: the second (step2)
+    Watch* watch = nullptr;     // two steps: σ to read between them
   };
   // The pass for this limiter and these variables; returns −σ*_0 v*_0.
   template <bool step>
@@ -193,21 +224,54 @@ struct Acoustic {
     }
     return pass<Limiter::none, prim, step>(j);
   }
-  // pass_any, compiled a second time with vectors of at most 256 bits, for a large bar (fast.hpp's
-  // banner: 512-bit loads that span two cache lines cost more than they give once the state is
-  // out of the caches); the same operations in the same order, so the same bits.
-  template <Limiter L, bool prim, bool step>
-  FAST_NARROW_VECTORS double pass_narrow(const Job& j) const { return pass_any<L, prim, step>(j); }
-  template <Limiter L, bool prim, bool step>
-  double pass(const Job& j) const {
-    if (FAST_HAS_NARROW && x.size() >= fast::narrow_from) return pass_narrow<L, prim, step>(j);
-    return pass_any<L, prim, step>(j);
-  }
-
   // One step (or the rates), in tiles of T particles so that the work stays in the cache and each
   // loop runs over contiguous arrays with no dependence from one particle to the next (the
-  // compiler vectorizes them): the characteristic variables a, b of the tile and two beyond each
-  // side; then, for each cell J, the a its right face receives, α_J = a_J + s_J (H_J/2 − c·Δt/2),
+  // compiler vectorizes them). In place: a tile overwrites its particles only after reading them,
+  // and hands the next tile the two old values it needs from before its start (carry). The state
+  // is then read and written once a step, 32 bytes a particle.
+  // Two steps (j.then, see step2): a tile's second step needs its first-step values and two
+  // beyond each side, so it runs one tile behind the first step, while the tile is still in the
+  // cache, with a carry of its own: the state crosses the memory bus once for two steps. Each
+  // tile does exactly the arithmetic of a single step, in the same order: the same bits as two
+  // calls of step.
+  // Unlike fast.hpp's march, the pass has no 256-bit twin for large bars: it is bound by its
+  // arithmetic (the limiters), which 512-bit vectors do in half the instructions, and with two
+  // steps a sweep its traffic is half the march's (docs/findings.md, finding 9, what it costs).
+  template <Limiter L, bool prim, bool step>
+  double pass(const Job& j) const {
+    const std::size_t N = x.size();
+    thread_local Vec ta, tb, fa, fb;  // a tile's a, b and α, β (see tile)
+    ta.resize(T + 4), tb.resize(T + 4), fa.resize(T + 2), fb.resize(T + 2);
+    Sweep first{ta.data(), tb.data(), fa.data(), fb.data(), {0, 0, 0, 0}, 0, {}}, second = first;
+    if (!j.then) {
+      for (std::size_t I0 = 0; I0 < N; I0 += T) tile<L, prim, step>(j, I0, first);
+    } else {
+      for (std::size_t I0 = 0; I0 < N; I0 += T) {
+        tile<L, prim, step>(j, I0, first);
+        for (std::size_t k = 0; k < j.watch->count; ++k)  // σ between the steps, where watched
+          if (const std::size_t I = j.watch->at[k]; I >= I0 && I < I0 + T) j.watch->sigma[k] = j.out_s[I];
+        if (I0 >= T) tile<L, prim, step>(*j.then, I0 - T, second);
+      }
+      tile<L, prim, step>(*j.then, (N - 1) / T * T, second);
+      if (j.then->tally) {
+        *j.then->tally = second.lanes.tally(c * j.then->dt / (4 * E));
+        j.then->tally->power = second.power;
+      }
+    }
+    if (j.tally) *j.tally = first.lanes.tally(c * j.dt / (4 * E));
+    return first.power;
+  }
+
+  // What a pass hands from one tile to the next: the carry, the power at x = 0 (from tile 0)
+  // and the tally's lanes; and the tile's scratch arrays.
+  static constexpr std::size_t T = 512;  // particles a tile
+  struct Sweep {
+    double *A, *B, *FA, *FB;  // the tile's arrays, shared by both steps' sweeps
+    double carry[4] = {0, 0, 0, 0}, power = 0;
+    Lanes lanes;
+  };
+  // The tile of particles I0 … I0 + n − 1: the characteristic variables a, b of the tile and two
+  // beyond each side; then, for each cell J, the a its right face receives, α_J = a_J + s_J (H_J/2 − c·Δt/2),
   // and the b its left face receives, β_J = b_J − s_J (H_J/2 − c·Δt/2), s_J the limited slopes;
   // then each particle's change. The end cells get slope 0 from zero-padded geometry (an inverse
   // gap of 0 beyond the ends makes both one-sided slopes 0, so every limiter returns 0), with no
@@ -217,70 +281,59 @@ struct Acoustic {
   //   a_I gains −ν_I (α_I − α_{I−1}),   b_I gains ν_I (β_{I+1} − β_I)
   // (σ = (a + b)/2, v = (b − a)/(2Z)). The ends: σ* = p at x = 0, so the a entering there is
   // 2p − β_1; v* = 0 at x = L, so the b entering there is α_N.
-  // In place: a tile overwrites its particles only after reading them, and hands the next tile
-  // the two old values it needs from before its start (carry). The state is then read and written
-  // once a step, 32 bytes a particle, which is what a step of a large bar costs.
   // prim: the slopes of σ and Zv instead of a and b (the comparison of the banner).
   template <Limiter L, bool prim, bool step>
-  FAST_INLINE double pass_any(const Job& j) const {
+  FAST_INLINE void tile(const Job& j, std::size_t I0, Sweep& w) const {
     const std::size_t N = x.size();
     const double p0 = j.p0, dt = j.dt;
-    constexpr std::size_t T = 512;
-    thread_local Vec ta, tb, fa, fb;
-    ta.resize(T + 4), tb.resize(T + 4), fa.resize(T + 2), fb.resize(T + 2);
     const double cdt = step ? c * dt : c;  // ν_I = cdt / H_I (the rates: Δt = 1)
-    double carry[4] = {0, 0, 0, 0}, power = 0;
-    Lanes lanes;
-    for (std::size_t I0 = 0; I0 < N; I0 += T) {
-      const std::size_t n = std::min(N, I0 + T) - I0;
-      // a, b at J = I0 − 2 … I0 + n + 1 (local m = J − I0 + 2), zero outside the bar: the
-      // entries inside in one contiguous loop, those before (carried, or beyond the end) and
-      // those beyond the other end set apart
-      double* __restrict A = ta.data();
-      double* __restrict B = tb.data();
-      std::size_t m0 = I0 >= 2 ? 0 : 2 - I0;
-      const std::size_t m1 = std::min(n + 4, N + 2 - I0);  // J in [0, N)
-      for (std::size_t m = 0; m < m0; ++m) A[m] = B[m] = 0;
-      if (step && I0 > 0) A[0] = carry[0], A[1] = carry[1], B[0] = carry[2], B[1] = carry[3], m0 = 2;
-      for (std::size_t m = m1; m < n + 4; ++m) A[m] = B[m] = 0;
-      const double* sg = j.sigma + (I0 + m0 - 2);
-      const double* vv = j.v + (I0 + m0 - 2);
-      for (std::size_t m = 0; m < m1 - m0; ++m) {
-        const double sj = sg[m], zv = Z * vv[m];
-        A[m0 + m] = prim ? sj : sj - zv, B[m0 + m] = prim ? zv : sj + zv;
-      }
-      carry[0] = A[n], carry[1] = A[n + 1], carry[2] = B[n], carry[3] = B[n + 1];  // J = I0 + n − 2, I0 + n − 1
-      // α, β at J = I0 − 1 … I0 + n (local k = J − I0 + 1)
-      double* FA = fa.data();
-      double* FB = fb.data();
-      const double* ih = &inv_H[I0];
-      cells<L, prim>(n + 2, A, B, &share_pad[I0], &share_pad[I0 + 1], ih, step ? cdt : 0, FA, FB);
-      // the characteristic variables of cell m (A, B hold σ and Zv when prim)
-      const auto a_of = [&](std::size_t m) { return prim ? A[m] - B[m] : A[m]; };
-      const auto b_of = [&](std::size_t m) { return prim ? A[m] + B[m] : B[m]; };
-      if (I0 == 0) {  // x = 0: σ* = p, b from the bar; step: cell 0's outflow implicit
-        const double nu0 = cdt * ih[1];
-        if (step) FB[1] = (b_of(2) + nu0 * FB[2]) / (1 + nu0);
-        FA[0] = 2 * p0 - FB[1];
-        if (step) FA[1] = (a_of(2) + nu0 * FA[0]) / (1 + nu0);
-        power = -p0 * (FB[1] - p0) / Z;  // v* = (β_1 − p)/Z
-      }
-      // x = L: v* = 0, a from the bar; step: cell N's outflow implicit. Cell N is local k = N − I0,
-      // in this tile's cells (k ≤ n + 1) in the last tile and, when the last tile holds cell N
-      // alone, in the one before, whose last particle reads that cell's β too.
-      if (const std::size_t kN = N - I0; kN <= n + 1) {
-        const double nuN = cdt * ih[kN];
-        const double aN = step ? (a_of(kN + 1) + nuN * FA[kN - 1]) / (1 + nuN) : FA[kN];
-        if (step) FA[kN] = aN, FB[kN] = (b_of(kN + 1) + nuN * aN) / (1 + nuN);
-        if (kN == n) FB[n + 1] = aN;  // the b entering at x = L
-      }
-      if (step)
-        advance(n, j.out_s + I0, j.out_v + I0, FA, FB, ih + 1, cdt, Z, lanes);
-      else
-        rates_of(n, FA, FB, ih + 1, cdt, 0.5 / Z, j.out_s + I0, j.out_v + I0);
+    double* carry = w.carry;
+    const std::size_t n = std::min(N, I0 + T) - I0;
+    // a, b at J = I0 − 2 … I0 + n + 1 (local m = J − I0 + 2), zero outside the bar: the
+    // entries inside in one contiguous loop, those before (carried, or beyond the end) and
+    // those beyond the other end set apart
+    double* __restrict A = w.A;
+    double* __restrict B = w.B;
+    std::size_t m0 = I0 >= 2 ? 0 : 2 - I0;
+    const std::size_t m1 = std::min(n + 4, N + 2 - I0);  // J in [0, N)
+    for (std::size_t m = 0; m < m0; ++m) A[m] = B[m] = 0;
+    if (step && I0 > 0) A[0] = carry[0], A[1] = carry[1], B[0] = carry[2], B[1] = carry[3], m0 = 2;
+    for (std::size_t m = m1; m < n + 4; ++m) A[m] = B[m] = 0;
+    const double* sg = j.sigma + (I0 + m0 - 2);
+    const double* vv = j.v + (I0 + m0 - 2);
+    for (std::size_t m = 0; m < m1 - m0; ++m) {
+      const double sj = sg[m], zv = Z * vv[m];
+      A[m0 + m] = prim ? sj : sj - zv, B[m0 + m] = prim ? zv : sj + zv;
     }
-    if (j.tally) *j.tally = lanes.tally(c * dt / (4 * E));
-    return power;
+    carry[0] = A[n], carry[1] = A[n + 1], carry[2] = B[n], carry[3] = B[n + 1];  // J = I0 + n − 2, I0 + n − 1
+    // α, β at J = I0 − 1 … I0 + n (local k = J − I0 + 1)
+    double* FA = w.FA;
+    double* FB = w.FB;
+    const double* ih = &inv_H[I0];
+    cells<L, prim>(n + 2, A, B, &share_pad[I0], &share_pad[I0 + 1], ih, step ? cdt : 0, FA, FB);
+    // the characteristic variables of cell m (A, B hold σ and Zv when prim)
+    const auto a_of = [&](std::size_t m) { return prim ? A[m] - B[m] : A[m]; };
+    const auto b_of = [&](std::size_t m) { return prim ? A[m] + B[m] : B[m]; };
+    if (I0 == 0) {  // x = 0: σ* = p, b from the bar; step: cell 0's outflow implicit
+      const double nu0 = cdt * ih[1];
+      if (step) FB[1] = (b_of(2) + nu0 * FB[2]) / (1 + nu0);
+      FA[0] = 2 * p0 - FB[1];
+      if (step) FA[1] = (a_of(2) + nu0 * FA[0]) / (1 + nu0);
+      w.power = -p0 * (FB[1] - p0) / Z;  // v* = (β_1 − p)/Z
+    }
+    // x = L: v* = 0, a from the bar; step: cell N's outflow implicit. Cell N is local k = N − I0,
+    // in this tile's cells (k ≤ n + 1) in the last tile and, when the last tile holds cell N
+    // alone, in the one before, whose last particle reads that cell's β too.
+    if (const std::size_t kN = N - I0; kN <= n + 1) {
+      const double nuN = cdt * ih[kN];
+      const double aN = step ? (a_of(kN + 1) + nuN * FA[kN - 1]) / (1 + nuN) : FA[kN];
+      if (step) FA[kN] = aN, FB[kN] = (b_of(kN + 1) + nuN * aN) / (1 + nuN);
+      if (kN == n) FB[n + 1] = aN;  // the b entering at x = L
+    }
+    if (step)
+      advance(n, j.out_s + I0, j.out_v + I0, FA, FB, ih + 1, cdt, Z, w.lanes);
+    else
+      rates_of(n, FA, FB, ih + 1, cdt, 0.5 / Z, j.out_s + I0, j.out_v + I0);
   }
 
   // The loops of a tile that read several arrays and write others, as functions of their own:
@@ -304,7 +357,7 @@ struct Acoustic {
       const double am = (A[k + 1] - A[k]) * left, ap = (A[k + 2] - A[k + 1]) * right;
       const double bm = (B[k + 1] - B[k]) * left, bp = (B[k + 2] - B[k + 1]) * right;
       const double f = 1 - shift * ih[k];  // (1 − ν)
-      const double da = slope<L>(am, ap, (am + ap) * 0.5) * f, db = slope<L>(bm, bp, (bm + bp) * 0.5) * f;
+      const double da = slope<L>(am, ap) * f, db = slope<L>(bm, bp) * f;
       if (prim) {
         FA[k] = (A[k + 1] + da) - (B[k + 1] + db);
         FB[k] = (A[k + 1] - da) + (B[k + 1] - db);
@@ -315,20 +368,6 @@ struct Acoustic {
     }
   }
 
-  // The step's tally, in W lanes of a fixed-width inner loop, so that the loop vectorizes (a
-  // single running sum is a chain the compiler may not reorder): the energy change and max |σ|,
-  // the latter as magnitude bits (fast.hpp: an integer max keeps a nan and vectorizes).
-  static constexpr std::size_t W = 8;
-  struct Lanes {
-    double e[W] = {};
-    std::uint64_t m[W] = {};
-    Tally tally(double scale) const {
-      double de = 0;
-      std::uint64_t big = 0;
-      for (std::size_t l = 0; l < W; ++l) de += e[l], big = std::max(big, m[l]);
-      return {scale * de, fast::from_magnitude_bits(big)};
-    }
-  };
   // Each particle q = 0 … n − 1 (α at q, q + 1; β at q + 1, q + 2) advanced in place, with
   // k = ν_I: a gains k·da, b gains k·db. Its energy ½ H (ρv² + σ²/E) = H (a² + b²)/(4E) changes by
   // H·k·da (2a + k·da)/(4E) + the same in b, and H·k = c·Δt: lanes.e sums da(2a + k·da) +

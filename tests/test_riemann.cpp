@@ -172,6 +172,71 @@ TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme w
   }
 }
 
+TEST_CASE("riemann's two steps in one sweep (step2) are two steps: the same bits, each step's work and tally, and sigma between them at the watched particles") {
+  // 7: one tile; 512: one full tile; 513 and 1025: a last tile of one particle (the fixed end's
+  // cell alone); 1300: three tiles. The second step runs one tile behind the first, so any
+  // value it read too early or too late would change a bit somewhere.
+  std::mt19937 gen(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const std::size_t N : {std::size_t(7), std::size_t(512), std::size_t(513), std::size_t(1025), std::size_t(1300)})
+    for (const char* L : {"minmod", "vanleer", "mc", "superbee", "none"})
+      for (bool prim : {false, true}) {
+        const double rho = 7800, E = 227e9, dt = 0.4 * (0.1 / (N - 1)) / std::sqrt(E / rho);
+        riemann::Acoustic S(sph::jittered_layout(0, 0.1, N, 0.4, 9), rho, E, riemann::limiter_named(L),
+                            [](double t) { return -1e9 * std::sin(1e6 * t); });
+        S.primitive = prim;
+        Vec v(N), s(N);
+        for (std::size_t I = 0; I < N; ++I) s[I] = 1e8 * (std::sin(50 * S.x[I]) + u(gen)), v[I] = 20 * u(gen);
+        Vec v2 = v, s2 = s;
+        const double t = 2e-6;
+        double work[2] = {0, 0}, w0 = 0, w1 = 0;
+        riemann::Acoustic::Tally T[2], T0, T1;
+        riemann::Acoustic::Watch watch{3, {0, N / 2, N - 1}};
+        S.step2(t, dt, v2, s2, work, T, watch);
+        S.step(t, dt, v, s, &w0, &T0);
+        const double between[3] = {s[0], s[N / 2], s[N - 1]};
+        S.step(t + dt, dt, v, s, &w1, &T1);
+        CAPTURE(N); CAPTURE(std::string(L)); CAPTURE(prim);
+        bool same = true;
+        for (std::size_t I = 0; I < N; ++I) same = same && v[I] == v2[I] && s[I] == s2[I];
+        CHECK(same);
+        CHECK(work[0] == w0);
+        CHECK(work[1] == w1);
+        CHECK(w1 != 0);  // p is not 0 at the second half step: its work must have been taken
+        CHECK(T[0].energy_change == T0.energy_change);
+        CHECK(T[1].energy_change == T1.energy_change);
+        CHECK(T[0].sigma_max == T0.sigma_max);
+        CHECK(T[1].sigma_max == T1.sigma_max);
+        for (int k = 0; k < 3; ++k) CHECK(watch.sigma[k] == between[k]);
+      }
+}
+
+TEST_CASE("bar::run with riemann takes two steps a sweep where it can, with the results of one step at a time") {
+  // A snapshot at every level leaves no level between two steps unobserved, so that run takes one
+  // step at a time; without snapshots it takes two a sweep. An odd number of steps ends on one.
+  for (const double jitter : {0.0, 0.3}) {
+    bar::Config cfg;
+    cfg.method = "riemann", cfg.modes = 0, cfg.n = 201, cfg.layout.jitter = jitter, cfg.layout.seed = 3;
+    const bar::System S(cfg);
+    const std::size_t steps = 333;
+    const bar::Result two = bar::run(S, steps);
+    bar::Config every = cfg;
+    for (std::size_t n = 1; n <= steps; ++n) every.snapshots.push_back(double(n) * two.dt);
+    const bar::Result one = bar::run(bar::System(every), steps);
+    CAPTURE(jitter);
+    REQUIRE(one.snapshots.size() == steps);
+    REQUIRE(two.steps == steps);
+    REQUIRE(one.steps == steps);
+    CHECK(two.sigma == one.sigma);  // the probe at every level, the levels between two steps among them
+    CHECK(two.t == one.t);
+    CHECK(two.max_bar == one.max_bar);
+    CHECK(two.energy_end == one.energy_end);
+    CHECK(two.work == one.work);
+    CHECK(two.least_step == one.least_step);
+    CHECK(two.snapshots.empty());
+  }
+}
+
 TEST_CASE("riemann, first order (no reconstruction), one step from any state with c dt <= H in every cell: the energy gains at most the work done") {
   // Each variable's update is a convex combination of its own and its upwind neighbour's values
   // (weights 1 − ν_I and ν_I), so by Jensen the energy can only fall, but for what enters
