@@ -140,12 +140,12 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     R.blowup_time = t;
     return false;
   };
-  // between: the level between step2's two steps, whose σ_1 and σ at the probe come from the pass
-  // (v_, sigma_ are then the state two steps on, and no branch that reads them runs).
-  const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_,
-                         const riemann::Acoustic::Watch* between = nullptr) {
-    const double s_0 = between ? between->sigma[0] : sigma_[0], s_i = between ? between->sigma[1] : sigma_[i],
-                 s_i1 = between ? between->sigma[2] : sigma_[i + 1];
+  // between: a level between the steps of one riemann sweep, whose σ_1 and σ at the probe's two
+  // particles come from the sweep (v_, sigma_ are then the state at the sweep's end, and no
+  // branch that reads them runs).
+  const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_, const double* between = nullptr) {
+    const double s_0 = between ? between[0] : sigma_[0], s_i = between ? between[1] : sigma_[i],
+                 s_i1 = between ? between[2] : sigma_[i + 1];
     for (Snapshot& s : pending) {  // leapfrog's v^n, now that v^{n+1/2} is here
       for (std::size_t I = 0; I < N; ++I) s.v[I] = (s.v[I] + v_[I]) / 2;
       R.snapshots.push_back(std::move(s));
@@ -210,32 +210,33 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     return true;
   };
   if (S.upwind) {  // riemann: its own one-pass steps, each level after its step
-    // Two steps a pass (riemann.hpp, step2: the same bits, the state read once) wherever the level
-    // between them reads only σ_1 and σ at the probe's two particles, which the pass watches:
-    // no viscous kick between the steps, no snapshot at that level, and not the last level.
-    riemann::Acoustic::Tally T[2];
-    riemann::Acoustic::Watch between{3, {0, i, i + 1}};
-    const auto took = [&](const riemann::Acoustic::Tally& t, double work) {  // what the next level reads of a step
+    // Up to four steps a sweep (riemann.hpp, steps: the same bits, the state read once) wherever
+    // the levels between them read only σ_1 and σ at the probe's two particles, which the sweep
+    // watches: no viscous kick between the steps, no snapshot at those levels, not the last level.
+    using riemann::Acoustic;
+    Acoustic::Watch between{3, {0, i, i + 1}};
+    const auto took = [&](const Acoustic::Tally& t, double work) {  // what the next level reads of a step
       S.sigma_max = t.sigma_max;
       rk_change = t.energy_change;
       step_work += work;
     };
-    for (std::size_t n = 0; level(n, double(n) * S.dt, v, sigma) && n < steps; ++n) {
-      const bool two = n + 2 <= steps && S.viscous.empty() &&
-                       std::find(snap_steps.begin(), snap_steps.end(), n + 1) == snap_steps.end();
-      if (two) {
-        double work[2] = {0, 0};
-        S.upwind->step2(double(n) * S.dt, S.dt, v, sigma, work, T, between);
-        took(T[0], work[0]);
+    bool going = true;
+    for (std::size_t n = 0; going && level(n, double(n) * S.dt, v, sigma) && n < steps; ++n) {
+      std::size_t K = 1;
+      while (S.viscous.empty() && K < Acoustic::most_steps && n + K < steps &&
+             std::find(snap_steps.begin(), snap_steps.end(), n + K) == snap_steps.end())
+        ++K;
+      double start[Acoustic::most_steps], work[Acoustic::most_steps] = {};
+      for (std::size_t k = 0; k < K; ++k) start[k] = double(n + k) * S.dt;
+      Acoustic::Tally T[Acoustic::most_steps];
+      S.upwind->steps(start, S.dt, K, v, sigma, work, T, between);
+      if (!S.viscous.empty()) S.viscous_kick(S.dt, v);  // (K = 1)
+      for (std::size_t k = 0; going && k + 1 < K; ++k) {
+        took(T[k], work[k]);
         ++n;
-        if (!level(n, double(n) * S.dt, v, sigma, &between)) break;
-        took(T[1], work[1]);
-      } else {
-        double work = 0;
-        S.upwind->step(double(n) * S.dt, S.dt, v, sigma, &work, &T[0]);
-        if (!S.viscous.empty()) S.viscous_kick(S.dt, v);
-        took(T[0], work);
+        going = level(n, double(n) * S.dt, v, sigma, between.sigma[k]);
       }
+      took(T[K - 1], work[K - 1]);
     }
   } else {
     sph::march(cfg.integrator, S.fields(), 0, S.dt, steps, v, sigma, level);

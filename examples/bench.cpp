@@ -8,7 +8,11 @@
 // of Eq. 10 reads 5 particles), c·Δt/Δx = 0.3, leapfrog, mirror ends (bar::Boundary::ghost).
 //   1. The march, in ns per particle-step, at each --sizes n over --work / n steps, at least
 //      --min-steps (the same steps for every variant; at the largest n the minimum gives more
-//      particle-steps than --work, so that what a run pays once does not swamp the few steps):
+//      particle-steps than --work, so that what a run pays once does not swamp the few steps).
+//      What a run of bar::run pays once is the first touch of its state and scratch (about
+//      20 ns a particle here: the kernel zeroes each fresh page) and its first and last energy;
+//      1000 steps at 10⁶ particles (--work 1e9) make that a few per cent, a steady state, where
+//      200 (2e8) left cspm-run 0.1–0.15 ns a particle-step above its rate:
 //        fused      — the baseline: a hand-written leapfrog in its staggered form (one kick and one
 //                     drift a step, the two half kicks between drifts done as one), σ and v in
 //                     arrays with two ghost cells at each end where the mirror values are written
@@ -313,7 +317,7 @@ int main(int argc, char** argv) {
     long repeats = 5;                                      // timings per measurement (median)
     std::vector<double> sizes = {1e3, 1e4, 1e5, 1e6, 1e7};  // particles of the march [-]
     std::vector<double> whole_sizes = {1e4, 1e6, 1e7};     // particles of the whole-program runs [-]
-    double work = 2e8;                                     // particle-steps per size and variant [-]
+    double work = 1e9;                                     // particle-steps per size and variant [-] (see the banner)
     long min_steps = 200;                                  // at least this many steps per size [-]
     double long_s = 30;                                    // a whole-program run longer than this [s]: timed once
     std::string program;                                   // the figure program (default: beside bench)
@@ -385,7 +389,7 @@ int main(int argc, char** argv) {
     constexpr double variants = 7;
     double march_memory = 0, child_memory = 0, timings = 0;
     for (std::size_t n : ns) {
-      const double riemann = with_riemann ? 3 : 0;  // (riemann: about three times the others a particle-step)
+      const double riemann = with_riemann ? 3 : 0;  // (riemann: up to three times the others a particle-step)
       estimate.particle_steps += (variants + riemann) * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
       march_memory += (176 + riemann * 16) * double(n), timings += (variants + (with_riemann ? 1 : 0)) * double(repeats);
       estimate.rows += variants;

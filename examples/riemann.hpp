@@ -69,17 +69,18 @@ inline Limiter limiter_named(const std::string& s) {
 }
 
 // The limiters, as compile-time choices (the per-particle loop below is instantiated for each),
-// written with min and max only, which the vector units do in a few instructions:
-//   minmod(a, b) = max(min(0, max(a, b)), min(a, b)), the median of a, b and 0 (the smaller in
-//   size when the signs agree, else 0); and mc's minmod of three, minmod(c, 2a, 2b) with
-//   c = (a + b)/2, as 2 minmod(c/2, minmod(a, b)): the same number (a minmod of three is a minmod
-//   of a minmod, and doubling is exact) for fewer operations. Either never returns −0.
-inline double minmod(double a, double b) { return std::max(std::min(0.0, std::max(a, b)), std::min(a, b)); }
+// written with min and max only, which the vector units do in one instruction each:
+//   minmod(a, b) = max(0, min(a, b)) + min(0, max(a, b)) (the smaller in size when the signs
+//   agree, else 0), and minmod of three likewise.
+inline double minmod(double a, double b) { return std::max(0.0, std::min(a, b)) + std::min(0.0, std::max(a, b)); }
+inline double minmod(double a, double b, double c) {
+  return std::max(0.0, std::min(a, std::min(b, c))) + std::min(0.0, std::max(a, std::max(b, c)));
+}
 template <Limiter L>
-inline double slope(double sm, double sp) {
+inline double slope(double sm, double sp, double central) {
   if constexpr (L == Limiter::minmod) return minmod(sm, sp);
   if constexpr (L == Limiter::vanleer) return sm * sp > 0 ? 2 * sm * sp / (sm + sp) : 0.0;
-  if constexpr (L == Limiter::mc) return 2 * minmod((sm + sp) * 0.25, minmod(sm, sp));
+  if constexpr (L == Limiter::mc) return minmod(central, 2 * sm, 2 * sp);
   if constexpr (L == Limiter::superbee)  // the larger in size of minmod(2s⁻, s⁺) and minmod(s⁻, 2s⁺)
     return std::max(0.0, std::max(std::min(2 * sm, sp), std::min(sm, 2 * sp))) +
            std::min(0.0, std::min(std::max(2 * sm, sp), std::max(sm, 2 * sp)));
@@ -131,7 +132,7 @@ struct Acoustic {
   // if one is not finite).
   struct Tally {
     double energy_change = 0, sigma_max = 0;
-    double power = 0;  // −σ*_0 v*_0 at the half step: the power of p at x = 0 (step2's second step)
+    double power = 0;  // −σ*_0 v*_0 at the half step: the power of p at x = 0
   };
 
   // One step from t to t + Δt, in one pass, in place (the MUSCL–Hancock form of Godunov's method;
@@ -155,19 +156,25 @@ struct Acoustic {
     if (tally) *tally = T;
   }
 
-  // σ at chosen particles between the two steps of step2 (bar::run: x = 0 and the probe's two).
+  // Several steps in one sweep of the state (at most most_steps; see pass): the same bits as
+  // that many calls of step, for a fraction of the memory traffic. Step k starts at t[k] (the
+  // caller's clock: t[k] = t[0] + k·Δt in floating point is not (n + k)·Δt); work[k] and tally[k]
+  // are step k's; between, σ at the watched particles at each level between the steps (bar::run:
+  // x = 0 and the probe's two particles), between.sigma[k] after step k.
+  static constexpr std::size_t most_steps = 4;
   struct Watch {
-    std::size_t count = 0, at[4] = {};
-    double sigma[4] = {};
+    std::size_t count = 0, at[3] = {};
+    double sigma[most_steps - 1][3] = {};
   };
-  // Two steps, t → t + 2Δt, in one sweep of the state (the second a tile behind the first: see
-  // pass): the same bits as step(t, …) then step(t + Δt, …), for half the memory traffic.
-  // work[k] and tally[k] are step k's; watch receives σ at its particles after the first step.
-  void step2(double t, double dt, Vec& v, Vec& sigma, double work[2], Tally tally[2], Watch& watch) const {
-    const Job second{p(t + 3 * dt / 2), dt, v.data(), sigma.data(), v.data(), sigma.data(), &tally[1]};
-    const Job first{p(t + dt / 2), dt, v.data(), sigma.data(), v.data(), sigma.data(), &tally[0], &second, &watch};
-    work[0] += dt * dispatch<true>(first);
-    work[1] += dt * tally[1].power;
+  void steps(const double t[], double dt, std::size_t K, Vec& v, Vec& sigma, double work[], Tally tally[],
+             Watch& between) const {
+    if (K == 0 || K > most_steps) throw std::invalid_argument("riemann: steps takes 1 to 4 steps a sweep");
+    Job jobs[most_steps];
+    for (std::size_t k = K; k-- > 0;)  // each job hands on to the next
+      jobs[k] = {p(t[k] + dt / 2), dt, v.data(), sigma.data(), v.data(), sigma.data(), &tally[k],
+                 k + 1 < K ? &jobs[k + 1] : nullptr, &between};
+    dispatch<true>(jobs[0]);
+    for (std::size_t k = 0; k < K; ++k) work[k] += dt * tally[k].power;
   }
 
   // The energy ½ Σ H (ρv² + σ²/E) [J per unit area].
@@ -207,8 +214,8 @@ struct Acoustic {
     const double *v, *sigma;
     double *out_v, *out_s;
     Tally* tally;
-    const Job* then = nullptr;  // two steps: the second (step2)
-    Watch* watch = nullptr;     // two steps: σ to read between them
+    const Job* then = nullptr;  // several steps (see steps): the next
+    Watch* watch = nullptr;     // several steps: σ to read between them
   };
   // The pass for this limiter and these variables; returns −σ*_0 v*_0.
   template <bool step>
@@ -229,44 +236,46 @@ struct Acoustic {
   // compiler vectorizes them). In place: a tile overwrites its particles only after reading them,
   // and hands the next tile the two old values it needs from before its start (carry). The state
   // is then read and written once a step, 32 bytes a particle.
-  // Two steps (j.then, see step2): a tile's second step needs its first-step values and two
-  // beyond each side, so it runs one tile behind the first step, while the tile is still in the
-  // cache, with a carry of its own: the state crosses the memory bus once for two steps. Each
-  // tile does exactly the arithmetic of a single step, in the same order: the same bits as two
-  // calls of step.
+  // Several steps (j.then, see steps): a tile's step k needs the values of step k − 1 on the
+  // tile and two beyond each side, so step k runs k tiles behind the first, while those tiles
+  // are still in the cache, each step with a carry of its own: the state crosses the memory bus
+  // once for all of them. Each tile does exactly the arithmetic of a single step, in the same
+  // order: the same bits as that many calls of step.
   // Unlike fast.hpp's march, the pass has no 256-bit twin for large bars: it is bound by its
-  // arithmetic (the limiters), which 512-bit vectors do in half the instructions, and with two
-  // steps a sweep its traffic is half the march's (docs/findings.md, finding 9, what it costs).
+  // arithmetic (the limiters), which 512-bit vectors do in half the instructions, and with
+  // several steps a sweep it moves a fraction of the march's bytes (docs/findings.md, finding 9).
   template <Limiter L, bool prim, bool step>
   double pass(const Job& j) const {
-    const std::size_t N = x.size();
+    const std::size_t N = x.size(), last = (N - 1) / T * T;  // the last tile's start
     thread_local Vec ta, tb, fa, fb;  // a tile's a, b and α, β (see tile)
     ta.resize(T + 4), tb.resize(T + 4), fa.resize(T + 2), fb.resize(T + 2);
-    Sweep first{ta.data(), tb.data(), fa.data(), fb.data(), {0, 0, 0, 0}, 0, {}}, second = first;
-    if (!j.then) {
-      for (std::size_t I0 = 0; I0 < N; I0 += T) tile<L, prim, step>(j, I0, first);
-    } else {
-      for (std::size_t I0 = 0; I0 < N; I0 += T) {
-        tile<L, prim, step>(j, I0, first);
-        for (std::size_t k = 0; k < j.watch->count; ++k)  // σ between the steps, where watched
-          if (const std::size_t I = j.watch->at[k]; I >= I0 && I < I0 + T) j.watch->sigma[k] = j.out_s[I];
-        if (I0 >= T) tile<L, prim, step>(*j.then, I0 - T, second);
+    const Job* jobs[most_steps] = {&j};
+    std::size_t K = 1;
+    while (jobs[K - 1]->then && K < most_steps) jobs[K] = jobs[K - 1]->then, ++K;
+    Sweep sweeps[most_steps];
+    for (Sweep& w : sweeps) w = {ta.data(), tb.data(), fa.data(), fb.data(), {0, 0, 0, 0}, 0, {}};
+    for (std::size_t front = 0; front <= last + (K - 1) * T; front += T)
+      for (std::size_t k = 0; k < K; ++k) {  // step k on the tile k tiles behind the front
+        if (front < k * T || front - k * T > last) continue;
+        const std::size_t I0 = front - k * T;
+        tile<L, prim, step>(*jobs[k], I0, sweeps[k]);
+        if (k + 1 < K)  // σ at the level after step k, where watched
+          for (std::size_t w = 0; w < j.watch->count; ++w)
+            if (const std::size_t I = j.watch->at[w]; I >= I0 && I < I0 + T) j.watch->sigma[k][w] = j.out_s[I];
       }
-      tile<L, prim, step>(*j.then, (N - 1) / T * T, second);
-      if (j.then->tally) {
-        *j.then->tally = second.lanes.tally(c * j.then->dt / (4 * E));
-        j.then->tally->power = second.power;
+    for (std::size_t k = 0; k < K; ++k)
+      if (jobs[k]->tally) {
+        *jobs[k]->tally = sweeps[k].lanes.tally(c * jobs[k]->dt / (4 * E));
+        jobs[k]->tally->power = sweeps[k].power;
       }
-    }
-    if (j.tally) *j.tally = first.lanes.tally(c * j.dt / (4 * E));
-    return first.power;
+    return sweeps[0].power;
   }
 
   // What a pass hands from one tile to the next: the carry, the power at x = 0 (from tile 0)
   // and the tally's lanes; and the tile's scratch arrays.
   static constexpr std::size_t T = 512;  // particles a tile
   struct Sweep {
-    double *A, *B, *FA, *FB;  // the tile's arrays, shared by both steps' sweeps
+    double *A, *B, *FA, *FB;  // the tile's arrays, shared by every step's sweep
     double carry[4] = {0, 0, 0, 0}, power = 0;
     Lanes lanes;
   };
@@ -330,10 +339,13 @@ struct Acoustic {
       if (step) FA[kN] = aN, FB[kN] = (b_of(kN + 1) + nuN * aN) / (1 + nuN);
       if (kN == n) FB[n + 1] = aN;  // the b entering at x = L
     }
-    if (step)
-      advance(n, j.out_s + I0, j.out_v + I0, FA, FB, ih + 1, cdt, Z, w.lanes);
-    else
+    if (step) {  // (the lanes copied to a local: the compiler then knows no store to σ or v changes them)
+      Lanes lanes = w.lanes;
+      advance(n, j.out_s + I0, j.out_v + I0, FA, FB, ih + 1, cdt, Z, lanes);
+      w.lanes = lanes;
+    } else {
       rates_of(n, FA, FB, ih + 1, cdt, 0.5 / Z, j.out_s + I0, j.out_v + I0);
+    }
   }
 
   // The loops of a tile that read several arrays and write others, as functions of their own:
@@ -357,7 +369,7 @@ struct Acoustic {
       const double am = (A[k + 1] - A[k]) * left, ap = (A[k + 2] - A[k + 1]) * right;
       const double bm = (B[k + 1] - B[k]) * left, bp = (B[k + 2] - B[k + 1]) * right;
       const double f = 1 - shift * ih[k];  // (1 − ν)
-      const double da = slope<L>(am, ap) * f, db = slope<L>(bm, bp) * f;
+      const double da = slope<L>(am, ap, (am + ap) * 0.5) * f, db = slope<L>(bm, bp, (bm + bp) * 0.5) * f;
       if (prim) {
         FA[k] = (A[k + 1] + da) - (B[k + 1] + db);
         FB[k] = (A[k + 1] - da) + (B[k + 1] - db);

@@ -172,48 +172,55 @@ TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme w
   }
 }
 
-TEST_CASE("riemann's two steps in one sweep (step2) are two steps: the same bits, each step's work and tally, and sigma between them at the watched particles") {
+TEST_CASE("riemann's several steps in one sweep (steps) are single steps: the same bits, each step's work and tally, and sigma between them at the watched particles") {
   // 7: one tile; 512: one full tile; 513 and 1025: a last tile of one particle (the fixed end's
-  // cell alone); 1300: three tiles. The second step runs one tile behind the first, so any
-  // value it read too early or too late would change a bit somewhere.
+  // cell alone); 1300 and 2100: three and five tiles. Step k runs k tiles behind the first, so
+  // any value it read too early or too late would change a bit somewhere.
   std::mt19937 gen(23);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (const std::size_t N : {std::size_t(7), std::size_t(512), std::size_t(513), std::size_t(1025), std::size_t(1300)})
+  using riemann::Acoustic;
+  for (const std::size_t N : {std::size_t(7), std::size_t(512), std::size_t(513), std::size_t(1025), std::size_t(1300), std::size_t(2100)})
     for (const char* L : {"minmod", "vanleer", "mc", "superbee", "none"})
-      for (bool prim : {false, true}) {
-        const double rho = 7800, E = 227e9, dt = 0.4 * (0.1 / (N - 1)) / std::sqrt(E / rho);
-        riemann::Acoustic S(sph::jittered_layout(0, 0.1, N, 0.4, 9), rho, E, riemann::limiter_named(L),
-                            [](double t) { return -1e9 * std::sin(1e6 * t); });
-        S.primitive = prim;
-        Vec v(N), s(N);
-        for (std::size_t I = 0; I < N; ++I) s[I] = 1e8 * (std::sin(50 * S.x[I]) + u(gen)), v[I] = 20 * u(gen);
-        Vec v2 = v, s2 = s;
-        const double t = 2e-6;
-        double work[2] = {0, 0}, w0 = 0, w1 = 0;
-        riemann::Acoustic::Tally T[2], T0, T1;
-        riemann::Acoustic::Watch watch{3, {0, N / 2, N - 1}};
-        S.step2(t, dt, v2, s2, work, T, watch);
-        S.step(t, dt, v, s, &w0, &T0);
-        const double between[3] = {s[0], s[N / 2], s[N - 1]};
-        S.step(t + dt, dt, v, s, &w1, &T1);
-        CAPTURE(N); CAPTURE(std::string(L)); CAPTURE(prim);
-        bool same = true;
-        for (std::size_t I = 0; I < N; ++I) same = same && v[I] == v2[I] && s[I] == s2[I];
-        CHECK(same);
-        CHECK(work[0] == w0);
-        CHECK(work[1] == w1);
-        CHECK(w1 != 0);  // p is not 0 at the second half step: its work must have been taken
-        CHECK(T[0].energy_change == T0.energy_change);
-        CHECK(T[1].energy_change == T1.energy_change);
-        CHECK(T[0].sigma_max == T0.sigma_max);
-        CHECK(T[1].sigma_max == T1.sigma_max);
-        for (int k = 0; k < 3; ++k) CHECK(watch.sigma[k] == between[k]);
-      }
+      for (bool prim : {false, true})
+        for (std::size_t K = 1; K <= Acoustic::most_steps; ++K) {
+          const double rho = 7800, E = 227e9, dt = 0.4 * (0.1 / (N - 1)) / std::sqrt(E / rho);
+          Acoustic S(sph::jittered_layout(0, 0.1, N, 0.4, 9), rho, E, riemann::limiter_named(L),
+                     [](double t) { return -1e9 * std::sin(1e6 * t); });
+          S.primitive = prim;
+          Vec v(N), s(N);
+          for (std::size_t I = 0; I < N; ++I) s[I] = 1e8 * (std::sin(50 * S.x[I]) + u(gen)), v[I] = 20 * u(gen);
+          Vec v2 = v, s2 = s;
+          const double t = 2e-6;
+          double work[Acoustic::most_steps] = {};
+          Acoustic::Tally T[Acoustic::most_steps];
+          Acoustic::Watch watch{3, {0, N / 2, N - 1}};
+          const double start[] = {t, t + dt, t + 2 * dt, t + 3 * dt};
+          S.steps(start, dt, K, v2, s2, work, T, watch);
+          CAPTURE(N); CAPTURE(std::string(L)); CAPTURE(prim); CAPTURE(K);
+          for (std::size_t k = 0; k < K; ++k) {
+            double w = 0;
+            Acoustic::Tally one;
+            S.step(start[k], dt, v, s, &w, &one);
+            CAPTURE(k);
+            CHECK(work[k] == w);
+            CHECK(w != 0);  // p is not 0 at these half steps: its work must have been taken
+            CHECK(T[k].energy_change == one.energy_change);
+            CHECK(T[k].sigma_max == one.sigma_max);
+            if (k + 1 < K) {
+              CHECK(watch.sigma[k][0] == s[0]);
+              CHECK(watch.sigma[k][1] == s[N / 2]);
+              CHECK(watch.sigma[k][2] == s[N - 1]);
+            }
+          }
+          bool same = true;
+          for (std::size_t I = 0; I < N; ++I) same = same && v[I] == v2[I] && s[I] == s2[I];
+          CHECK(same);
+        }
 }
 
-TEST_CASE("bar::run with riemann takes two steps a sweep where it can, with the results of one step at a time") {
+TEST_CASE("bar::run with riemann takes several steps a sweep where it can, with the results of one step at a time") {
   // A snapshot at every level leaves no level between two steps unobserved, so that run takes one
-  // step at a time; without snapshots it takes two a sweep. An odd number of steps ends on one.
+  // step at a time; without snapshots it takes four a sweep, and 333 steps end on a sweep of one.
   for (const double jitter : {0.0, 0.3}) {
     bar::Config cfg;
     cfg.method = "riemann", cfg.modes = 0, cfg.n = 201, cfg.layout.jitter = jitter, cfg.layout.seed = 3;
