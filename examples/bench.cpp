@@ -12,7 +12,10 @@
 //      What a run of bar::run pays once is the first touch of its state and scratch (about
 //      20 ns a particle here: the kernel zeroes each fresh page) and its first and last energy;
 //      1000 steps at 10⁶ particles (--work 1e9) make that a few per cent, a steady state, where
-//      200 (2e8) left cspm-run 0.1–0.15 ns a particle-step above its rate:
+//      200 (2e8) left cspm-run 0.1–0.15 ns a particle-step above its rate. At 10⁷ a run pays
+//      about 50 ns a particle once (240 MB of fresh pages): the minimum, 500 steps, leaves
+//      cspm-run about 0.15 ns (20 %) above the march, where 200 left 0.3 ns (cspm-run 1.45
+//      times fused while the march alone was 0.99 times):
 //        fused      — the baseline: a hand-written leapfrog in its staggered form (one kick and one
 //                     drift a step, the two half kicks between drifts done as one), σ and v in
 //                     arrays with two ghost cells at each end where the mirror values are written
@@ -318,7 +321,7 @@ int main(int argc, char** argv) {
     std::vector<double> sizes = {1e3, 1e4, 1e5, 1e6, 1e7};  // particles of the march [-]
     std::vector<double> whole_sizes = {1e4, 1e6, 1e7};     // particles of the whole-program runs [-]
     double work = 1e9;                                     // particle-steps per size and variant [-] (see the banner)
-    long min_steps = 200;                                  // at least this many steps per size [-]
+    long min_steps = 500;                                  // at least this many steps per size [-]
     double long_s = 30;                                    // a whole-program run longer than this [s]: timed once
     std::string program;                                   // the figure program (default: beside bench)
     bool quick = false;
