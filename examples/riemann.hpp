@@ -169,6 +169,7 @@ struct Acoustic {
   void steps(const double t[], double dt, std::size_t K, Vec& v, Vec& sigma, double work[], Tally tally[],
              Watch& between) const {
     if (K == 0 || K > most_steps) throw std::invalid_argument("riemann: steps takes 1 to 4 steps a sweep");
+    if (between.count > 3) throw std::invalid_argument("riemann: steps watches at most 3 particles");
     Job jobs[most_steps];
     for (std::size_t k = K; k-- > 0;)  // each job hands on to the next
       jobs[k] = {p(t[k] + dt / 2), dt, v.data(), sigma.data(), v.data(), sigma.data(), &tally[k],

@@ -241,6 +241,31 @@ TEST_CASE("bar::run with riemann takes several steps a sweep where it can, with 
     CHECK(two.work == one.work);
     CHECK(two.least_step == one.least_step);
     CHECK(two.snapshots.empty());
+    // Snapshots at a few levels (the sweeps must stop short of each): the bar there, as single
+    // steps of the scheme itself make it (a reference that no rule of bar::run's can change).
+    bar::Config few = cfg;
+    for (std::size_t n : {5, 6, 101}) few.snapshots.push_back(double(n) * two.dt);
+    const bar::Result some = bar::run(bar::System(few), steps);
+    REQUIRE(some.snapshots.size() == 3);
+    Vec v(cfg.n, 0), s(cfg.n, 0);
+    std::size_t k = 0;
+    for (std::size_t n = 1; n <= 101; ++n) {
+      S.upwind->step(double(n - 1) * two.dt, two.dt, v, s);
+      if (n != 5 && n != 6 && n != 101) continue;
+      CAPTURE(n);
+      CHECK(some.snapshots[k].sigma == s);
+      CHECK(some.snapshots[k].v == v);
+      ++k;
+    }
+    CHECK(some.sigma == one.sigma);
+    // With viscosity each step is followed by its kick, so every sweep is of one step: the same
+    // run with a snapshot at every level (one step at a time whatever the rule) gives the same bits.
+    bar::Config viscous = cfg, viscous_every = every;
+    viscous.viscosity = viscous_every.viscosity = 0.5;
+    const bar::Result vis = bar::run(bar::System(viscous), steps), vis_one = bar::run(bar::System(viscous_every), steps);
+    REQUIRE(vis.steps == steps);
+    CHECK(vis.sigma == vis_one.sigma);
+    CHECK(vis.energy_end == vis_one.energy_end);
   }
 }
 
