@@ -140,19 +140,18 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     R.blowup_time = t;
     return false;
   };
-  // between: a level between the steps of one riemann sweep, whose σ_1 and σ at the probe's two
-  // particles come from the sweep (v_, sigma_ are then the state at the sweep's end, and no
-  // branch that reads them runs).
+  // between: a level between the steps of one riemann sweep, whose σ at the probe's two particles
+  // comes from the sweep (v_, sigma_ are then the state at the sweep's end, and no branch that
+  // reads them runs; max |σ| is the step's tally, σ_1 included).
   const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_, const double* between = nullptr) {
-    const double s_0 = between ? between[0] : sigma_[0], s_i = between ? between[1] : sigma_[i],
-                 s_i1 = between ? between[2] : sigma_[i + 1];
+    const double s_i = between ? between[0] : sigma_[i], s_i1 = between ? between[1] : sigma_[i + 1];
     for (Snapshot& s : pending) {  // leapfrog's v^n, now that v^{n+1/2} is here
       for (std::size_t I = 0; I < N; ++I) s.v[I] = (s.v[I] + v_[I]) / 2;
       R.snapshots.push_back(std::move(s));
     }
     pending.clear();
     // max |σ|: the drift that made this level found it while writing σ (no pass of its own), bar σ_1 = p(t)
-    double largest = std::max(S.sigma_max, std::abs(s_0));
+    double largest = between ? S.sigma_max : std::max(S.sigma_max, std::abs(sigma_[0]));
     if (!between && (n == 0 || S.sigma_max != S.sigma_max)) largest = fast::max_abs(sigma_);
     bool grown = !(largest <= limit);  // nan: grown
     // Forward Euler multiplies each mode's energy by 1 + (ωΔt)² a step: at a small Δt it can stay
@@ -211,10 +210,10 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
   };
   if (S.upwind) {  // riemann: its own one-pass steps, each level after its step
     // Up to four steps a sweep (riemann.hpp, steps: the same bits, the state read once) wherever
-    // the levels between them read only σ_1 and σ at the probe's two particles, which the sweep
-    // watches: no viscous kick between the steps, no snapshot at those levels, not the last level.
+    // the levels between them read only σ at the probe's two particles, which the sweep watches,
+    // and the tallies: no viscous kick between the steps, no snapshot at those levels, not the last.
     using riemann::Acoustic;
-    Acoustic::Watch between{3, {0, i, i + 1}};
+    Acoustic::Watch between{2, {i, i + 1}};
     const auto took = [&](const Acoustic::Tally& t, double work) {  // what the next level reads of a step
       S.sigma_max = t.sigma_max;
       rk_change = t.energy_change;

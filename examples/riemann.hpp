@@ -160,7 +160,7 @@ struct Acoustic {
   // that many calls of step, for a fraction of the memory traffic. Step k starts at t[k] (the
   // caller's clock: t[k] = t[0] + k·Δt in floating point is not (n + k)·Δt); work[k] and tally[k]
   // are step k's; between, σ at the watched particles at each level between the steps (bar::run:
-  // x = 0 and the probe's two particles), between.sigma[k] after step k.
+  // the probe's two particles), between.sigma[k] after step k.
   static constexpr std::size_t most_steps = 4;
   struct Watch {
     std::size_t count = 0, at[3] = {};
