@@ -20,8 +20,22 @@ MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
 CXX      ?= g++
 NATIVE   := $(if $(PORTABLE),,$(shell $(CXX) -march=native -x c++ -fsyntax-only /dev/null 2>/dev/null && echo -march=native))
 # No -g by default: debug information is a third of the compile time here; for gdb,
-# make clean && make CXXFLAGS="-O0 -g" TEST_OPT= (the tests at -O0 too).
+# make clean && make CXXFLAGS="-O0 -g" (a CXXFLAGS of yours applies to every file).
 CXXFLAGS ?= -O3 $(NATIVE)
+# With the default CXXFLAGS, two kinds of file are compiled at a lower level (after CXXFLAGS:
+# the last -O wins), for they are compiled far more often than their own code runs long:
+#   the test files at -O0 (TEST_OPT): what they time or march is in the objects below, at -O3;
+#   -O0 takes a fifth less to compile than -O1, and the suite about 1.5 s more to run;
+#   the programs' own files at -O1 (PROGRAM_OPT): they read options, call the library and write
+#   files, and their loops run in sph.o and the shared objects; a third less to compile, the same
+#   run times. Not bench (it times loops of its own: its baselines) nor stability (its eigenvalue
+#   solver, eigen.hpp, runs in its object: a third slower at -O1).
+# Every result is the same bits at any level (no -ffast-math: no reordering at any level).
+ifeq ($(origin CXXFLAGS),file)
+TEST_OPT    ?= -O0
+PROGRAM_OPT ?= -O1
+endif
+HOT_PROGRAMS := examples/bench examples/stability
 WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
 FLAGS     = $(WARN) $(CXXFLAGS)
 # Each compile also writes which headers it read (-MMD -MP, into FILE.d beside its output), and
@@ -45,7 +59,7 @@ sph.o: sph.cpp
 # large blocks on huge pages (pages.cpp).
 SHARED   := examples/common.o examples/methods.o examples/fast.o examples/bar.o
 examples/%.o: examples/%.cpp
-	$(CXX) $(FLAGS) $(DEP) -I. -c $< -o $@
+	$(CXX) $(FLAGS) $(if $(filter $(SHARED) examples/pages.o $(HOT_PROGRAMS:=.o),$@),,$(PROGRAM_OPT)) $(DEP) -I. -c $< -o $@
 
 # A program is its own object linked with the shared ones: an edit of shared code recompiles that
 # code and relinks the programs, and recompiles only the programs that include what was edited.
@@ -59,11 +73,7 @@ examples/%: examples/%.o sph.o examples/pages.o $(SHARED)
 doctest:
 	@scripts/need-doctest
 
-# The test files at -O1 (TEST_OPT, after CXXFLAGS: the last -O wins): they are compiled far more
-# often than they run long, and the code they time or march is in the objects above, built with
-# CXXFLAGS. -O1 takes a third less to compile and the suite a second more to run; every result is
-# the same bits (no -ffast-math: no reordering at any level). make TEST_OPT= keeps CXXFLAGS' level.
-TEST_OPT ?= -O1
+# The test files at TEST_OPT (above).
 tests/%.o: tests/%.cpp | doctest
 	$(CXX) $(FLAGS) $(TEST_OPT) $(DEP) -I. -c $< -o $@
 
