@@ -5,8 +5,9 @@
 // Estimates of Figs. 2–3 at the particles, with h = h_ratio · Δx shrinking with Δx:
 //   Fig. 2, u = 100 sin x on [0, π]:  Eq. 6 (sph), Eq. 10 (cspm), the summation-by-parts operator
 //                                     (sbp, methods::sbp_dx: no mirrors, no virtual points), the one
-//                                     exact for quadratics (sbp2, at its own h = 2.5 Δx), MSPH,
-//                                     Eq. 10 with virtual points;
+//                                     exact for quadratics (sbp2, at its own h = 2.5 Δx; and
+//                                     sbp2_uncapped, without the cap on its third moments, whose
+//                                     largest error jumps: finding 8), MSPH, Eq. 10 with virtual points;
 //   Fig. 3, u = (x − 0.5)⁴ on [0, 1]: Eq. 11 (sph), Eq. 12 with |∂w/∂x| (cspm, the paper's) and
 //                                     with w (cspm_kernel), MSPH, Eq. 12 with virtual points.
 // Two regions are reported apart: "ends" (the two end particles) and "interior" (particles
@@ -107,6 +108,11 @@ std::vector<Estimate> estimates() {
   };
   const auto cspm_abs = [](const sph::Particles& P) { return sph::cspm_dxx(P, sph::Weight::absgrad); };
   const auto cspm_ker = [](const sph::Particles& P) { return sph::cspm_dxx(P, sph::Weight::kernel); };
+  const auto sbp2_uncapped = [](const sph::Particles& P) {  // sbp2 without step 2b: the tail it cuts
+    methods::Weights2 mu;
+    mu.cap = 0;
+    return methods::sbp2(P, mu).D;
+  };
   const auto msph_x = [](const sph::Particles& P) { return sph::msph_dx_dxx(P).first; };
   const auto msph_xx = [](const sph::Particles& P) { return sph::msph_dx_dxx(P).second; };
   return {
@@ -114,6 +120,7 @@ std::vector<Estimate> estimates() {
       {"fig2", "cspm", plain(u2, sph::cspm_dx), u2_x},
       {"fig2", "sbp", plain(u2, methods::sbp_dx), u2_x},
       {"fig2", "sbp2", plain(u2, methods::sbp2_dx), u2_x, true},
+      {"fig2", "sbp2_uncapped", plain(u2, sbp2_uncapped), u2_x, true},
       {"fig2", "msph", plain(u2, msph_x), u2_x},
       {"fig2", "cspm_virtual", virt(u2, sph::cspm_dx), u2_x},
       {"fig3", "sph", plain(u3, sph::sph_dxx), u3_xx},

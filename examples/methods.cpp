@@ -15,20 +15,27 @@ namespace methods {
 namespace {
 
 // Factors a symmetric positive definite band matrix K of size M, half bandwidth w, stored
-// K(i, i − k) at band[i·(w + 1) + k], in place: K = G·diag(d)·Gᵀ, G unit lower triangular; O(M w²).
-// Throws when a pivot is not positive. band_back then solves K y = r in place, O(M w) a time.
-void band_factor(Vec& band, std::size_t M, std::size_t w) {
+// K(i, i − k) at K[i·(w + 1) + k], into band (K itself, or a copy made row by row as the factor
+// reaches it): K = G·diag(d)·Gᵀ, G unit lower triangular; O(M w²). Throws when a pivot is not
+// positive. band_back then solves K y = r in place, O(M w) a time. (The sums run from the far
+// end of the band to the near one, so that a row waits for the value just computed only at its
+// last term: the rows' additions overlap, 1.6 to 1.8 times as fast as the other order here.)
+void band_factor(Vec& band, std::size_t M, std::size_t w, const Vec* K = nullptr) {
   const std::size_t W = w + 1;
+  if (K && band.capacity() < K->size()) band.reserve(K->size() + K->size() / 4);
+  if (K) band.resize(K->size());  // (each row copied below, before it is read)
+  Vec e(W);  // e[m] = G(i, l) d_l, l = i − m
   for (std::size_t i = 0; i < M; ++i) {
     double* Gi = &band[i * W];  // Gi[k] = G(i, i − k)
+    if (K) std::copy(K->begin() + long(i * W), K->begin() + long(i * W + W), Gi);
     for (std::size_t k = std::min(w, i); k >= 1; --k) {  // G(i, j), j = i − k, left to right
       const double* Gj = &band[(i - k) * W];
       double s = Gi[k];
-      for (std::size_t m = k + 1; m <= std::min(w, i); ++m) s -= Gi[m] * band[(i - m) * W] * Gj[m - k];  // l = i − m: G(i,l) d_l G(j,l)
-      Gi[k] = s / Gj[0];
+      for (std::size_t m = std::min(w, i); m > k; --m) s -= e[m] * Gj[m - k];  // G(i,l) d_l G(j,l)
+      Gi[k] = s / Gj[0], e[k] = Gi[k] * band[(i - k) * W];
     }
     double d = Gi[0];
-    for (std::size_t k = 1; k <= std::min(w, i); ++k) d -= Gi[k] * Gi[k] * band[(i - k) * W];
+    for (std::size_t k = std::min(w, i); k >= 1; --k) d -= Gi[k] * Gi[k] * band[(i - k) * W];
     if (!(d > 0)) throw std::invalid_argument("the correction's least-squares system is singular at unknown " + std::to_string(i));
     Gi[0] = d;
   }
@@ -36,17 +43,19 @@ void band_factor(Vec& band, std::size_t M, std::size_t w) {
 void band_back(const Vec& band, std::size_t M, std::size_t w, Vec& r) {
   const std::size_t W = w + 1;
   for (std::size_t i = 0; i < M; ++i)  // G z = r, then y = G⁻ᵀ (z / d)
-    for (std::size_t k = 1; k <= std::min(w, i); ++k) r[i] -= band[i * W + k] * r[i - k];
+    for (std::size_t k = std::min(w, i); k >= 1; --k) r[i] -= band[i * W + k] * r[i - k];
   for (std::size_t i = M; i-- > 0;) {
     r[i] /= band[i * W];
-    for (std::size_t k = 1; k <= w && i + k < M; ++k) r[i] -= band[(i + k) * W + k] * r[i + k];
+    for (std::size_t k = std::min(w, M - 1 - i); k >= 1; --k) r[i] -= band[(i + k) * W + k] * r[i + k];
   }
 }
+
+constexpr int cap_passes = 3;  // step 2b's solves at most (Weights2::cap)
 
 // Step 2 on the particles P alone: the pair values S_KJ (K < J < last[K], the neighbours to the
 // right), put(K, J, S_KJ) called for each. sbp_build calls it on the whole layout or on blocks.
 template <class Put>
-void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put& put) {
+void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx_layout, const Put& put) {
   const std::size_t N = P.size(), reach = degree == 2 ? 3 : 1;
   std::vector<std::size_t> last(N);
   std::size_t b = 1;  // neighbours on one side
@@ -81,6 +90,28 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put
     gg.resize(k);
   };
   const double a_min = degree == 2 ? 1e-3 * P.h * P.K.w(0, P.h) : 1e-300;
+  // μ_k R_Ik² for k = k0 … 3, R_Ik = Σ_J S_IJ (d/Δx_I)^k − target (the cubic one times the row's
+  // factor of step 2b, 1 until then)
+  Vec cubic_factor(N, 1);
+  const auto row_terms = [&](std::size_t I, int k0, const auto& term) {
+    for (int k = k0; k < 4; ++k) {
+      if (!(weight[k] > 0)) continue;
+      g.clear();
+      double c = k == 1 ? 1 : 0;
+      const std::size_t lo = I + 1 > b + 1 ? I - b : 0, hi = last[I];
+      for (std::size_t J = lo; J < hi; ++J) {
+        if (J == I || (J < I && last[J] <= I)) continue;  // not a neighbour
+        const double r = (P.x[J] - P.x[I]) / P.dx[I], m = k == 1 ? r : k == 2 ? r * r : r * r * r;
+        const double sign = J > I ? 1 : -1;  // S_IJ = ±(pair)
+        const std::size_t from = g.size();
+        const double p = J > I ? pair_value(I, J, g) : pair_value(J, I, g);
+        for (std::size_t q = from; q < g.size(); ++q) g[q].second *= sign * m;
+        c -= sign * m * p;
+      }
+      compact(g);
+      term(g, c, k == 3 ? weight[k] * cubic_factor[I] : weight[k]);
+    }
+  };
   // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective.
   const auto terms = [&](const auto& term) {
     for (std::size_t K = 0; K + 1 < N; ++K)  // Σ (S_KJ − S⁰_KJ)² / a_KJ, over every pair
@@ -95,24 +126,7 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put
         term(g, s0 - p, 1 / std::max(a, J <= K + reach ? a_min : 1e-300));
         if (mu.size > 0) term(g, -p, mu.size);
       }
-    for (std::size_t I = 0; I < N; ++I)  // μ_k R_Ik², R_Ik = Σ_J S_IJ (d/Δx_I)^k − target
-      for (int k = 1; k < 4; ++k) {
-        if (!(weight[k] > 0)) continue;
-        g.clear();
-        double c = k == 1 ? 1 : 0;
-        const std::size_t lo = I + 1 > b + 1 ? I - b : 0, hi = last[I];
-        for (std::size_t J = lo; J < hi; ++J) {
-          if (J == I || (J < I && last[J] <= I)) continue;  // not a neighbour
-          const double r = (P.x[J] - P.x[I]) / P.dx[I], m = k == 1 ? r : k == 2 ? r * r : r * r * r;
-          const double sign = J > I ? 1 : -1;  // S_IJ = ±(pair)
-          const std::size_t from = g.size();
-          const double p = J > I ? pair_value(I, J, g) : pair_value(J, I, g);
-          for (std::size_t q = from; q < g.size(); ++q) g[q].second *= sign * m;
-          c -= sign * m * p;
-        }
-        compact(g);
-        term(g, c, weight[k]);
-      }
+    for (std::size_t I = 0; I < N; ++I) row_terms(I, 1, term);
   };
   // sbp2's constraints, one per gap (x_I, x_{I+1}): G_I = Σ_{K ≤ I < J} S_KJ (x_J − x_K)² = 0,
   // with S_{I,I+1} = ½ − Σ z: Σ_{z crossing I} z ((x_J − x_K)² − d²) = −½ d², d = x_{I+1} − x_I.
@@ -138,14 +152,21 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put
   };
   terms([&](const auto& gg, double, double) { widen(gg); });
   constraints([&](std::size_t, const auto& gg, double) { widen(gg); });
-  Vec band(Z * (w + 1), 0), rhs(Z, 0), z(Z, 0);
-  const auto add = [&](const auto& gg, double c, double omega) {
+  // (the two band arrays are reused from block to block by each thread: a block's are a few MB,
+  // and fresh ones cost about as much in page faults, on this machine, as factoring them)
+  thread_local Vec band, unfactored;
+  const std::size_t size = Z * (w + 1);
+  if (band.capacity() < size) band.reserve(size + size / 4);  // (room for the blocks to come)
+  band.assign(size, 0), unfactored.clear();
+  Vec rhs(Z, 0), z(Z, 0);
+  const auto add_to = [&](Vec& normal, const auto& gg, double c, double omega) {
     for (const auto& e : gg) {
       rhs[e.first] += omega * c * e.second;
       for (const auto& f : gg)
-        if (f.first <= e.first) band[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
+        if (f.first <= e.first) normal[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
     }
   };
+  const auto add = [&](const auto& gg, double c, double omega) { add_to(band, gg, c, omega); };
   terms(add);
   // The constraints by the method of multipliers (augmented Lagrangian): the objective plus
   // ω Σ (G_I − target)², whose minimum misses the constraints by O(1/ω), is solved again with the
@@ -153,7 +174,6 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put
   // round-off; the banded factors are made once and each pass is one back-substitution.
   const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;
   constraints([&](std::size_t, const auto& gg, double c) { add(gg, c, omega); });
-  if (Z > 0) band_factor(band, Z, w);
   std::vector<std::size_t> row_start = {0}, col;  // the constraints, kept as rows (index, coefficient)
   Vec coef, target;
   constraints([&](std::size_t, const auto& gg, double c) {
@@ -161,26 +181,68 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, const Put
     row_start.push_back(col.size()), target.push_back(c);
   });
   Vec lambda(target.size(), 0);
-  int passes = 0;
-  Vec best;  // the pass that missed the constraints least (the last may be a little worse)
-  double best_miss = INFINITY;
-  for (double before = INFINITY; Z > 0;) {
-    z = rhs;
-    for (std::size_t I = 0; I < target.size(); ++I)
-      for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) z[col[q]] -= lambda[I] * coef[q];
-    band_back(band, Z, w, z);
-    double miss = 0;
-    for (std::size_t I = 0; I < target.size(); ++I) {
-      double G = -target[I];
-      for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) G += coef[q] * z[col[q]];
-      lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
+  // z from the normal matrix (band, or unfactored when kept) and rhs, the multipliers kept; a pass
+  // of step 2b stops short of round-off (it only needs the third moments)
+  const auto factor = [&]() {
+    if (Z > 0) band_factor(band, Z, w, unfactored.empty() ? nullptr : &unfactored);
+  };
+  bool held = false;  // the last iterate() went to round-off
+  const auto iterate = [&](bool last) {
+    held = last;
+    if (Z == 0) return;
+    int passes = 0;
+    Vec best;  // the pass that missed the constraints least (the last may be a little worse)
+    double best_miss = INFINITY;
+    for (double before = INFINITY;;) {
+      z = rhs;
+      for (std::size_t I = 0; I < target.size(); ++I)
+        for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) z[col[q]] -= lambda[I] * coef[q];
+      band_back(band, Z, w, z);
+      double miss = 0;
+      for (std::size_t I = 0; I < target.size(); ++I) {
+        double G = -target[I];
+        for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) G += coef[q] * z[col[q]];
+        lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
+      }
+      if (miss < best_miss) best_miss = miss, best = z;
+      // held, at the rounding floor (~10⁻¹⁴), or no longer falling; at most 500 passes
+      if (!(miss > (last ? 1e-15 : 1e-9) && miss < 0.9 * before) || ++passes == 500) break;
+      before = miss;
     }
-    if (miss < best_miss) best_miss = miss, best = z;
-    // held, at the rounding floor (~10⁻¹⁴), or no longer falling; at most 500 passes
-    if (!(miss > 1e-15 && miss < 0.9 * before) || ++passes == 500) break;
-    before = miss;
+    if (!best.empty()) z = best;
+  };
+  const bool capped = degree == 2 && mu.cap > 0 && weight[3] > 0;
+  if (capped) unfactored.swap(band);  // (factored into band, row by row)
+  factor();
+  iterate(!capped);
+  // 2b. (sbp2) The tail of the cubic moments cut (see Weights2::cap): a row I at least a support
+  //     from both ends whose m3_I = Σ_J D_IJ (x_J − x_I)³ exceeds cap·Δx² in size has its cubic
+  //     weight multiplied by (|m3_I| / (cap·Δx²))² (at most 100 in all), and the problem is solved
+  //     again (the terms added to the normal matrix kept unfactored, the multipliers kept).
+  const std::size_t from = std::size_t(std::ceil(P.support() / dx_layout - 1e-9));
+  for (int pass = 0; capped && pass < cap_passes; ++pass) {
+    Vec H(N, 0), C3(N, 0);  // Σ_J S_IJ d and Σ_J S_IJ d³ from the pairs
+    for (std::size_t K = 0; K + 1 < N; ++K)
+      for (std::size_t J = K + 1; J < last[K]; ++J) {
+        g.clear();
+        double p = pair_value(K, J, g);
+        for (const auto& e : g) p += e.second * z[e.first];
+        const double d = P.x[J] - P.x[K];
+        H[K] += p * d, H[J] += p * d, C3[K] += p * d * d * d, C3[J] += p * d * d * d;
+      }
+    bool changed = false;
+    for (std::size_t I = from; I + from < N; ++I) {
+      const double m3 = std::abs(C3[I] / H[I]) / (mu.cap * dx_layout * dx_layout);
+      if (!(m3 > 1) || cubic_factor[I] >= 100) continue;
+      const double before = cubic_factor[I];
+      cubic_factor[I] = std::min(100.0, before * m3 * m3), changed = true;
+      row_terms(I, 3, [&](const auto& gg, double c, double omega) { add_to(unfactored, gg, c, omega * (1 - before / cubic_factor[I])); });
+    }
+    if (!changed) break;
+    factor();
+    iterate(pass + 1 == cap_passes);
   }
-  if (!best.empty()) z = best;
+  if (!held) iterate(true);  // the same factors: the constraints to round-off
   for (std::size_t K = 0; K + 1 < N; ++K)
     for (std::size_t J = K + 1; J < last[K]; ++J) {
       g.clear();
@@ -239,16 +301,17 @@ SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_
   //    ill-conditioned), and the band matrix is a block's, not the layout's (memory O(block)).
   //    sbp2's constraints G = 0 at a seam mix two solves, so they are met again there (below).
   const std::size_t margin = std::max<std::size_t>(256, 64 * b);
+  const double dx_layout = sph::mean_spacing(P.x);  // (a block's own would cap differently)
   const auto put = [&](std::size_t K, std::size_t J, double s) { D.at(K, J) = s, D.at(J, K) = -s; };
   try {  // (band_factor's error, said for this operator)
   if (N / 2 <= core + margin) {
-    sbp_pairs(P, mu, degree, put);
+    sbp_pairs(P, mu, degree, dx_layout, put);
   } else {  // the blocks on every core: each writes the pairs of its own core, no two the same
     parallel_for((N + core - 1) / core, [&](std::size_t k) {
       const std::size_t c0 = k * core, c1 = std::min(N, c0 + core);
       const std::size_t e0 = c0 > margin ? c0 - margin : 0, e1 = std::min(N, c1 + margin);
       const sph::Particles block(Vec(P.x.begin() + long(e0), P.x.begin() + long(e1)), P.h, P.K);
-      sbp_pairs(block, mu, degree, [&](std::size_t K, std::size_t J, double s) {
+      sbp_pairs(block, mu, degree, dx_layout, [&](std::size_t K, std::size_t J, double s) {
         if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
       });
     });

@@ -169,6 +169,8 @@ double spectral_radius(const std::function<void(const Vec& in, Vec& out)>& A, st
 //      is left is an unconstrained least-squares problem with a banded, well-conditioned
 //      normal matrix (band_factor in methods.cpp, O(N b⁴) for b neighbours on one side), so the
 //      coefficients keep their digits at any N;
+//   2b. (sbp2 only) the rare rows with a large third moment reweighed and the problem solved again
+//      (Weights2::cap, below);
 //   3. what rounding leaves in the row sums is cleared gap by gap: row I sums to F_I − F_{I−1},
 //      where F_I = Σ_{K ≤ I < J} S_KJ is the flux across the gap (x_I, x_{I+1}) and must be ½;
 //      each F_I is summed locally and ½ − F_I added to S_{I,I+1} (subtracted from S_{I+1,I}),
@@ -200,9 +202,9 @@ struct SBP {
   Vec H;            // the diagonal norm, H_I > 0 (≈ Δx_I)
 };
 // The weights μ_1, μ_2, μ_3 of step 2 (all zero: the row sums alone, the first construction),
-// and μ_0 of sbp2's Σ S_IJ² (below; sbp has none).
+// μ_0 of sbp2's Σ S_IJ², and sbp2's cap on the third moments (below; sbp has neither).
 struct Weights {
-  double cell = 1e4, quadratic = 10, cubic = 10, size = 0;
+  double cell = 1e4, quadratic = 10, cubic = 10, size = 0, cap = 0;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -235,8 +237,22 @@ struct Weights {
 // smallest stable c·Δt/Δx of the bar fell to 0.16 at jitter 0.45, h/Δx = 2.5. A support of
 // about five spacings (h/Δx = 2.5 with the cubic spline) leaves the freedom this needs; at the
 // smallest h the stable c·Δt/Δx drops (docs/findings.md, finding 8, has the sweep).
+//   c. The tail of the third moments cut (cap, step 2b in methods.cpp). A row's error on a smooth u is
+//      u‴(x_I) m3_I / 6 + O(Δx³), m3_I = Σ_J D_IJ (x_J − x_I)³; the weighed cubic term keeps the
+//      typical |m3_I| small (median 0.3 Δx² at jitter 0.45) but not the rare one (4 to 7 Δx² in a
+//      few rows of 10⁴), and the largest error of a layout is that rare row's: an extreme value,
+//      whose order from one N to the next jumped between 1.1 and 3.1. So every row at least a
+//      support from both ends whose |m3_I| exceeds cap·Δx² (Δx the mean spacing) has its cubic
+//      weight multiplied by (|m3_I| / (cap·Δx²))², at most 100 in all, and the problem is solved
+//      again: three solves at most, after which no interior row exceeds the cap by more than 5 %
+//      (tested) and the largest error falls at order 2 level by level (finding 8). cap = 1.5
+//      reweighs 0.07 % of the interior rows at jitter 0.3, 3.6 % at 0.45, 5.7 % at 0.49 (n = 321,
+//      24 seeds) and none on the uniform or graded layout (their largest |m3_I|: 0.28 and 0.06 Δx²);
+//      the smallest H and the stable step do not move (the rows near the ends, where H is
+//      smallest, are not reweighed). It costs about 1.5 times the build (the factors made again;
+//      the normal matrix kept unfactored for that, a few MB a thread). cap = 0 leaves it out.
 struct Weights2 : Weights {
-  Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10; }
+  Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10, cap = 1.5; }
 };
 // The smoothing length the programs use for sbp2 where a study compares methods: a support of
 // five mean spacings for a kernel of support 2h (h/Δx = 2.5: the cubic spline, Wendland C2), six

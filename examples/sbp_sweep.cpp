@@ -29,6 +29,7 @@
 //                  method, kernel and layout uniform|jittered|graded; h_min, h_max: H_I/dx_I; l1 inf:
 //                  the run grew; bounded_20, refused: 1 or 0; a refused row's numbers are nan)
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -36,6 +37,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include "bar.hpp"
 #include "common.hpp"
@@ -125,6 +128,7 @@ int main(int argc, char** argv) {
     long seeds = 24;              // seeds 1..seeds of each jitter > 0
     double h_ratio = 0;           // h/Δx; 0: sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio
     bool no_graded = false, quick = false, progress = false;
+    double time_build = 0;        // > 0: only time the operator's build at this many particles
     std::string output = "out/sbp_sweep.csv";
     std::vector<std::string> kernels;
     for (const sph::Kernel* K : sph::kernels()) kernels.push_back(K->name);
@@ -144,8 +148,34 @@ int main(int argc, char** argv) {
     cli.real("--h-ratio", h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");
     cli.flag("--quick", quick, "a small sweep of a few seconds: n = 101, seeds 2, jitter 0,0.3,0.45 (flags given win)");
     cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+    cli.real("--time-build", time_build, 0, 1e7,
+             "N > 0: only time the build of the method (not both) at N particles on the first jitter, seed 1, "
+             "the kernel's own h, three times (the median, and the process's peak memory a particle)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
+    if (time_build > 0) {  // what a long bar costs to set up (docs/speed.md: make bench runs it)
+      if (method == "both" || kernel == "all") cli.error("--time-build times one --method (sbp or sbp2) with one --kernel");
+      if (time_build < 11) cli.error("--time-build expects 0 or at least 11 particles, got '" + ex::fmt(time_build, 6) + "'");
+      const sph::Kernel& K = sph::kernel_named(kernel);
+      const std::size_t N = std::size_t(time_build);
+      const sph::Vec x = jitters[0] > 0 ? sph::jittered_layout(0, 1, N, jitters[0], 1) : sph::uniform_layout(0, 1, N);
+      const double ratio = h_ratio > 0 ? h_ratio : method == "sbp2" ? methods::sbp2_h_ratio(K) : 1.2;
+      const sph::Particles P(x, ratio * sph::mean_spacing(x), K);
+      std::vector<double> seconds;
+      for (int k = 0; k < 3; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const methods::SBP S = method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);
+        seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      std::sort(seconds.begin(), seconds.end());
+      rusage use{};
+      getrusage(RUSAGE_SELF, &use);
+      std::printf("%s, kernel %s, h = %g dx, %zu particles, jitter %g (seed 1): built in %.2f s (median of 3, on %zu threads); "
+                  "peak memory %.0f B a particle (the process: the layout, the particles and the operator)\n",
+                  method.c_str(), K.name, ratio, N, jitters[0], seconds[1], ex::worker_threads(),
+                  double(use.ru_maxrss) * 1024 / double(N));
+      return;
+    }
     for (double j : jitters)
       if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
     if (h_ratio != 0 && h_ratio < 0.5)

@@ -191,6 +191,41 @@ TEST_CASE("sbp2: no light particle, H_I >= 0.6 dx_I over jitter 0 to 0.49, 24 se
   CHECK(lightest >= 0.6);
 }
 
+// The third moment m3_I = Σ_J D_IJ (x_J − x_I)³ of row I, in mean spacings squared: row I's error
+// on a smooth u is u‴(x_I) m3_I / 6 + O(Δx³).
+double third_moment(const sph::Operator& D, const Vec& x, std::size_t I) {
+  const double dx = sph::mean_spacing(x);
+  double m3 = 0;
+  for (std::size_t k = 0; k < D.width; ++k) {
+    const double d = (x[D.first[I] + k] - x[I]) / dx;
+    m3 += D.c[I * D.width + k] * d * d * d;
+  }
+  return m3 * dx;  // Σ D_IJ (d Δx)³ / Δx²
+}
+
+TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, where the uncapped operator reaches twice that") {
+  // Weights2::cap = 1.5: the rows a support or more from both ends are reweighed until none exceeds
+  // 1.5 Δx² by more than a few per cent (three solves; methods.hpp, step 2b). The control, the same
+  // construction without the cap (cap = 0), has rows above 3 Δx² on the same layouts: the long
+  // tail that set the largest error (docs/findings.md, finding 8). The end rows are not capped.
+  for (double jitter : {0.3, 0.45, 0.49}) {
+    double capped = 0, free = 0;
+    for (unsigned seed = 1; seed <= 24; ++seed) {
+      const Vec x = sph::jittered_layout(0, pi, 321, jitter, seed);
+      const sph::Particles P(x, h_for(sph::cubic, x));
+      methods::Weights2 uncapped;
+      uncapped.cap = 0;
+      const sph::Operator D = methods::sbp2_dx(P), D0 = methods::sbp2(P, uncapped).D;
+      for (std::size_t I = 5; I + 5 < x.size(); ++I)
+        capped = std::max(capped, std::abs(third_moment(D, x, I))), free = std::max(free, std::abs(third_moment(D0, x, I)));
+    }
+    CAPTURE(jitter);
+    MESSAGE("largest interior |m3| / dx^2: " << capped << " with the cap, " << free << " without");
+    CHECK(capped <= 1.5 * 1.05);
+    if (jitter >= 0.45) CHECK(free >= 3);
+  }
+}
+
 TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bounded over 20 transits") {
   const double E = 227e9, rho = 7800, L = 0.1;
   for (const sph::Kernel* K : sph::kernels())
@@ -267,7 +302,7 @@ TEST_CASE("sbp2 on Fig. 2's 100 sin x over 24 seeds: order 2.0 +- 0.25 at every 
         CHECK(std::abs(helpers::order(rms, k) - 2) <= 0.25);
         // (from N = 81 to 161, 24 draws hold too few rows for the percentile: 2.37 on seeds 201–224)
         CHECK(std::abs(helpers::order(p99, k) - 2) <= (k == 1 ? 0.4 : 0.25));
-        if (jitter == 0.3 && first != 201) CHECK(std::abs(helpers::order(inner, k) - 2) <= 0.25);
+        CHECK(std::abs(helpers::order(inner, k) - 2) <= 0.25);
       }
       CHECK(std::abs(std::log2(inner.front() / inner.back()) / 3 - 2) <= 0.25);
     }
