@@ -248,9 +248,12 @@ struct Weights {
 //      (tested) and the largest error falls at order 2 level by level (finding 8). cap = 1.5
 //      reweighs 0.07 % of the interior rows at jitter 0.3, 3.6 % at 0.45, 5.7 % at 0.49 (n = 321,
 //      24 seeds) and none on the uniform or graded layout (their largest |m3_I|: 0.28 and 0.06 Δx²);
-//      the smallest H and the stable step do not move (the rows near the ends, where H is
+//      the smallest H and the stable step hardly move (the rows near the ends, where H is
 //      smallest, are not reweighed). It costs about 1.5 times the build (the factors made again;
 //      the normal matrix kept unfactored for that, a few MB a thread). cap = 0 leaves it out.
+//      (cap = 1, the three-point central difference's own third moment, also steadies the quintic
+//      at jitter 0.3, whose tail stays below 1.5, but raises the bar's smooth-pulse error on some
+//      layouts: finding 8.)
 struct Weights2 : Weights {
   Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10, cap = 1.5; }
 };
