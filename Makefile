@@ -73,9 +73,16 @@ examples/%: examples/%.o sph.o examples/pages.o $(SHARED)
 doctest:
 	@scripts/need-doctest
 
-# The test files at TEST_OPT (above).
-tests/%.o: tests/%.cpp | doctest
+# The test files at TEST_OPT (above), each reading the standard headers from one precompiled
+# header first (tests/std.hpp, with g++ only: clang takes a g++ .gch for an error). Not main.cpp:
+# it compiles doctest's own code, and parses little else.
+PCH := $(if $(shell $(CXX) --version 2>/dev/null | grep -q -i clang || echo g++),tests/std.hpp.gch)
+tests/std.hpp.gch: tests/std.hpp
+	$(CXX) $(FLAGS) $(TEST_OPT) -x c++-header $< -o $@
+tests/main.o: tests/main.cpp | doctest
 	$(CXX) $(FLAGS) $(TEST_OPT) $(DEP) -I. -c $< -o $@
+tests/%.o: tests/%.cpp $(PCH) | doctest
+	$(CXX) $(FLAGS) $(TEST_OPT) $(if $(PCH),-include tests/std.hpp) $(DEP) -I. -c $< -o $@
 
 tests/run_tests: $(TEST_OBJ) sph.o $(SHARED)
 	$(CXX) $(FLAGS) $^ -o $@
@@ -118,7 +125,7 @@ sanitize: | doctest
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o examples/*.o $(TEST_OBJ) tests/run_tests $(EXAMPLES) *.d examples/*.d tests/*.d
+	rm -f sph.o examples/*.o $(TEST_OBJ) tests/run_tests tests/std.hpp.gch $(EXAMPLES) *.d examples/*.d tests/*.d
 	rm -rf out build-san plots
 
 -include $(wildcard *.d examples/*.d tests/*.d)
