@@ -50,7 +50,7 @@ void band_back(const Vec& band, std::size_t M, std::size_t w, Vec& r) {
   }
 }
 
-constexpr int cap_passes = 3;  // step 2b's solves at most (Weights2::cap)
+constexpr int cap_passes = 3;  // step 2b's solves after the first, at most (Weights2::cap)
 
 // Step 2 on the particles P alone: the pair values S_KJ (K < J < last[K], the neighbours to the
 // right), put(K, J, S_KJ) called for each. sbp_build calls it on the whole layout or on blocks.
@@ -216,9 +216,12 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
   factor();
   iterate(!capped);
   // 2b. (sbp2) The tail of the cubic moments cut (see Weights2::cap): a row I at least a support
-  //     from both ends whose m3_I = Σ_J D_IJ (x_J − x_I)³ exceeds cap·Δx² in size has its cubic
-  //     weight multiplied by (|m3_I| / (cap·Δx²))² (at most 100 in all), and the problem is solved
-  //     again (the terms added to the normal matrix kept unfactored, the multipliers kept).
+  //     from both ends (by index, as convergence's interior) whose m3_I = Σ_J D_IJ (x_J − x_I)³
+  //     exceeds cap·Δx² in size has its cubic weight multiplied by (|m3_I| / (cap·Δx²))² (at most
+  //     100 in all), and the problem is solved again, up to cap_passes more times (the terms added
+  //     to the normal matrix kept unfactored, the multipliers kept). Δx is the whole layout's mean
+  //     spacing, in every block: blocks that capped differently, by even 10⁻⁴, would leave a seam
+  //     the repair below cannot make exact.
   const std::size_t from = std::size_t(std::ceil(P.support() / dx_layout - 1e-9));
   for (int pass = 0; capped && pass < cap_passes; ++pass) {
     Vec H(N, 0), C3(N, 0);  // Σ_J S_IJ d and Σ_J S_IJ d³ from the pairs
@@ -232,10 +235,10 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
       }
     bool changed = false;
     for (std::size_t I = from; I + from < N; ++I) {
-      const double m3 = std::abs(C3[I] / H[I]) / (mu.cap * dx_layout * dx_layout);
-      if (!(m3 > 1) || cubic_factor[I] >= 100) continue;
+      const double over = std::abs(C3[I] / H[I]) / (mu.cap * dx_layout * dx_layout);  // |m3_I| / (cap·Δx²)
+      if (!(over > 1) || cubic_factor[I] >= 100) continue;
       const double before = cubic_factor[I];
-      cubic_factor[I] = std::min(100.0, before * m3 * m3), changed = true;
+      cubic_factor[I] = std::min(100.0, before * over * over), changed = true;
       row_terms(I, 3, [&](const auto& gg, double c, double omega) { add_to(unfactored, gg, c, omega * (1 - before / cubic_factor[I])); });
     }
     if (!changed) break;

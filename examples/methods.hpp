@@ -244,8 +244,9 @@ struct Weights {
 //      whose order from one N to the next jumped between 1.1 and 3.1. So every row at least a
 //      support from both ends whose |m3_I| exceeds cap·Δx² (Δx the mean spacing) has its cubic
 //      weight multiplied by (|m3_I| / (cap·Δx²))², at most 100 in all, and the problem is solved
-//      again: three solves at most, after which no interior row exceeds the cap by more than 5 %
-//      (tested) and the largest error falls at order 2 level by level (finding 8). cap = 1.5
+//      again, three more times at most, after which the interior rows stay within 5 % of the cap
+//      on most layouts (tested), within 13 % on all seen (1.69 Δx² at jitter 0.49), and the largest
+//      error falls at order 2 level by level (finding 8). cap = 1.5
 //      reweighs 0.07 % of the interior rows at jitter 0.3, 3.6 % at 0.45, 5.7 % at 0.49 (n = 321,
 //      24 seeds) and none on the uniform or graded layout (their largest |m3_I|: 0.28 and 0.06 Δx²);
 //      the smallest H and the stable step hardly move (the rows near the ends, where H is

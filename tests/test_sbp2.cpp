@@ -204,11 +204,13 @@ double third_moment(const sph::Operator& D, const Vec& x, std::size_t I) {
 }
 
 TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, where the uncapped operator reaches 3 dx^2 and more") {
-  // Weights2::cap = 1.5: the rows a support or more from both ends are reweighed until none exceeds
-  // 1.5 Δx² by more than 5 % (three solves; methods.hpp, step 2b; measured 1.50, 1.54, 1.57 at the
-  // three jitters; the check allows 10 %). The control, the same
-  // construction without the cap (cap = 0), has rows above 3 Δx² on the same layouts: the long
-  // tail that set the largest error (docs/findings.md, finding 8). The end rows are not capped.
+  // Weights2::cap = 1.5: the rows a support or more from both ends are reweighed, with up to three
+  // more solves (methods.hpp, step 2b); here the largest is 1.50, 1.54 and 1.57 Δx² at the three
+  // jitters (the check allows 10 %). The control, the same
+  // construction without the cap (cap = 0), has rows above 3 Δx² at jitter 0.45 and 0.49 (2.0 at
+  // 0.3): the long tail that set the largest error (docs/findings.md, finding 8). The end rows are
+  // not capped. (On other seeds the capped maximum reaches 1.58 at 0.45 and 1.69 at 0.49: three
+  // more solves do not always bring the last rows down to the cap.)
   for (double jitter : {0.3, 0.45, 0.49}) {
     double capped = 0, free = 0;
     for (unsigned seed = 1; seed <= 24; ++seed) {
@@ -265,17 +267,16 @@ TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bo
   }
 }
 
-TEST_CASE("sbp2 on Fig. 2's 100 sin x over 24 seeds: order 2.0 +- 0.25 at every level at the ends, inside in the mean square and the 99th percentile, and inside at jitter 0.3") {
-  // One jittered layout per N is a fresh draw: its worst-placed particle sets the max error, so
-  // the order between two single draws jumps (docs/findings.md, finding 8). Over 24 draws at
-  // each N the ends fall like Δx² level by level, and so does the root mean square inside; the
-  // worst interior row of 24 × N still jumps at jitter 0.45 (1.65, 1.11, 3.06 per level on seeds
-  // 31–54: a rare neighbourhood near the right end), but not at 0.3, and is second order from
-  // N = 81 to 641 as a whole. The error 99 % of the interior rows stay within (convergence's
-  // interior_p99) falls at order 2 level by level at both jitters from N = 161: the max is an extreme value of
-  // a long-tailed distribution that does not move with N (finding 8). Three seed sets, the last
-  // two not used to choose anything. Interior: particles k … n − 1 − k, k = ⌈κh/Δx⌉ = 5
-  // (convergence's split).
+TEST_CASE("sbp2 on Fig. 2's 100 sin x over 24 seeds: order 2.0 +- 0.25 at every level at the ends, and inside in the largest error, the mean square and the 99th percentile, at jitter 0.3 and 0.45") {
+  // One jittered layout per N, its offsets drawn in particle order from the seed's stream (so the
+  // layout at 2N repeats those of N near the left end, in units of its own Δx): its worst-placed
+  // particle sets the max error, and the order between two single draws jumps (docs/findings.md,
+  // finding 8). Over 24 draws at each N the ends fall like Δx² level by level, and so do the
+  // root mean square and the 99th percentile inside. The largest interior error does too because
+  // of sbp2's cap on the third moments (Weights2::cap; without it, 1.65, 1.11, 3.06 per level
+  // on seeds 31–54 at jitter 0.45: convergence's sbp2_uncapped rows). The p99 from N = 81 to
+  // 161 gets a wider band: 24 draws hold few rows for a percentile. Three seed sets, the last not
+  // used to choose anything. Interior: particles k … n − 1 − k, k = ⌈κh/Δx⌉ = 5 (convergence's split).
   for (unsigned first : {1u, 31u, 201u})
     for (double jitter : {0.3, 0.45}) {
       std::vector<double> ends, inner, rms, p99;
