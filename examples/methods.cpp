@@ -171,7 +171,7 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
   // The constraints by the method of multipliers (augmented Lagrangian): the objective plus
   // ω Σ (G_I − target)², whose minimum misses the constraints by O(1/ω), is solved again with the
   // targets moved by the multipliers λ_I += ω (G_I − target) until the constraints hold to
-  // round-off; the banded factors are made once and each pass is one back-substitution.
+  // round-off; the banded factors are made once a solve and each pass is one back-substitution.
   const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;
   constraints([&](std::size_t, const auto& gg, double c) { add(gg, c, omega); });
   std::vector<std::size_t> row_start = {0}, col;  // the constraints, kept as rows (index, coefficient)
@@ -211,6 +211,12 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
     }
     if (!best.empty()) z = best;
   };
+  const auto pair = [&](std::size_t K, std::size_t J) {  // S_KJ from z
+    g.clear();
+    double s = pair_value(K, J, g);
+    for (const auto& e : g) s += e.second * z[e.first];
+    return s;
+  };
   const bool capped = degree == 2 && mu.cap > 0 && weight[3] > 0;
   if (capped) unfactored.swap(band);  // (factored into band, row by row)
   factor();
@@ -227,10 +233,7 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
     Vec H(N, 0), C3(N, 0);  // Σ_J S_IJ d and Σ_J S_IJ d³ from the pairs
     for (std::size_t K = 0; K + 1 < N; ++K)
       for (std::size_t J = K + 1; J < last[K]; ++J) {
-        g.clear();
-        double p = pair_value(K, J, g);
-        for (const auto& e : g) p += e.second * z[e.first];
-        const double d = P.x[J] - P.x[K];
+        const double p = pair(K, J), d = P.x[J] - P.x[K];
         H[K] += p * d, H[J] += p * d, C3[K] += p * d * d * d, C3[J] += p * d * d * d;
       }
     bool changed = false;
@@ -247,12 +250,7 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
   }
   if (!held) iterate(true);  // the same factors: the constraints to round-off
   for (std::size_t K = 0; K + 1 < N; ++K)
-    for (std::size_t J = K + 1; J < last[K]; ++J) {
-      g.clear();
-      double s = pair_value(K, J, g);
-      for (const auto& e : g) s += e.second * z[e.first];
-      put(K, J, s);
-    }
+    for (std::size_t J = K + 1; J < last[K]; ++J) put(K, J, pair(K, J));
 }
 
 }  // namespace

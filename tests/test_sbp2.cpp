@@ -206,7 +206,7 @@ double third_moment(const sph::Operator& D, const Vec& x, std::size_t I) {
 TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, where the uncapped operator reaches 3 dx^2 and more") {
   // Weights2::cap = 1.5: the rows a support or more from both ends are reweighed, with up to three
   // more solves (methods.hpp, step 2b); here the largest is 1.50, 1.54 and 1.57 Δx² at the three
-  // jitters (the check allows 10 %). The control, the same
+  // jitters (the check allows 6 %). The control, the same
   // construction without the cap (cap = 0), has rows above 3 Δx² at jitter 0.45 and 0.49 (2.0 at
   // 0.3): the long tail that set the largest error (docs/findings.md, finding 8). The end rows are
   // not capped. (On other seeds the capped maximum reaches 1.58 at 0.45 and 1.69 at 0.49: three
@@ -224,7 +224,7 @@ TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, w
     }
     CAPTURE(jitter);
     MESSAGE("largest interior |m3| / dx^2: " << capped << " with the cap, " << free << " without");
-    CHECK(capped <= methods::Weights2{}.cap * 1.1);
+    CHECK(capped <= methods::Weights2{}.cap * 1.06);
     if (jitter >= 0.45) CHECK(free >= 3);
   }
 }
@@ -306,7 +306,6 @@ TEST_CASE("sbp2 on Fig. 2's 100 sin x over 24 seeds: order 2.0 +- 0.25 at every 
         CHECK(std::abs(helpers::order(p99, k) - 2) <= (k == 1 ? 0.4 : 0.25));
         CHECK(std::abs(helpers::order(inner, k) - 2) <= 0.25);
       }
-      CHECK(std::abs(std::log2(inner.front() / inner.back()) / 3 - 2) <= 0.25);
     }
 }
 
