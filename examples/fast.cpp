@@ -46,6 +46,45 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
     I = J;
   }
   if (run_last_ - run_first_ < 3) run_first_ = run_last_ = 0;
+  // The other rows, [0, run_first) and [run_last, n): every row of an irregular layout. The
+  // longest block of them whose windows all fit in I − L … I − L + band_width − 1 (L the
+  // largest reach to the left in the block) is kept as a band: coefficient k of row I at
+  // band_[k·m + I − band_first] (m rows), zeros padding each window, so that the loop over its
+  // rows reads u, the coefficients and out at consecutive addresses, with the width fixed at
+  // compile time, and vectorizes. A padded zero adds nothing to a sum (x + 0 = x, and a sum
+  // begun at +0 is never −0), so the result is the same to the last bit as the row's own loop.
+  const auto off_run = [&](std::size_t I) { return I < run_first_ || I >= run_last_; };  // not in the shared run
+  const auto fits = [&](std::size_t I) { return D.first[I] + width_ <= n_ && I + width_ < n_ && I >= width_; };
+  const auto choose_band = [&] {
+    std::size_t left = 0, right = 0;  // the largest reach to the left and right of the rows that qualify
+    for (std::size_t I = 0; I < n_; ++I)
+      if (off_run(I) && fits(I))
+        left = std::max(left, I - D.first[I]), right = std::max(right, D.first[I] + width_ - 1 - I);
+    band_width_ = left + right + 1;
+    for (std::size_t w : {3, 5, 7, 9, 11, 13, 15})  // padded to a width the loops are compiled for
+      if (band_width_ <= w) { band_width_ = w; break; }
+    band_offset_ = left;
+    band_first_ = band_last_ = 0;
+    for (std::size_t I = 0; I < n_;) {  // the longest block of rows whose windows fit
+      std::size_t J = I;
+      while (J < n_ && off_run(J) && J >= left && J - left + band_width_ <= n_ && D.first[J] + left >= J &&
+             D.first[J] + width_ <= J - left + band_width_)
+        ++J;
+      if (J - I > band_last_ - band_first_) band_first_ = I, band_last_ = J;
+      I = J + 1;
+    }
+    if (band_last_ - band_first_ < 16 || band_width_ > 15) band_first_ = band_last_ = 0;  // not worth it
+  };
+  choose_band();
+  // A short run amid rows that differ (sbp2's rows on a uniform layout agree to its solver's
+  // round-off, 1e-12 and more, in stretches of a few hundred) would cut the band in two and
+  // leave one part to the rest's loop, which does not vectorize: 3.9 ns a row at 20 000 rows
+  // and h = 2.5Δx, against 1.6 for a band. Then the band takes them all, the run's rows too.
+  const std::size_t run = run_last_ - run_first_, band = band_last_ - band_first_;
+  if (n_ - run - band > run) {
+    run_first_ = run_last_ = 0;
+    choose_band();
+  }
   if (run_last_ > run_first_) {
     offset_ = -long(r);
     stencil_.assign(width_, 0.0);
@@ -61,37 +100,11 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
       for (std::size_t k = 0; k < width_ / 2; ++k)
         stencil_[width_ - 1 - k] = (stencil_[width_ - 1 - k] - stencil_[k]) / 2, stencil_[k] = -stencil_[width_ - 1 - k];
   }
-  // The other rows, [0, run_first) and [run_last, n): every row of an irregular layout. The
-  // longest block of them whose windows all fit in I − L … I − L + band_width − 1 (L the
-  // largest reach to the left in the block) is kept as a band: coefficient k of row I at
-  // band_[k·m + I − band_first] (m rows), zeros padding each window, so that the loop over its
-  // rows reads u, the coefficients and out at consecutive addresses, with the width fixed at
-  // compile time, and vectorizes. A padded zero adds nothing to a sum (x + 0 = x, and a sum
-  // begun at +0 is never −0), so the result is the same to the last bit as the row's own loop.
-  const auto off_run = [&](std::size_t I) { return I < run_first_ || I >= run_last_; };  // not in the shared run
-  std::size_t left = 0, right = 0;  // the largest reach to the left and right of the rows that qualify
-  const auto fits = [&](std::size_t I) { return D.first[I] + width_ <= n_ && I + width_ < n_ && I >= width_; };
-  for (std::size_t I = 0; I < n_; ++I)
-    if (off_run(I) && fits(I))
-      left = std::max(left, I - D.first[I]), right = std::max(right, D.first[I] + width_ - 1 - I);
-  band_width_ = left + right + 1;
-  for (std::size_t w : {3, 5, 7, 9, 11, 13, 15})  // padded to a width the loops are compiled for
-    if (band_width_ <= w) { band_width_ = w; break; }
-  band_offset_ = left;
-  for (std::size_t I = 0; I < n_;) {  // the longest block of rows whose windows fit
-    std::size_t J = I;
-    while (J < n_ && off_run(J) && J >= left && J - left + band_width_ <= n_ && D.first[J] + left >= J &&
-           D.first[J] + width_ <= J - left + band_width_)
-      ++J;
-    if (J - I > band_last_ - band_first_) band_first_ = I, band_last_ = J;
-    I = J + 1;
-  }
-  if (band_last_ - band_first_ < 16 || band_width_ > 15) band_first_ = band_last_ = 0;  // not worth it
   const std::size_t m = band_last_ - band_first_;
   band_.assign(band_width_ * m, 0.0);
   for (std::size_t I = band_first_; I < band_last_; ++I)
     for (std::size_t k = 0; k < width_; ++k)
-      band_[(D.first[I] + k - (I - left)) * m + (I - band_first_)] = D.c[I * width_ + k];
+      band_[(D.first[I] + k - (I - band_offset_)) * m + (I - band_first_)] = D.c[I * width_ + k];
   for (std::size_t I = 0; I < n_; ++I) {  // the rest (a few rows at the ends), as they are
     if (!off_run(I) || (I >= band_first_ && I < band_last_)) continue;
     row_.push_back(I), first_.push_back(D.first[I]);

@@ -70,8 +70,9 @@ class Operator {
   explicit Operator(const sph::Operator& D);
   std::size_t rows() const { return n_; }
   // rows kept in memory: the shared stencil once, the band's rows and the rest
-  std::size_t stored_rows() const { return row_.size() + (band_last_ - band_first_) + (run_last_ > run_first_); }
+  std::size_t stored_rows() const { return rest_rows() + band_rows() + (run_last_ > run_first_); }
   std::size_t band_rows() const { return band_last_ - band_first_; }
+  std::size_t rest_rows() const { return row_.size(); }  // the rows neither shared nor in the band
 
   // out += a·(D u + bL gL + bR gR), like sph::Operator::apply_add.
   void apply_add(const Vec& u, Vec& out, double a, double gL = 0, double gR = 0) const;
@@ -107,13 +108,17 @@ class Operator {
     for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
     for (std::size_t k = 0; k < bR_.size(); ++k) out[n_ - 1 - k] += a * bR_[k] * gR;
     double big;
-    switch (width_ * 2 + odd_) {  // h/Δx from 1 to 2 gives widths 3 to 7
+    switch (width_ * 2 + odd_) {  // h/Δx from 1 to 2 gives widths 3 to 7; 2.5 (sbp2's) 9 or 11
       case 7: big = run<3, true, track>(u, out, a); break;
       case 11: big = run<5, true, track>(u, out, a); break;
       case 15: big = run<7, true, track>(u, out, a); break;
+      case 19: big = run<9, true, track>(u, out, a); break;
+      case 23: big = run<11, true, track>(u, out, a); break;
       case 6: big = run<3, false, track>(u, out, a); break;
       case 10: big = run<5, false, track>(u, out, a); break;
       case 14: big = run<7, false, track>(u, out, a); break;
+      case 18: big = run<9, false, track>(u, out, a); break;
+      case 22: big = run<11, false, track>(u, out, a); break;
       default: big = run<0, false, track>(u, out, a);
     }
     std::uint64_t in_band = 0;

@@ -59,7 +59,7 @@ TEST_CASE("fast::Operator: from fast::narrow_from particles on (the version with
 
 TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform and jittered, with boundary data") {
   for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}})
-    for (double h_ratio : {1.0, 1.2, 1.5, 2.0})  // 1, 1.5, 2: particles at exactly the support's distance
+    for (double h_ratio : {1.0, 1.2, 1.5, 2.0, 2.5})  // 1, 1.5, 2, 2.5: particles at exactly the support's distance
       for (const char* method : {"cspm", "fd", "sbp"}) {
       bar::Config cfg;
       cfg.n = 301, cfg.layout = layout, cfg.method = method, cfg.h_ratio = h_ratio;
@@ -96,6 +96,27 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
     const sph::Operator D = bar::derivatives(cfg, cfg.layout.on(0, cfg.L, cfg.n)).first;
     CAPTURE(h_ratio);
     CHECK(fast::Operator(D).stored_rows() < 300);
+  }
+}
+
+TEST_CASE("fast::Operator: sbp2 on a uniform layout, whose rows agree only in stretches, goes to the band, not the rows' loop") {
+  // sbp2's rows on a uniform layout agree to its solver's round-off, so its longest run of
+  // equal rows is a few hundred long; kept, it would cut the band in two and leave one part to
+  // the loop over rows as they are (6260 of 20 000 rows before the choice in fast.cpp).
+  for (double h_ratio : {2.0, 2.5}) {
+    const std::size_t n = 20000;
+    const sph::Particles P(sph::uniform_layout(0, 1, n), h_ratio / double(n - 1));
+    const sph::Operator D = methods::sbp2(P).D;
+    const fast::Operator F(D);
+    CAPTURE(h_ratio);
+    // the ends only: sbp2's correction there fades over some 50–120 rows, and the band takes
+    // one end's (measured: 61 rows at h/Δx = 2, 12 at 2.5)
+    CHECK(F.rest_rows() <= n / 100);
+    const sph::Vec u = field(n);
+    sph::Vec a(n, 1.0), b(n, 1.0);
+    D.apply_add(u, a, 0.3);
+    F.apply_add(u, b, 0.3);
+    CHECK(rel_diff(b, a, D, u, 0.3) < 2e-12);
   }
 }
 
