@@ -239,6 +239,29 @@ TEST_CASE("rod, n = 3: one unknown, dt = dx^2 by hand; Euler lands on the steady
   CHECK_THROWS_WITH_AS(rod::dt_stable(r), doctest::Contains("mirror particles cannot cover it"), std::invalid_argument);
 }
 
+TEST_CASE("rod with mirrors: where the off-diagonal entries of kappa T_xx turn negative, as docs/stability.md and rod.hpp quote") {
+  // Non-negative off-diagonal entries (with row sums ≤ 0) put Gershgorin's discs in the left
+  // half-plane. The documents say they hold up to h/Δx = 3.00 (cubic spline), 2.50 (quintic)
+  // and 2.85 (Wendland C2), and fail from the next step of 0.05 on (n = 101, both ends hot).
+  const auto most_negative = [](const sph::Kernel& K, double h_ratio) {  // relative to max |K_II|
+    rod::Config r;
+    r.n = 101, r.h_ratio = h_ratio, r.kernel = K;
+    const rod::System S(r);
+    double diag = 0, negative = 0;
+    for (std::size_t I = 1; I + 1 < r.n; ++I)
+      for (std::size_t J = S.K.first[I]; J < S.K.first[I] + S.K.width; ++J)
+        if (J == I) keep_max(diag, std::abs(entry(S.K, I, J)));
+        else negative = std::min(negative, entry(S.K, I, J));
+    return negative / diag;
+  };
+  for (const auto& [K, first] : {std::pair{&sph::cubic, 3.05}, std::pair{&sph::quintic, 2.55},
+                                 std::pair{&sph::wendland_c2, 2.90}}) {
+    CAPTURE(std::string(K->name));
+    CHECK(most_negative(*K, first - 0.05) >= -1e-12);  // round-off: the cubic's at 3.00 is −2e-17
+    CHECK(most_negative(*K, first) < -1e-4);
+  }
+}
+
 TEST_CASE("rod, n = 10^5: the system builds; five Euler steps keep 0 <= T <= 1 (maximum principle) and the stencil's reach") {
   // h = 1.4Δx, both hot. If every off-diagonal entry and boundary weight of κD2 is ≥ 0, forward
   // Euler at Δt ≤ 1/max|K_II| is a convex combination of the old values and T_hot: 0 ≤ T ≤ 1. Each

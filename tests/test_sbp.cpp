@@ -39,6 +39,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "examples/bar.hpp"
@@ -304,6 +305,38 @@ TEST_CASE("sbp in the bar of Fig. 4, n = 501: bounded, relative L1 at mid-bar <=
   double lightest = 1;
   for (std::size_t I = 0; I < P.size(); ++I) lightest = std::min(lightest, plain.H[I] / P.dx[I]);
   CHECK(lightest < 0.8);  // measured 0.74
+}
+
+TEST_CASE("sbp: the numbers the documents quote: a uniform interior's third moments, and how light the first construction left H") {
+  // docs/findings.md §6 and methods.hpp: the weighed cubic condition leaves the third moment
+  // m3 = Σ_J D_IJ (x_J − x_I)³ of a uniform interior row at 0.16, 0.046 and 0.011 Δx² (h/Δx = 1.2,
+  // 1.5, 2): small (the central difference's is 1) but not 0, so that interior is second order,
+  // not fourth. Each quoted number must round to what the construction gives.
+  const std::size_t n = 201;
+  const Vec x = sph::uniform_layout(0, 1, n);
+  const double dx = 1.0 / double(n - 1);
+  for (const auto& [h_ratio, quoted, half_digit] :
+       {std::tuple{1.2, 0.16, 0.005}, std::tuple{1.5, 0.046, 0.0005}, std::tuple{2.0, 0.011, 0.0005}}) {
+    const sph::Operator D = methods::sbp(sph::Particles(x, h_ratio * dx)).D;
+    const std::size_t I = n / 2;
+    double m3 = 0;
+    for (std::size_t k = 0; k < D.width; ++k) m3 += D.c[I * D.width + k] * std::pow(x[D.first[I] + k] - x[I], 3);
+    m3 /= dx * dx;
+    CAPTURE(h_ratio);
+    CHECK(std::abs(m3 - quoted) <= half_digit);
+  }
+  // The first construction, the row sums alone (Weights{0, 0, 0, 0}): H as low as 0.23 Δx_I at
+  // h/Δx = 1.2 and 0.19 at 1, over jitter 0.49, seeds 1–24, n = 501.
+  for (const auto& [h_ratio, quoted] : {std::pair{1.2, 0.23}, std::pair{1.0, 0.19}}) {
+    double lightest = 1;
+    for (unsigned seed = 1; seed <= 24; ++seed) {
+      const sph::Particles P(sph::jittered_layout(0, 1, 501, 0.49, seed), h_ratio / 500);
+      const methods::SBP S = methods::sbp(P, methods::Weights{0, 0, 0, 0});
+      for (std::size_t I = 0; I < P.size(); ++I) lightest = std::min(lightest, S.H[I] / P.dx[I]);
+    }
+    CAPTURE(h_ratio);
+    CHECK(std::abs(lightest - quoted) <= 0.005);
+  }
 }
 
 TEST_CASE("sbp: derivative of 100 sin x on [0, pi], h = 1.5 dx: second order on a uniform layout, converging on a jittered one") {
