@@ -1,6 +1,8 @@
 # make          build the module, every example and the test runner
 # make run      run every figure program with its defaults (the paper's parameters) into out/
-# make test     the doctest suite, then every example once on small inputs (make check: same)
+# make test     six stages, each run whatever the others give (scripts/test-stages): the doctest
+#               suite, every example once on small inputs, the plot scripts on their CSVs, the
+#               documents against the programs, the pictures' data, the starter scene (make check: same)
 # make plots    run the figure programs (quick settings) into out/, then render plots/*.png with gnuplot
 # make figures  draw the pictures the pages show into docs/figures/ (committed; needs gnuplot)
 # make bench    the speed ratios (a few minutes)
@@ -84,8 +86,12 @@ tests/main.o: tests/main.cpp | doctest
 tests/%.o: tests/%.cpp $(PCH) | doctest
 	$(CXX) $(FLAGS) $(TEST_OPT) $(if $(PCH),-include tests/std.hpp) $(DEP) -I. -c $< -o $@
 
-tests/run_tests: $(TEST_OBJ) sph.o $(SHARED)
-	$(CXX) $(FLAGS) $^ -o $@
+# The list of test files, rewritten only when it changes: a test file deleted relinks the runner
+# (its remaining objects are all older than the runner, so make would keep the stale one).
+TEST_LIST := tests/run_tests.sources
+$(shell echo $(TEST_SRC) | cmp -s - $(TEST_LIST) 2>/dev/null || echo $(TEST_SRC) > $(TEST_LIST))
+tests/run_tests: $(TEST_OBJ) sph.o $(SHARED) $(TEST_LIST)
+	$(CXX) $(FLAGS) $(TEST_OBJ) sph.o $(SHARED) -o $@
 
 run: $(EXAMPLES)
 	@for f in $(FIGURES); do if [ -x examples/$$f ]; then echo "== examples/$$f"; ./examples/$$f || exit 1; fi; done
@@ -125,7 +131,7 @@ sanitize: | doctest
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o examples/*.o $(TEST_OBJ) tests/run_tests tests/std.hpp.gch $(EXAMPLES) *.d examples/*.d tests/*.d
+	rm -f sph.o examples/*.o $(TEST_OBJ) tests/run_tests $(TEST_LIST) tests/std.hpp.gch $(EXAMPLES) *.d examples/*.d tests/*.d
 	rm -rf out build-san plots
 
 -include $(wildcard *.d examples/*.d tests/*.d)

@@ -342,7 +342,8 @@ inline void check_moments(const sph::Kernel& K, double f0_times_alpha1, double s
     const double second = h * integrate([&](double s) { return s * s * K.d2w_ds2(s, h); }, K.support);
     INFO(std::string(K.name) << ", h = " << h << ": first moment " << first << " (needs -1), second moment " << second
                              << " (needs 1); both are unit mass integrated by parts, so a miss with the mass right means"
-                                " w or dw/ds is not 0 at the support (see the continuity check)");
+                                " that dw/ds (first) or d2w/ds2 (second) is not the derivative of the one before it, or"
+                                " that w or dw/ds is not 0 at the support (the continuity check tells which)");
     CHECK(std::abs(first + 1) <= mass_tolerance);
     CHECK(std::abs(second - 1) <= mass_tolerance);
     CHECK(K.w(0, h) == doctest::Approx(f0_times_alpha1 / h).epsilon(8 * eps));

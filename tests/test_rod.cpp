@@ -203,7 +203,7 @@ TEST_CASE("rod, 2h = L with mirrors and h = L with the paper's ends: bounded and
       r.n = 11, r.h_ratio = boundary == rod::Boundary::ghost ? 5 : 10, r.boundary = boundary, r.ends = ends;
       r.times = {0.02, 10};
       const rod::Result T = rod::run(r);
-      INFO(std::string(boundary == rod::Boundary::ghost ? "ghost" : "paper") << (ends == rod::Case::both_hot ? ", both hot" : ", insulated"));
+      INFO(std::string(boundary == rod::Boundary::ghost ? "ghost" : "paper") << std::string(ends == rod::Case::both_hot ? ", both hot" : ", insulated"));
       REQUIRE_FALSE(T.blew_up);
       REQUIRE(T.profiles.size() == 2);
       CHECK(std::isfinite(T.dt_stable));

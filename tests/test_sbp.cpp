@@ -257,7 +257,8 @@ TEST_CASE("bar with sbp, strong end values: energy bounded over 20 transits at j
   // [1 − x, 1/(1 − x)] of that invariant, x = (ωΔt/2)², and ω ≤ c·‖D‖∞ (Gershgorin). So the
   // energy may wobble within those bounds and no further (measured: [0.986, 1.000], x_max = 0.22).
   const double x_max = std::pow(bar.c() * dt * methods::gershgorin_bound(S.D) / 2, 2);
-  MESSAGE("x_max = " << x_max);
+  MESSAGE("the bound that allows: energy within [" << 1 - x_max << ", " << 1 / (1 - x_max) << "] (x_max = (c dt |D|/2)^2 = "
+          << x_max << ")");
   REQUIRE(x_max < 0.5);
   CHECK(hi < 1 / (1 - x_max));
   CHECK(lo > 1 - x_max);

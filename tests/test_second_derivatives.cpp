@@ -112,9 +112,12 @@ TEST_CASE("Eq. 12 with Weight::absgrad is 0 at both ends for any u, every kernel
                                       << ": absgrad " << a[I] << " (allowed ±" << tol << "), kernel " << k[I]
                                       << ", exact u_xx " << F.u_xx(L.x[I]));
             CHECK(std::abs(a[I]) <= tol);
+            // The control: with the kernel weight the same sum is no cancellation to round-off
+            // (two or more neighbours). How far from 0 it lands depends on the kernel and the
+            // layout (a raised cosine cos⁴(πs/4) gives −0.0068 for u_xx = 2 on one of these), so
+            // the bound is round-off's, not a fraction of u_xx.
             const auto range = P.near(L.x[I]);
-            if (range.second - range.first >= 3)  // two or more neighbours: no cancellation
-              CHECK(std::abs(k[I]) > 0.01 * std::abs(F.u_xx(L.x[I])));
+            if (range.second - range.first >= 3) CHECK(std::abs(k[I]) > 1e3 * tol);
           }
         }
       }
