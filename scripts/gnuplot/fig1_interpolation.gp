@@ -2,7 +2,7 @@
 load "scripts/gnuplot/common.gnuplot"
 hs = system("tail -n +2 '".in."' | cut -d, -f1 | uniq | tr '\n' ' '")
 nh = words(hs)
-set multiplot layout (nh + 1) / 2, (nh > 1 ? 2 : 1) title "Fig. 1: y = x^2 at X = 1..10, SPH (Eq. 3) and CSPM (Eq. 5)"
+set multiplot layout (nh + 1) / 2, (nh > 1 ? 2 : 1) title headline("Fig. 1: y = x^2 at X = 1..10, SPH (Eq. 3) and CSPM (Eq. 5)")
 set xlabel "x"
 do for [k = 1:nh] {
   h = word(hs, k)

@@ -1,6 +1,6 @@
 # Fig. 5: temperature profiles at the output times: (a) both ends hot, (b) insulated at x = L.
 load "scripts/gnuplot/common.gnuplot"
-set multiplot layout 1, 2 title "Fig. 5: heat conduction in a rod, CSPM (points) and Fourier series (lines)"
+set multiplot layout 1, 2 title headline("Fig. 5: heat conduction in a rod")."\nCSPM (points) and Fourier series (lines)"
 set xlabel "x [m]"; set ylabel "T"; set yrange [0:1.05]; set key outside bottom center horizontal maxrows 2 font ",8"
 do for [cs in "both-hot insulated"] {
   ts = system("awk -F, 'NR > 1 && $1 == \"".cs."\" && !seen[$2]++ {printf \"%s \", $2}' '".in."'")

@@ -4,7 +4,7 @@
 # Wendland C2's at s = 0, where Eq. 11 and the sums' quadrature lose accuracy (docs/kernels.md).
 load "scripts/gnuplot/common.gnuplot"
 ks = system("tail -n +2 '".in."' | cut -d, -f1 | uniq | tr '\n' ' '")
-set multiplot layout 1, 3 title "The kernels in 1D at h = 1 (sph::kernels())"
+set multiplot layout 1, 3 title headline("The kernels in 1D at h = 1 (sph::kernels())")
 set xlabel "s = |x_I - x_J| / h"
 set key top right
 do for [col = 3:5] {
