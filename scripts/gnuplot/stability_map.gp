@@ -17,14 +17,14 @@ if (fl <= 0) {  # no uniform rows (--jitter without 0): a decade below the small
   fl = 0.1 * real(system("awk -F, 'NR > 1 && $9 > 0 && (m == 0 || $9 < m) {m = $9} END {print (m > 0 ? m : 1e-6)}' '".in."'"))
   flname = "no uniform rows, clipped at"
 }
-# (a row "nan" is a method that refused the layout: sbp2 below its h/dx; no point, and not the top)
+# (a row "nan" is a method that refused the layout, sbp2 below its h/dx: no point, and not the top)
 top = real(system("awk -F, 'NR > 1 && $9 ~ /^-?[0-9]/ && $9 > m {m = $9} END {print m + 0}' '".in."'"))
 top = top > 100 * fl ? 3 * top : 300 * fl
 graded_x = -0.06
 # The rows of method m, ends b, h/dx h that are not graded: jitter, rate clipped at the floor fl;
 # lines (all = 0) the largest over the seeds per jitter, or (all = 1) every seed.
-rows(m, b, h, all) = sprintf("< awk -F, -v m=%s -v b=%s -v h=%s -v f=%.17g -v all=%d 'BEGIN {print \"jitter,rate\"} NR > 1 && $2 == m && $3 == b && $7 == h && $4 != \"graded\" && $9 ~ /^-?[0-9]/ { r = $9 > f ? $9 : f; if (all) print $5 \",\" r; else { if (!($5 in best)) { order[++k] = $5; best[$5] = r } else if (r > best[$5]) best[$5] = r } } END { for (i = 1; i <= k; ++i) print order[i] \",\" best[order[i]] }' '%s'", m, b, h, fl, all, in)
-graded(m, b, h) = sprintf("< awk -F, -v m=%s -v b=%s -v h=%s -v f=%.17g 'BEGIN {print \"jitter,rate\"} NR > 1 && $2 == m && $3 == b && $7 == h && $4 == \"graded\" && $9 ~ /^-?[0-9]/ {print %g \",\" ($9 > f ? $9 : f)}' '%s'", m, b, h, fl, graded_x, in)
+rows(m, b, h, all) = sprintf("< awk -F, -v m=%s -v b=%s -v h=%s -v f=%.17g -v all=%d 'BEGIN {print \"jitter,rate\"} NR > 1 && $2 == m && $3 == b && $7 == h && $4 != \"graded\" { r = $9 > f ? $9 : f; if (all) print $5 \",\" r; else { if (!($5 in best)) { order[++k] = $5; best[$5] = r } else if (r > best[$5]) best[$5] = r } } END { for (i = 1; i <= k; ++i) print order[i] \",\" best[order[i]] }' '%s'", m, b, h, fl, all, in)
+graded(m, b, h) = sprintf("< awk -F, -v m=%s -v b=%s -v h=%s -v f=%.17g 'BEGIN {print \"jitter,rate\"} NR > 1 && $2 == m && $3 == b && $7 == h && $4 == \"graded\" {print %g \",\" ($9 > f ? $9 : f)}' '%s'", m, b, h, fl, graded_x, in)
 set terminal pngcairo size int(1300 * width / 1100), int((330 * words(methods) + 90) * width / 1100) noenhanced font ",".fontsize
 set output out
 set multiplot layout words(methods), words(ends) \
