@@ -42,7 +42,10 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
         if (diff > tolerance * scale) break;
       }
     }
-    if (J - I > run_last_ - run_first_) run_first_ = I, run_last_ = J;
+    if (J - I > run_last_ - run_first_) {
+      run_first_ = I;
+      run_last_ = J;
+    }
     I = J;
   }
   if (run_last_ - run_first_ < 3) run_first_ = run_last_ = 0;
@@ -58,8 +61,10 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
   const auto choose_band = [&] {
     std::size_t left = 0, right = 0;  // the largest reach to the left and right of the rows that qualify
     for (std::size_t I = 0; I < n_; ++I)
-      if (off_run(I) && fits(I))
-        left = std::max(left, I - D.first[I]), right = std::max(right, D.first[I] + width_ - 1 - I);
+      if (off_run(I) && fits(I)) {
+        left = std::max(left, I - D.first[I]);
+        right = std::max(right, D.first[I] + width_ - 1 - I);
+      }
     band_width_ = left + right + 1;
     for (std::size_t w : {3, 5, 7, 9, 11, 13, 15})  // padded to a width the loops are compiled for
       if (band_width_ <= w) { band_width_ = w; break; }
@@ -70,7 +75,10 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
       while (J < n_ && off_run(J) && J >= left && J - left + band_width_ <= n_ && D.first[J] + left >= J &&
              D.first[J] + width_ <= J - left + band_width_)
         ++J;
-      if (J - I > band_last_ - band_first_) band_first_ = I, band_last_ = J;
+      if (J - I > band_last_ - band_first_) {
+        band_first_ = I;
+        band_last_ = J;
+      }
       I = J + 1;
     }
     if (band_last_ - band_first_ < 16 || band_width_ > 15) band_first_ = band_last_ = 0;  // not worth it
@@ -78,8 +86,9 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
   choose_band();
   // A short run amid rows that differ (sbp2's rows on a uniform layout agree to its solver's
   // round-off, 1e-12 and more, in stretches of a few hundred) would cut the band in two and
-  // leave one part to the rest's loop, which does not vectorize: 3.9 ns a row at 20 000 rows
-  // and h = 2.5Δx, against 1.6 for a band. Then the band takes them all, the run's rows too.
+  // leave one part to the rest's loop, which does not vectorize (at 2·10⁵ rows and h = 2.5Δx,
+  // 2.1 ns a row against 0.65 with the band, medians of five). Then the band takes them all,
+  // the run's rows too.
   const std::size_t run = run_last_ - run_first_, band = band_last_ - band_first_;
   if (n_ - run - band > run) {
     run_first_ = run_last_ = 0;
@@ -93,12 +102,16 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
     // (to the same rounding): then Σ c_k (u_{I+k} − u_{I−k}) takes half the multiplications
     // (what a hand-written loop does), with c_k the mean of the two.
     double scale = 0, asym = 0;
-    for (std::size_t k = 0; k < width_; ++k)
-      scale = std::max(scale, std::abs(stencil_[k])), asym = std::max(asym, std::abs(stencil_[k] + stencil_[width_ - 1 - k]));
+    for (std::size_t k = 0; k < width_; ++k) {
+      scale = std::max(scale, std::abs(stencil_[k]));
+      asym = std::max(asym, std::abs(stencil_[k] + stencil_[width_ - 1 - k]));
+    }
     odd_ = asym <= tolerance * scale;
     if (odd_)
-      for (std::size_t k = 0; k < width_ / 2; ++k)
-        stencil_[width_ - 1 - k] = (stencil_[width_ - 1 - k] - stencil_[k]) / 2, stencil_[k] = -stencil_[width_ - 1 - k];
+      for (std::size_t k = 0; k < width_ / 2; ++k) {
+        stencil_[width_ - 1 - k] = (stencil_[width_ - 1 - k] - stencil_[k]) / 2;
+        stencil_[k] = -stencil_[width_ - 1 - k];
+      }
   }
   const std::size_t m = band_last_ - band_first_;
   band_.assign(band_width_ * m, 0.0);
@@ -107,7 +120,8 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
       band_[(D.first[I] + k - (I - band_offset_)) * m + (I - band_first_)] = D.c[I * width_ + k];
   for (std::size_t I = 0; I < n_; ++I) {  // the rest (a few rows at the ends), as they are
     if (!off_run(I) || (I >= band_first_ && I < band_last_)) continue;
-    row_.push_back(I), first_.push_back(D.first[I]);
+    row_.push_back(I);
+    first_.push_back(D.first[I]);
     c_.insert(c_.end(), D.c.begin() + long(I * width_), D.c.begin() + long((I + 1) * width_));
   }
 }
