@@ -100,7 +100,7 @@ inline void check_rows(const sph::Operator& D, const Vec& u, const Vec& expected
     const double diff = std::abs(out[I] - expected[I]);
     const double ratio = diff / (eps * scale);
     keep_max(maxdiff, diff);
-    if (worse(ratio, worst)) worst = ratio, at = I;
+    if (worse(ratio, worst)) { worst = ratio; at = I; }
   }
   REQUIRE_MESSAGE(checked > 0, what << ": no row selected");
   CHECK_MESSAGE(worst <= k, what << ": worst row I = " << at << " got " << out[at] << ", expected " << expected[at]
@@ -157,7 +157,9 @@ inline Study convergence(double L, double h_over_dx, const sph::Kernel& K, const
     for (std::size_t i = (N - 1) / 4; i <= 3 * (N - 1) / 4; ++i) keep_max(ei, std::abs(out[i] - exact(P.x[i])));
     double ee = std::abs(out[0] - exact(P.x[0]));
     keep_max(ee, std::abs(out[N - 1] - exact(P.x[N - 1])));
-    S.N.push_back(N), S.interior.push_back(ei), S.end.push_back(ee);
+    S.N.push_back(N);
+    S.interior.push_back(ei);
+    S.end.push_back(ee);
     const std::size_t k = S.N.size() - 1;
     t << std::setw(6) << N << "   " << std::scientific << std::setw(11) << ei << std::fixed;
     if (k > 0)
@@ -302,7 +304,7 @@ inline void check_derivatives(const sph::Kernel& K) {
         if (std::abs(4 * s - std::round(4 * s)) < 4e-3) continue;  // within 1e-3 of a multiple of ¼
         const double fd = (kernel_derivative(K, o - 1, s + delta, d) - kernel_derivative(K, o - 1, s - delta, d)) / (2 * delta);
         const double diff = std::abs(fd - kernel_derivative(K, o, s, d));
-        if (worse(diff, worst)) worst = diff, at = s;
+        if (worse(diff, worst)) { worst = diff; at = s; }
       }
       CHECK_MESSAGE(worst <= 1e-8 * scale, std::string(K.name) << ", " << d << "D: derivative " << o << " vs central difference of "
                                                   << o - 1 << ": maxdiff " << worst << " at s = " << at << " (scale "
@@ -326,7 +328,7 @@ inline void check_support(const sph::Kernel& K) {
   for (int d : {1, 2, 3})
     for (int k = 0; k * 1e-3 <= K.support + 1; ++k) {
       const double s = k * 1e-3, w = K.w(s, 0.8, d);
-      if (!(s < K.support ? w > 0 : w == 0)) ++bad, first_bad = first_bad < 0 ? s : first_bad;
+      if (!(s < K.support ? w > 0 : w == 0)) { ++bad; first_bad = first_bad < 0 ? s : first_bad; }
     }
   CHECK_MESSAGE(bad == 0, std::string(K.name) << ": w not positive inside / zero outside the support at " << bad
                                  << " grid points, the first at s = " << first_bad);
@@ -399,11 +401,11 @@ inline void check_eq5_constants(const sph::Kernel& K) {
       for (int k = 0; k <= 400; ++k) {
         const double x0 = L.x.front() - reach + k * (L.x.back() - L.x.front() + 2 * reach) / 400;
         const double diff = std::abs(sph::cspm_value(P, u, x0) - c);
-        if (worse(diff, maxdiff)) maxdiff = diff, at = x0;
+        if (worse(diff, maxdiff)) { maxdiff = diff; at = x0; }
       }
       for (double x0 : L.x) {
         const double diff = std::abs(sph::cspm_value(P, u, x0) - c);
-        if (worse(diff, maxdiff)) maxdiff = diff, at = x0;
+        if (worse(diff, maxdiff)) { maxdiff = diff; at = x0; }
       }
       CHECK_MESSAGE(maxdiff <= tol, std::string(K.name) << ", " << L.name << ", h/Δx = " << q << ": maxdiff = " << maxdiff
                                            << " at x0 = " << at << " (allowed " << tol << ")");
@@ -459,7 +461,10 @@ inline void check_eq12_quadratics(const sph::Kernel& K) {
       const Vec uj = sample(xj, u), out = DQ.apply(uj);
       double maxdiff = 0, ratio = 0;
       for (std::size_t I = 0; I < xj.size(); ++I)
-        if (inside(Q, I)) keep_max(maxdiff, std::abs(out[I] + 4.2)), keep_max(ratio, std::abs(out[I] + 4.2) / (eps * row_scale(DQ, I, uj)));
+        if (inside(Q, I)) {
+          keep_max(maxdiff, std::abs(out[I] + 4.2));
+          keep_max(ratio, std::abs(out[I] + 4.2) / (eps * row_scale(DQ, I, uj)));
+        }
       CHECK_MESSAGE(ratio > 1e6 * 16, "Eq. 12 (" << wname << ") inside a jittered layout, h/Δx = " << q
                                                  << ": maxdiff = " << maxdiff << " = " << ratio
                                                  << " eps·Σ|c u|, expected not exact");
@@ -476,7 +481,10 @@ inline double msph_condition(const sph::Particles& P, std::size_t I) {
   double B1 = 0, B2 = 0, C1 = 0, C2 = 0;
   for (std::size_t J = range.first; J < range.second; ++J) {
     const double r = P.x[J] - P.x[I], W1 = P.dw_dx(I, J) * P.dx[J], W2 = P.w(P.x[I], J) * P.dx[J];
-    B1 += r * W1, B2 += r * W2, C1 += r * r * W1, C2 += r * r * W2;
+    B1 += r * W1;
+    B2 += r * W2;
+    C1 += r * r * W1;
+    C2 += r * r * W2;
   }
   return (std::abs(B1 * C2) + std::abs(B2 * C1)) / std::abs(B1 * C2 - B2 * C1);
 }
@@ -496,7 +504,7 @@ inline void check_msph_quadratics(const sph::Kernel& K) {
         const double cond = msph_condition(P, I);
         const double rx = std::abs(u_x[I] - (0.7 - 4.2 * L.x[I])) / (eps * row_scale(M.first, I, v) * cond);
         const double rxx = std::abs(u_xx[I] + 4.2) / (eps * row_scale(M.second, I, v) * cond);
-        if (worse(std::max(rx, rxx), worst)) worst = std::max(rx, rxx), at = I;
+        if (worse(std::max(rx, rxx), worst)) { worst = std::max(rx, rxx); at = I; }
       }
       CHECK_MESSAGE(worst <= 64, "MSPH, " << std::string(K.name) << ", " << L.name << ", h/Δx = " << q << ": worst row " << at
                                           << " off by " << worst << " eps·Σ|c u|·condition (allowed 64); u_x "

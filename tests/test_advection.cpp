@@ -47,7 +47,11 @@ TEST_CASE("advection: u_x as assembled is exact on linears, every method, both e
     for (advection::Boundary b : {advection::Boundary::one_sided, advection::Boundary::mirror})
       for (double jitter : {0.0, 0.3}) {
         advection::Config cfg;
-        cfg.n = 41, cfg.method = method, cfg.boundary = b, cfg.layout.jitter = jitter, cfg.layout.seed = 3;
+        cfg.n = 41;
+        cfg.method = method;
+        cfg.boundary = b;
+        cfg.layout.jitter = jitter;
+        cfg.layout.seed = 3;
         if (method == "sbp2") cfg.h_ratio = 2.5;  // it needs three neighbours on each side
         const Vec x = cfg.layout.on(0, cfg.L, cfg.n);
         Vec u(x.size());
@@ -68,7 +72,10 @@ TEST_CASE("advection: every method converges at its order while the pulse is ins
     std::string table;
     for (std::size_t n : {101, 201, 401}) {
       advection::Config cfg;
-      cfg.n = n, cfg.method = method, cfg.t_end = 0.75, cfg.profiles = 1;
+      cfg.n = n;
+      cfg.method = method;
+      cfg.t_end = 0.75;
+      cfg.profiles = 1;
       if (method == "sbp2") cfg.h_ratio = 2.5;
       const advection::Result R = advection::run(cfg);
       REQUIRE_FALSE(R.blew_up);
@@ -92,7 +99,9 @@ TEST_CASE("advection: rk4 is bounded just below the predicted limit and grows ju
   // axis, which with the outflow's damping is not given: this checks it, over 10 transits.
   for (const std::string& method : methods::dx_names()) {
     advection::Config cfg;
-    cfg.method = method, cfg.t_end = 10, cfg.profiles = 1;
+    cfg.method = method;
+    cfg.t_end = 10;
+    cfg.profiles = 1;
     if (method == "sbp2") cfg.h_ratio = 2.5;
     const double limit = advection::stable_cfl(cfg);
     cfg.cfl = 0.95 * limit;
@@ -108,12 +117,15 @@ TEST_CASE("advection: forward Euler grows at a small step, leapfrog within a few
   // Euler multiplies a mode λ = iω by √(1 + (Δtω)²) a step: a growth rate Δtω²/2, slower at a
   // smaller Δt; the outflow's damping (Re λ < 0) bounds it only below 2|Re λ|/|λ|², far smaller.
   advection::Config cfg;
-  cfg.t_end = 10, cfg.profiles = 1;
-  cfg.integrator = advection::Integrator::euler, cfg.cfl = 0.1;  // a fifth of the default step
+  cfg.t_end = 10;
+  cfg.profiles = 1;
+  cfg.integrator = advection::Integrator::euler;
+  cfg.cfl = 0.1;  // a fifth of the default step
   const advection::Result euler = advection::run(cfg);
   CHECK_MESSAGE(euler.blew_up, "forward Euler stayed bounded at a*dt/dx = 0.1 for 10 transits");
   cfg.t_end = 5;
-  cfg.integrator = advection::Integrator::leapfrog, cfg.cfl = 0.5;  // a third of its axis limit
+  cfg.integrator = advection::Integrator::leapfrog;
+  cfg.cfl = 0.5;  // a third of its axis limit
   CHECK_MESSAGE(advection::stable_cfl(cfg) > 1, "leapfrog's axis limit " << advection::stable_cfl(cfg));
   const advection::Result leapfrog = advection::run(cfg);
   CHECK_MESSAGE(leapfrog.blew_up, "leapfrog stayed bounded for 5 transits at a*dt/dx = 0.5");
@@ -125,7 +137,8 @@ TEST_CASE("advection: after the pulse has left, the one-sided ends leave less be
   // t_end = L/a + T: the exact solution is zero; what is left is the dispersive wake and what
   // the outflow end sent back. The mirrors' linear continuation assumes u_xx = 0 at x = L.
   advection::Config cfg;
-  cfg.n = 401, cfg.profiles = 1;
+  cfg.n = 401;
+  cfg.profiles = 1;
   const double one_sided = advection::run(cfg).profiles.back().max_error;
   cfg.boundary = advection::Boundary::mirror;
   const double mirror = advection::run(cfg).profiles.back().max_error;

@@ -117,7 +117,8 @@ TEST_CASE("bar: the images sum skips the images that passed before the pulse end
         double s = 0, v = 0;
         for (int n = 0; (2 * n * L + x) / c <= t; ++n) {
           const double a = bar::p(cfg, t - (2 * n * L + x) / c), b = bar::p(cfg, t - (2 * (n + 1) * L - x) / c);
-          s += (n % 2 ? -1 : 1) * (a + b), v += (n % 2 ? -1 : 1) * (-a + b);
+          s += (n % 2 ? -1 : 1) * (a + b);
+          v += (n % 2 ? -1 : 1) * (-a + b);
         }
         worst = std::max(worst, std::abs(bar::sigma_images(cfg, x, t) - s));
         worst = std::max(worst, std::abs(bar::v_images(cfg, x, t) - v / (cfg.rho * c)) * cfg.rho * c);
@@ -136,7 +137,10 @@ TEST_CASE("bar: with mirrors on a uniform layout H_v D_sigma = -(H_sigma D_v)^T 
     for (const std::string method : {"cspm", "fd"})
       for (double h_ratio : {1.0, 1.2, 1.5, 2.0}) {
         bar::Config cfg;
-        cfg.n = 21, cfg.h_ratio = h_ratio, cfg.kernel = *K, cfg.method = method;
+        cfg.n = 21;
+        cfg.h_ratio = h_ratio;
+        cfg.kernel = *K;
+        cfg.method = method;
         const double ghost = residual(cfg);
         cfg.boundary = bar::Boundary::paper;
         const double paper = residual(cfg);
@@ -151,7 +155,8 @@ TEST_CASE("bar: h = dx with mirrors is the central difference, by hand: interior
   //    so c_11 = 0, c_12 = 1/Δx, datum weight −1/Δx; even at x = L: row N = 0.
   // v: even at x = 0 (ghost v_2): row 1 = 0; odd about 0 at x = L: row N = (−v_{N−1} − v_{N−1})/(2Δx).
   bar::Config cfg;
-  cfg.n = 11, cfg.h_ratio = 1;
+  cfg.n = 11;
+  cfg.h_ratio = 1;
   const Vec x = cfg.layout.on(0, cfg.L, cfg.n);
   const double dx = bar::spacing(cfg);
   const auto [Ds, Dv] = bar::derivatives(cfg, x);
@@ -186,7 +191,8 @@ TEST_CASE("bar::max_growth_rate: at its noise floor with mirrors, positive with 
     const double g = bar::max_growth_rate(b) * per_transit;
     CHECK_MESSAGE(std::abs(g) < 0.01, "ghost, h/dx = " << h_ratio << ": max Re lambda = " << g << " c/L");
   }
-  b.boundary = bar::Boundary::paper, b.h_ratio = 1;
+  b.boundary = bar::Boundary::paper;
+  b.h_ratio = 1;
   const double g1 = bar::max_growth_rate(b) * per_transit;
   CHECK_MESSAGE(std::abs(g1) < 0.01, "paper, h = dx (2-point end rows): max Re lambda = " << g1 << " c/L");
   const double numpy[][2] = {{1.2, 0.0168}, {2.0, 0.164}};
@@ -206,11 +212,13 @@ TEST_CASE("bar: CSPM with mirrors on a jittered layout (0.3, seed 3) grows: summ
   // fails (residual of order one) and the growth rate must stand clearly above that floor: at
   // least 100 times, both over 40 transits (over 10 the jittered estimate has not converged).
   bar::Config b;
-  b.n = 51, b.h_ratio = 1.2;
+  b.n = 51;
+  b.h_ratio = 1.2;
   const double transits = 40;
   const double floor = std::abs(bar::max_growth_rate(b, transits)) * transit(b);
   const double uniform_residual = residual(b);
-  b.layout.jitter = 0.3, b.layout.seed = 3;
+  b.layout.jitter = 0.3;
+  b.layout.seed = 3;
   const double g = bar::max_growth_rate(b, transits) * transit(b), jittered_residual = residual(b);
   INFO("uniform: |max Re lambda| = " << floor << " c/L, SBP residual " << uniform_residual << "; jittered: max Re lambda = "
                                      << g << " c/L, SBP residual " << jittered_residual);
@@ -224,8 +232,9 @@ TEST_CASE("bar: CSPM with mirrors on a jittered layout (0.3, seed 3) grows: summ
 // ---- integrators and stability limits -----------------------------------------------------
 
 TEST_CASE("bar: forward Euler grows on the undamped wave; symplectic Euler and leapfrog stay bounded for 20 transits") {
-  bar::Config cfg;
-  cfg.n = 51, cfg.modes = 0;  // c·Δt/Δx = 0.3, ghost boundary
+  bar::Config cfg;  // c·Δt/Δx = 0.3, ghost boundary
+  cfg.n = 51;
+  cfg.modes = 0;
   cfg.t_end = 20 * transit(cfg);
   for (double h_ratio : {1.0, 1.2, 1.5, 2.0}) {
     cfg.h_ratio = h_ratio;
@@ -245,7 +254,10 @@ TEST_CASE("bar: forward Euler grows on the undamped wave; symplectic Euler and l
 
 TEST_CASE("bar: the paper's ends grow at h/dx = 1.2 within 20 transits, not at h/dx = 1") {
   bar::Config cfg;
-  cfg.n = 51, cfg.modes = 0, cfg.boundary = bar::Boundary::paper, cfg.integrator = sph::Integrator::symplectic;
+  cfg.n = 51;
+  cfg.modes = 0;
+  cfg.boundary = bar::Boundary::paper;
+  cfg.integrator = sph::Integrator::symplectic;
   cfg.t_end = 20 * transit(cfg);
   cfg.h_ratio = 1.2;
   CHECK_MESSAGE(bar::run(cfg).blew_up, "paper ends, h/dx = 1.2: expected growth");
@@ -260,7 +272,8 @@ TEST_CASE("bar, h = dx: the limit c dt/dx = 2/cos(pi/2(N-1)) by hand; power iter
   // little low and the limit a little high (below 1e-3 relative up to N = 501).
   for (std::size_t n : {21, 101, 501}) {
     bar::Config b;
-    b.n = n, b.h_ratio = 1;
+    b.n = n;
+    b.h_ratio = 1;
     const double limit = bar::stable_cfl(b), exact = 2 / std::cos(pi / (2 * double(n - 1)));
     INFO("N = " << n << ": predicted " << limit << ", exact " << exact << ", relative " << limit / exact - 1);
     CHECK(limit >= exact * (1 - 1e-9));
@@ -273,7 +286,10 @@ TEST_CASE("bar, h/dx = 1.3: bounded at 0.98 x the predicted limit, growing at 1.
   // roots are real, |ζ| = 1.4908: from round-off (1e-16 |p0|) the top mode passes 10|p0| within
   // ln(1e17)/ln 1.4908 = 98 steps; grown to 1e30 |p0| it dominates and |σ| grows by |ζ| a step.
   bar::Config b;
-  b.n = 51, b.h_ratio = 1.3, b.modes = 0, b.t_end = 20 * transit(b);
+  b.n = 51;
+  b.h_ratio = 1.3;
+  b.modes = 0;
+  b.t_end = 20 * transit(b);
   const double theta = 2.04, q = 2 - theta * theta, zeta = std::abs((q - std::sqrt(q * q - 4)) / 2);
   const std::size_t within = std::size_t(std::ceil(std::log(1e17) / std::log(zeta)));
   for (sph::Integrator integrator : {sph::Integrator::symplectic, sph::Integrator::leapfrog}) {
@@ -304,7 +320,10 @@ TEST_CASE("bar, n = 3: the limit 2 sqrt 2 by hand, bounded below it, growing abo
   // σ̇_3 = −E v_2/Δx: two oscillators, ω² = c²/(2Δx²): c·Δt/Δx = 2c/(ωΔx) = 2√2. Margins 0.9 and
   // 1.1 over 200 transits (the orbits stretch as Δt nears the limit).
   bar::Config b;
-  b.n = 3, b.h_ratio = 1, b.modes = 0, b.t_end = 200 * transit(b);
+  b.n = 3;
+  b.h_ratio = 1;
+  b.modes = 0;
+  b.t_end = 200 * transit(b);
   for (sph::Integrator integrator : {sph::Integrator::symplectic, sph::Integrator::leapfrog}) {
     b.integrator = integrator;
     const double limit = bar::stable_cfl(b);
@@ -324,7 +343,9 @@ TEST_CASE("bar, n = 3: the limit 2 sqrt 2 by hand, bounded below it, growing abo
 
 TEST_CASE("bar, 2h = L: mirrors still cover the support and the identity holds; the paper's ends grow and stop finite") {
   bar::Config b;
-  b.n = 11, b.h_ratio = 5, b.modes = 0;
+  b.n = 11;
+  b.h_ratio = 5;
+  b.modes = 0;
   CHECK(residual(b) < 1e-12);
   const bar::Result R = bar::run(b);
   CHECK_FALSE(R.blew_up);
@@ -339,7 +360,8 @@ TEST_CASE("bar: the L1 error at the probe falls as N grows") {
   double previous = 1e300;
   for (std::size_t n : {51, 101, 201}) {
     bar::Config cfg;  // 150 µs, mid-bar, leapfrog, ghost, h = 1.2 Δx
-    cfg.n = n, cfg.modes = 0;
+    cfg.n = n;
+    cfg.modes = 0;
     const bar::Result R = bar::run(cfg);
     INFO("N = " << n << ": relative L1 error " << R.l1 << " (previous " << previous << ")");
     CHECK_FALSE(R.blew_up);
@@ -353,7 +375,9 @@ TEST_CASE("bar, h/dx just above 1/2: one neighbour per side gives the operators 
   // zero; Eq. 10 is a ratio of such numbers and leaves the central difference. The weights go as
   // (2 − s)², so the positions' round-off (~3e-15 Δx) enters magnified by 2/(2 − s) = 5e5: 1e-8.
   bar::Config b;
-  b.n = 21, b.modes = 0, b.t_end = 3 * transit(b);
+  b.n = 21;
+  b.modes = 0;
+  b.t_end = 3 * transit(b);
   const Vec x = b.layout.on(0, b.L, b.n);
   const double dx = bar::spacing(b);
   b.h_ratio = 1;
@@ -370,7 +394,8 @@ TEST_CASE("bar, h/dx just above 1/2: one neighbour per side gives the operators 
   CHECK_FALSE(R.blew_up);
   CHECK(max_abs_diff(R.sigma, R1.sigma) < 1e-8 * std::abs(b.p0));
   for (bar::Boundary boundary : {bar::Boundary::ghost, bar::Boundary::paper}) {
-    b.h_ratio = 0.5, b.boundary = boundary;
+    b.h_ratio = 0.5;
+    b.boundary = boundary;
     CHECK_THROWS_WITH_AS(bar::System{b}, doctest::Contains("has 0 neighbour(s) within the support"), std::invalid_argument);
   }
 }

@@ -108,8 +108,13 @@ TEST_CASE("the bar's max Re lambda from every eigenvalue: zero where summation b
   for (const Case& c : {Case{101, 1.2, 0.1, false, sph::cubic, 0.03}, Case{51, 2, 0, true, sph::cubic, 0.03},
                         Case{81, 2, 0, true, sph::quintic, 0.07}}) {
     bar::Config cfg;
-    cfg.n = c.n, cfg.h_ratio = c.h_ratio, cfg.kernel = c.K, cfg.modes = 0;
-    cfg.layout.jitter = c.jitter, cfg.layout.seed = 1, cfg.layout.graded = c.graded;
+    cfg.n = c.n;
+    cfg.h_ratio = c.h_ratio;
+    cfg.kernel = c.K;
+    cfg.modes = 0;
+    cfg.layout.jitter = c.jitter;
+    cfg.layout.seed = 1;
+    cfg.layout.graded = c.graded;
     const double transit = cfg.L / bar::wave_speed(cfg), exact = bar::max_growth_rate_exact(cfg) * transit;
     CAPTURE(c.n); CAPTURE(c.h_ratio); CAPTURE(exact);
     CHECK(exact >= c.at_least);
@@ -119,8 +124,11 @@ TEST_CASE("the bar's max Re lambda from every eigenvalue: zero where summation b
   // Summation by parts: cspm with mirrors on the uniform layout, sbp and sbp2 on jitter 0.45.
   for (const char* method : {"cspm", "sbp", "sbp2"}) {
     bar::Config cfg;
-    cfg.n = 101, cfg.method = method, cfg.modes = 0, cfg.h_ratio = std::string(method) == "sbp2" ? 2.5 : 1.2;
-    if (std::string(method) != "cspm") cfg.layout.jitter = 0.45, cfg.layout.seed = 2;
+    cfg.n = 101;
+    cfg.method = method;
+    cfg.modes = 0;
+    cfg.h_ratio = std::string(method) == "sbp2" ? 2.5 : 1.2;
+    if (std::string(method) != "cspm") { cfg.layout.jitter = 0.45; cfg.layout.seed = 2; }
     const double transit = cfg.L / bar::wave_speed(cfg);
     CAPTURE(std::string(method));
     CHECK(std::abs(bar::max_growth_rate_exact(cfg) * transit) <= 1e-10);

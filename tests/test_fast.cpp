@@ -39,7 +39,8 @@ TEST_CASE("fast::Operator: from fast::narrow_from particles on (the version with
   // rows to the last bit.
   for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}}) {
     bar::Config cfg;
-    cfg.n = fast::narrow_from + 7, cfg.layout = layout;
+    cfg.n = fast::narrow_from + 7;
+    cfg.layout = layout;
     const sph::Vec x = layout.on(0, cfg.L, cfg.n);
     const auto [D_sigma, D_v] = bar::derivatives(cfg, x);
     const fast::Operator F(D_sigma);
@@ -51,7 +52,7 @@ TEST_CASE("fast::Operator: from fast::narrow_from particles on (the version with
     CHECK(rel_diff(b, a, D_sigma, u, 0.3) < 2e-12);
     double largest = 0;
     std::size_t same = 0;
-    for (std::size_t I = 0; I < cfg.n; ++I) largest = std::max(largest, std::abs(b[I])), same += a[I] == b[I];
+    for (std::size_t I = 0; I < cfg.n; ++I) { largest = std::max(largest, std::abs(b[I])); same += a[I] == b[I]; }
     CHECK(big == largest);
     if (!layout.uniform()) CHECK(same >= F.band_rows());
   }
@@ -62,7 +63,10 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
     for (double h_ratio : {1.0, 1.2, 1.5, 2.0, 2.5})  // 1, 1.5, 2, 2.5: particles at exactly the support's distance
       for (const char* method : {"cspm", "fd", "sbp"}) {
       bar::Config cfg;
-      cfg.n = 301, cfg.layout = layout, cfg.method = method, cfg.h_ratio = h_ratio;
+      cfg.n = 301;
+      cfg.layout = layout;
+      cfg.method = method;
+      cfg.h_ratio = h_ratio;
       const sph::Vec x = layout.on(0, cfg.L, cfg.n);
       const auto [D_sigma, D_v] = bar::derivatives(cfg, x);
       for (const sph::Operator* D : {&D_sigma, &D_v}) {
@@ -92,7 +96,9 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
   // round-off of the rows by then), so at n = 2001 nearly all of its rows share one stencil too.
   for (double h_ratio : {1.0, 1.2, 1.5, 2.0}) {
     bar::Config cfg;
-    cfg.n = 2001, cfg.method = "sbp", cfg.h_ratio = h_ratio;
+    cfg.n = 2001;
+    cfg.method = "sbp";
+    cfg.h_ratio = h_ratio;
     const sph::Operator D = bar::derivatives(cfg, cfg.layout.on(0, cfg.L, cfg.n)).first;
     CAPTURE(h_ratio);
     CHECK(fast::Operator(D).stored_rows() < 300);
@@ -124,7 +130,9 @@ TEST_CASE("fast::Operator: the reported maximum is nan for a value that is not f
   // uniform: the shared stencil and the end rows; jittered: every row kept as it is
   for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}}) {
     bar::Config cfg;
-    cfg.n = 101, cfg.layout = layout, cfg.method = "sbp";
+    cfg.n = 101;
+    cfg.layout = layout;
+    cfg.method = "sbp";
     const sph::Vec x = cfg.layout.on(0, cfg.L, cfg.n);
     const fast::Operator F(bar::derivatives(cfg, x).first);
     for (std::size_t bad : {std::size_t(0), std::size_t(50), std::size_t(100)}) {

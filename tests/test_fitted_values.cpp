@@ -83,7 +83,7 @@ TEST_CASE("Eq. 3 reproduces a constant inside a uniform layout: exactly for inte
       double maxdiff = 0;
       int rows = 0;
       for (std::size_t I = 0; I < x.size(); ++I)
-        if (inside(P, I)) keep_max(maxdiff, std::abs(sph::sph_value(P, u, x[I]) - 1)), ++rows;
+        if (inside(P, I)) { keep_max(maxdiff, std::abs(sph::sph_value(P, u, x[I]) - 1)); ++rows; }
       REQUIRE(rows > 0);
       const bool integer = q == std::floor(q);
       if (!integer && K != &sph::cubic) continue;  // the bands are the cubic's

@@ -88,8 +88,10 @@ TEST_CASE("assemble = the estimate on the extended layout applied to the reflect
           const sph::Operator E = build(sph::Particles(sph::mirrored(x, kL, kR), h, *K));
           const Vec full = E.apply(ue), folded = sph::assemble(build, x, h, *K, left, right).apply(u, gL, gR);
           double worst = 0, scale = 0;
-          for (std::size_t I = 0; I < N; ++I)
-            keep_max(worst, std::abs(full[kL + I] - folded[I])), keep_max(scale, row_scale(E, kL + I, ue));
+          for (std::size_t I = 0; I < N; ++I) {
+            keep_max(worst, std::abs(full[kL + I] - folded[I]));
+            keep_max(scale, row_scale(E, kL + I, ue));
+          }
           // the same terms summed in another order: round-off of the row's scale
           CHECK_MESSAGE(worst <= 64 * eps * scale, std::string(K->name) << ": max |E u_ext − assemble(u)| = " << worst
                                                                         << " (row scale " << scale << ")");

@@ -19,8 +19,14 @@ namespace {
 //   [ 0  4  5 ]
 sph::Operator small() {
   sph::Operator D({0, 1, 1}, 2);
-  D.at(0, 0) = 1, D.at(0, 1) = 2, D.at(1, 1) = 3, D.at(1, 2) = -1, D.at(2, 1) = 4, D.at(2, 2) = 5;
-  D.bL = {10}, D.bR = {20, 30};
+  D.at(0, 0) = 1;
+  D.at(0, 1) = 2;
+  D.at(1, 1) = 3;
+  D.at(1, 2) = -1;
+  D.at(2, 1) = 4;
+  D.at(2, 2) = 5;
+  D.bL = {10};
+  D.bR = {20, 30};
   return D;
 }
 }  // namespace

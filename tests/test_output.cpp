@@ -192,7 +192,8 @@ TEST_CASE("Output reports a full standard output") {
   }
   __fpurge(stdout);  // what could not be written is dropped, not written later to the real stdout
   ::dup2(saved, 1);
-  ::close(saved), ::close(fd);
+  ::close(saved);
+  ::close(fd);
   std::clearerr(stdout);
   CHECK(e == "cannot write standard output: No space left on device");
 }
@@ -473,7 +474,8 @@ TEST_CASE("Work::check refuses what cannot fit and announces long runs") {
   w.check("prog", d / "a.csv");
   std::fflush(stderr);
   ::dup2(saved, 2);
-  ::close(saved), ::close(fd);
+  ::close(saved);
+  ::close(fd);
   CHECK(slurp(d / "err") == "prog: about 1.7 min of work (1e+10 particle-steps, 0 rows, 1.00 kB); --progress shows progress\n");
 }
 
@@ -522,9 +524,13 @@ TEST_CASE("Work names its unit, its note and the progress flag; its time include
   ex::Work w;
   w.bytes = 1e9;  // writing alone: ns_per_byte each
   CHECK(w.seconds() == doctest::Approx(1e9 * ex::Work::ns_per_byte * 1e-9));
-  w.bytes = 1e3, w.particle_steps = 4e9, w.ns = 5;
+  w.bytes = 1e3;
+  w.particle_steps = 4e9;
+  w.ns = 5;
   CHECK(w.seconds() == doctest::Approx(20).epsilon(1e-6));
-  w.unit = "kernel sums", w.note = "at most", w.progress_flag = "";
+  w.unit = "kernel sums";
+  w.note = "at most";
+  w.progress_flag = "";
   TempDir d;
   std::fflush(stderr);
   const int saved = ::dup(2), fd = ::open((d / "err").c_str(), O_WRONLY | O_CREAT, 0600);
@@ -534,7 +540,8 @@ TEST_CASE("Work names its unit, its note and the progress flag; its time include
   w.check("prog", d / "a.csv");
   std::fflush(stderr);
   ::dup2(saved, 2);
-  ::close(saved), ::close(fd);
+  ::close(saved);
+  ::close(fd);
   CHECK(slurp(d / "err") == "prog: about 20 s of work (4e+09 kernel sums, 0 rows, 1.00 kB; at most)\n"
                             "prog: about 20 s of work (4e+09 kernel sums, 0 rows, 1.00 kB; at most); --progress shows progress\n");
 }
@@ -544,7 +551,9 @@ TEST_CASE("band_width is the band width of the operators built on the layout, wi
     for (double h_ratio : {0.6, 1.0, 1.5, 2.5})
       for (int which = 0; which < 3; ++which) {
         methods::Layout L;
-        L.graded = which == 1, L.jitter = which == 2 ? 0.3 : 0, L.seed = 7;
+        L.graded = which == 1;
+        L.jitter = which == 2 ? 0.3 : 0;
+        L.seed = 7;
         const sph::Vec x = L.on(0, 1, 1001);
         const sph::Particles P(x, h_ratio * sph::mean_spacing(x), *K);
         CAPTURE(std::string(K->name));

@@ -53,7 +53,10 @@ TEST_CASE("near(x0) returns exactly the particles J with |x_J - x0| < support, f
         const auto range = P->near(x0);
         std::size_t expected_first = P->size(), expected_last = 0;
         for (std::size_t j = 0; j < P->size(); ++j)
-          if (std::abs(P->x[j] - x0) < P->support()) expected_first = std::min(expected_first, j), expected_last = j + 1;
+          if (std::abs(P->x[j] - x0) < P->support()) {
+            expected_first = std::min(expected_first, j);
+            expected_last = j + 1;
+          }
         const bool ok = expected_last == 0 ? range.first == range.second
                                            : range.first == expected_first && range.second == expected_last;
         if (!ok && wrong++ == 0)

@@ -25,7 +25,7 @@ TEST_CASE("riemann: at rest nothing moves; the first-order energy identity holds
   const riemann::Acoustic first(x, rho, E, riemann::Limiter::none, [](double) { return -3e8; });
   std::mt19937 gen(2);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (std::size_t I = 0; I < 41; ++I) v[I] = 10 * u(gen), s[I] = 1e8 * u(gen);
+  for (std::size_t I = 0; I < 41; ++I) { v[I] = 10 * u(gen); s[I] = 1e8 * u(gen); }
   double power = 0;
   first.rates(0, v, s, dv, ds, &power);
   double dE = 0, lost = 0;
@@ -46,7 +46,7 @@ TEST_CASE("riemann: at rest nothing moves; the first-order energy identity holds
   for (const char* L : {"minmod", "vanleer", "mc", "superbee"}) {
     const riemann::Acoustic lin(x, rho, E, riemann::limiter_named(L), [](double) { return 0.0; });
     const Vec& xc = lin.centre;
-    for (std::size_t I = 0; I < 41; ++I) s[I] = 2e9 * xc[I], v[I] = 30 * xc[I];
+    for (std::size_t I = 0; I < 41; ++I) { s[I] = 2e9 * xc[I]; v[I] = 30 * xc[I]; }
     lin.rates(0, v, s, dv, ds);
     for (std::size_t I = 2; I + 2 < 41; ++I) {
       CAPTURE(std::string(L)); CAPTURE(I);
@@ -65,7 +65,7 @@ TEST_CASE("riemann: at rest nothing moves; the first-order energy identity holds
     const double Z = lin.Z, c = lin.c;
     const auto a = [&](double y) { return 1e9 * (1 + 10 * y); };
     const auto b = [&](double y) { return 1e9 * (2 - 10 * y); };
-    for (std::size_t I = 0; I < 41; ++I) s[I] = (a(xc[I]) + b(xc[I])) / 2, v[I] = (b(xc[I]) - a(xc[I])) / (2 * Z);
+    for (std::size_t I = 0; I < 41; ++I) { s[I] = (a(xc[I]) + b(xc[I])) / 2; v[I] = (b(xc[I]) - a(xc[I])) / (2 * Z); }
     lin.rates(0, v, s, dv, ds);
     const double f0 = (x[0] + x[1]) / 2, fN = (x[39] + x[40]) / 2, a1 = a(xc[0]), b1 = b(xc[0]);
     const double aN = a(xc[40]), bN = b(xc[40]);
@@ -97,14 +97,18 @@ double textbook_slope(const std::string& L, double sm, double sp, double central
 double plain_step(const riemann::Acoustic& S, const std::string& L, bool prim, double p_half, double dt, Vec& v, Vec& s) {
   const std::size_t N = S.x.size();
   Vec face(N + 1), x(N), H(N);  // faces, centres, widths
-  face[0] = S.x[0], face[N] = S.x[N - 1];
+  face[0] = S.x[0];
+  face[N] = S.x[N - 1];
   for (std::size_t I = 1; I < N; ++I) face[I] = (S.x[I - 1] + S.x[I]) / 2;
-  for (std::size_t I = 0; I < N; ++I) x[I] = (face[I] + face[I + 1]) / 2, H[I] = face[I + 1] - face[I];
+  for (std::size_t I = 0; I < N; ++I) { x[I] = (face[I] + face[I + 1]) / 2; H[I] = face[I + 1] - face[I]; }
   const double Z = S.Z, shift = S.c * dt / 2;
   Vec P(N), Q(N), a(N), b(N), alpha(N), beta(N), nu(N);  // P, Q: the variables limited
   for (std::size_t I = 0; I < N; ++I) {
-    a[I] = s[I] - Z * v[I], b[I] = s[I] + Z * v[I], nu[I] = S.c * dt / H[I];
-    P[I] = prim ? s[I] : a[I], Q[I] = prim ? Z * v[I] : b[I];
+    a[I] = s[I] - Z * v[I];
+    b[I] = s[I] + Z * v[I];
+    nu[I] = S.c * dt / H[I];
+    P[I] = prim ? s[I] : a[I];
+    Q[I] = prim ? Z * v[I] : b[I];
   }
   for (std::size_t J = 1; J + 1 < N; ++J) {
     const double gl = x[J] - x[J - 1], gr = x[J + 1] - x[J];
@@ -121,11 +125,15 @@ double plain_step(const riemann::Acoustic& S, const std::string& L, bool prim, d
   const double a0 = (a[0] + nu[0] * a_in) / (1 + nu[0]);
   const double aN = (a[N - 1] + nu[N - 1] * alpha[N - 2]) / (1 + nu[N - 1]), b_in = aN;
   const double bN = (b[N - 1] + nu[N - 1] * b_in) / (1 + nu[N - 1]);
-  alpha[0] = a0, beta[0] = b0, alpha[N - 1] = aN, beta[N - 1] = bN;
+  alpha[0] = a0;
+  beta[0] = b0;
+  alpha[N - 1] = aN;
+  beta[N - 1] = bN;
   for (std::size_t I = 0; I < N; ++I) {
     const double a1 = a[I] - nu[I] * (alpha[I] - (I == 0 ? a_in : alpha[I - 1]));
     const double b1 = b[I] + nu[I] * ((I + 1 == N ? b_in : beta[I + 1]) - beta[I]);
-    s[I] = (a1 + b1) / 2, v[I] = (b1 - a1) / (2 * Z);
+    s[I] = (a1 + b1) / 2;
+    v[I] = (b1 - a1) / (2 * Z);
   }
   return -dt * p_half * (b0 - p_half) / Z;
 }
@@ -147,8 +155,10 @@ TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme w
         riemann::Acoustic S(x, rho, E, riemann::limiter_named(L), [](double t) { return -1e9 * (1 + 1e5 * t); });
         S.primitive = prim;
         Vec v(N), s(N);
-        for (std::size_t I = 0; I < N; ++I)  // a smooth wave, a step and noise (at the particles: any state will do)
-          s[I] = 1e8 * (std::sin(60 * x[I]) + (x[I] > 0.05) + 0.1 * u(gen)), v[I] = 20 * std::cos(40 * x[I]) + u(gen);
+        for (std::size_t I = 0; I < N; ++I) {  // a smooth wave, a step and noise (at the particles: any state will do)
+          s[I] = 1e8 * (std::sin(60 * x[I]) + (x[I] > 0.05) + 0.1 * u(gen));
+          v[I] = 20 * std::cos(40 * x[I]) + u(gen);
+        }
         Vec v_ref = v, s_ref = s;
         const double t = 3e-6, E0 = S.energy(v, s);
         double work = 0;
@@ -158,7 +168,8 @@ TEST_CASE("riemann's one-pass step: the tiled, in-place pass equals the scheme w
         CAPTURE(N); CAPTURE(std::string(layout)); CAPTURE(std::string(L)); CAPTURE(prim);
         double worst_s = 0, worst_v = 0, largest = 0;
         for (std::size_t I = 0; I < N; ++I) {
-          worst_s = std::max(worst_s, std::abs(s[I] - s_ref[I])), worst_v = std::max(worst_v, std::abs(v[I] - v_ref[I]));
+          worst_s = std::max(worst_s, std::abs(s[I] - s_ref[I]));
+          worst_v = std::max(worst_v, std::abs(v[I] - v_ref[I]));
           largest = std::max(largest, std::abs(s[I]));
         }
         CHECK(worst_s <= 1e-13 * 1e9);  // round-off of sums of terms of 1e9 (the reference orders them differently)
@@ -188,7 +199,7 @@ TEST_CASE("riemann's several steps in one sweep (steps) are single steps: the sa
                      [](double t) { return -1e9 * std::sin(1e6 * t); });
           S.primitive = prim;
           Vec v(N), s(N);
-          for (std::size_t I = 0; I < N; ++I) s[I] = 1e8 * (std::sin(50 * S.x[I]) + u(gen)), v[I] = 20 * u(gen);
+          for (std::size_t I = 0; I < N; ++I) { s[I] = 1e8 * (std::sin(50 * S.x[I]) + u(gen)); v[I] = 20 * u(gen); }
           Vec v2 = v, s2 = s;
           const double t = 2e-6;
           double work[Acoustic::most_steps] = {};
@@ -223,7 +234,11 @@ TEST_CASE("bar::run with riemann takes several steps a sweep where it can, with 
   // step at a time; without snapshots it takes four a sweep, and 333 steps end on a sweep of one.
   for (const double jitter : {0.0, 0.3}) {
     bar::Config cfg;
-    cfg.method = "riemann", cfg.modes = 0, cfg.n = 201, cfg.layout.jitter = jitter, cfg.layout.seed = 3;
+    cfg.method = "riemann";
+    cfg.modes = 0;
+    cfg.n = 201;
+    cfg.layout.jitter = jitter;
+    cfg.layout.seed = 3;
     const bar::System S(cfg);
     const std::size_t steps = 333;
     const bar::Result two = bar::run(S, steps);
@@ -290,7 +305,7 @@ TEST_CASE("riemann, first order (no reconstruction), one step from any state wit
         // particles only, where the interior's dissipation cannot hide what the ends do
         Vec v(N, 0), s(N, 0);
         for (std::size_t I = 0; I < N; ++I)
-          if (trial % 2 == 0 || I == 0 || I + 1 == N) v[I] = 30 * u(gen), s[I] = 5e8 * u(gen);
+          if (trial % 2 == 0 || I == 0 || I + 1 == N) { v[I] = 30 * u(gen); s[I] = 5e8 * u(gen); }
         const double E0 = S.energy(v, s);
         double work = 0;
         S.step(0, dt, v, s, &work);
@@ -306,7 +321,11 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
   struct Layout { double jitter; unsigned seed; bool graded; };
   for (const Layout& L : {Layout{0, 1, false}, Layout{0, 1, true}, Layout{0.2, 7, false}, Layout{0.45, 11, false}}) {
     bar::Config cfg;
-    cfg.method = "riemann", cfg.modes = 0, cfg.layout.jitter = L.jitter, cfg.layout.seed = L.seed, cfg.layout.graded = L.graded;
+    cfg.method = "riemann";
+    cfg.modes = 0;
+    cfg.layout.jitter = L.jitter;
+    cfg.layout.seed = L.seed;
+    cfg.layout.graded = L.graded;
     const bar::Result R = bar::run(cfg);
     CAPTURE(L.jitter); CAPTURE(L.graded);
     REQUIRE_FALSE(R.blew_up);
@@ -319,8 +338,13 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
     std::vector<double> l1;
     for (std::size_t n : {126, 251, 501, 1001}) {
       bar::Config cfg;
-      cfg.method = "riemann", cfg.modes = 0, cfg.pulse = bar::Pulse::smooth, cfg.n = n;
-      cfg.layout.jitter = L.jitter, cfg.layout.seed = L.seed, cfg.layout.graded = L.graded;
+      cfg.method = "riemann";
+      cfg.modes = 0;
+      cfg.pulse = bar::Pulse::smooth;
+      cfg.n = n;
+      cfg.layout.jitter = L.jitter;
+      cfg.layout.seed = L.seed;
+      cfg.layout.graded = L.graded;
       l1.push_back(bar::run(cfg).l1);
     }
     CAPTURE(L.jitter); CAPTURE(L.graded);
@@ -334,10 +358,17 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
   // the most compressive limiter, squares off the smooth pulse (L1 at n = 501 more than three
   // times mc's on the same layout).
   bar::Config none;
-  none.method = "riemann", none.limiter = "none", none.modes = 0;
+  none.method = "riemann";
+  none.limiter = "none";
+  none.modes = 0;
   CHECK(bar::run(none).l1 > 0.3);
   bar::Config sb;
-  sb.method = "riemann", sb.limiter = "superbee", sb.modes = 0, sb.pulse = bar::Pulse::smooth, sb.layout.jitter = 0.45, sb.layout.seed = 11;
+  sb.method = "riemann";
+  sb.limiter = "superbee";
+  sb.modes = 0;
+  sb.pulse = bar::Pulse::smooth;
+  sb.layout.jitter = 0.45;
+  sb.layout.seed = 11;
   const double l1_superbee = bar::run(sb).l1;
   sb.limiter = "mc";
   CHECK(l1_superbee > 3 * bar::run(sb).l1);
@@ -345,7 +376,9 @@ TEST_CASE("riemann on Fig. 4 (mc, n = 501): square pulse L1 <= 0.08 and peak <= 
 
 TEST_CASE("artificial viscosity: only removes energy, none at alpha = 0, and the overshoot falls as alpha grows") {
   bar::Config cfg;
-  cfg.n = 101, cfg.viscosity = 1, cfg.modes = 0;
+  cfg.n = 101;
+  cfg.viscosity = 1;
+  cfg.modes = 0;
   const bar::System S(cfg);
   REQUIRE_FALSE(S.viscous.empty());
   std::mt19937 gen(4);
@@ -358,13 +391,15 @@ TEST_CASE("artificial viscosity: only removes energy, none at alpha = 0, and the
   for (std::size_t I = 0; I < 101; ++I) after += S.cells[I] * v[I] * v[I];
   CHECK(after < before);
   bar::Config plain;
-  plain.n = 101, plain.modes = 0;
+  plain.n = 101;
+  plain.modes = 0;
   CHECK(bar::System(plain).viscous.empty());
   // Fig. 4, cspm, uniform, n = 501: the largest stress at the probe (exact 1 GPa) falls with α.
   double last = INFINITY;
   for (double alpha : {0.0, 0.5, 1.0, 2.0}) {
     bar::Config c;
-    c.modes = 0, c.viscosity = alpha;
+    c.modes = 0;
+    c.viscosity = alpha;
     const bar::Result R = bar::run(c);
     CAPTURE(alpha);
     REQUIRE_FALSE(R.blew_up);
@@ -378,7 +413,12 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
   struct Case { const char* method; double h, jitter; };
   for (const Case& c : {Case{"sbp", 1.2, 0}, Case{"sbp", 1.2, 0.45}, Case{"sbp2", 2.5, 0.45}, Case{"cspm", 1.2, 0}, Case{"fd", 1.2, 0}}) {
     bar::Config cfg;
-    cfg.method = c.method, cfg.h_ratio = c.h, cfg.layout.jitter = c.jitter, cfg.layout.seed = 3, cfg.modes = 0, cfg.n = 201;
+    cfg.method = c.method;
+    cfg.h_ratio = c.h;
+    cfg.layout.jitter = c.jitter;
+    cfg.layout.seed = 3;
+    cfg.modes = 0;
+    cfg.n = 201;
     cfg.t_end = 20 * cfg.L / bar::wave_speed(cfg);
     const bar::Result R = bar::run(cfg);
     CAPTURE(std::string(c.method)); CAPTURE(c.jitter);
@@ -409,10 +449,14 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
                                Dissipative{"riemann", "minmod", 0, true, 1001, 1, true},
                                Dissipative{"riemann", "none", 0, true, 501, 1, true}}) {
     bar::Config cfg;
-    cfg.modes = 0, cfg.n = d.n, cfg.layout.jitter = d.jitter, cfg.layout.graded = d.graded, cfg.layout.seed = d.seed;
+    cfg.modes = 0;
+    cfg.n = d.n;
+    cfg.layout.jitter = d.jitter;
+    cfg.layout.graded = d.graded;
+    cfg.layout.seed = d.seed;
     if (d.smooth) cfg.pulse = bar::Pulse::smooth;
-    if (std::string(d.method) == "riemann") cfg.method = "riemann", cfg.limiter = d.limiter;
-    else cfg.method = "sbp", cfg.viscosity = 1;
+    if (std::string(d.method) == "riemann") { cfg.method = "riemann"; cfg.limiter = d.limiter; }
+    else { cfg.method = "sbp"; cfg.viscosity = 1; }
     const bar::Result R = bar::run(cfg);
     CAPTURE(std::string(d.method)); CAPTURE(std::string(d.limiter)); CAPTURE(d.jitter); CAPTURE(d.graded); CAPTURE(d.n);
     CAPTURE(d.smooth);
@@ -425,7 +469,10 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
   // (7.7e-10 at 2001), far below what the fronts remove. (A record of a property the docs state.)
   {
     bar::Config cfg;
-    cfg.method = "riemann", cfg.modes = 0, cfg.layout.graded = true, cfg.pulse = bar::Pulse::smooth;
+    cfg.method = "riemann";
+    cfg.modes = 0;
+    cfg.layout.graded = true;
+    cfg.pulse = bar::Pulse::smooth;
     const bar::Result R = bar::run(cfg);
     REQUIRE_FALSE(R.blew_up);
     CHECK(R.least_step < 0);
@@ -437,7 +484,11 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
   // changes and they are stale.)
   for (double jitter : {0.0, 0.45}) {
     bar::Config cfg;
-    cfg.method = "riemann", cfg.limiter = "superbee", cfg.modes = 0, cfg.layout.jitter = jitter, cfg.layout.seed = 6;
+    cfg.method = "riemann";
+    cfg.limiter = "superbee";
+    cfg.modes = 0;
+    cfg.layout.jitter = jitter;
+    cfg.layout.seed = 6;
     const bar::Result R = bar::run(cfg);
     CAPTURE(jitter);
     REQUIRE_FALSE(R.blew_up);
@@ -448,7 +499,9 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
   // The paper's one-sided ends: the amplitude stays below the 10 GPa test up to 78 µs (it peaks
   // near 8), but the energy passes twice the work done much earlier.
   bar::Config paper;
-  paper.boundary = bar::Boundary::paper, paper.t_end = 78e-6, paper.modes = 0;
+  paper.boundary = bar::Boundary::paper;
+  paper.t_end = 78e-6;
+  paper.modes = 0;
   const bar::Result R = bar::run(paper);
   CHECK(R.blew_up);
   CHECK(R.energy_grew);

@@ -33,7 +33,9 @@ Refinement heat_errors(rod::Case ends, rod::Boundary boundary) {
   Refinement R;
   for (std::size_t n : {11, 21, 41, 81}) {
     rod::Config cfg;
-    cfg.n = n, cfg.ends = ends, cfg.boundary = boundary;
+    cfg.n = n;
+    cfg.ends = ends;
+    cfg.boundary = boundary;
     const rod::Result run = rod::run(cfg);
     REQUIRE_FALSE(run.blew_up);
     R.e.push_back(max_error(run));
@@ -79,7 +81,11 @@ TEST_CASE("rod: with mirrors H K is symmetric (H the cells) with Gershgorin disc
       for (double h_ratio : {1.0, 1.5, 2.0})
         for (sph::Weight weight : {sph::Weight::absgrad, sph::Weight::kernel}) {
           rod::Config cfg;
-          cfg.n = 21, cfg.ends = ends, cfg.h_ratio = h_ratio, cfg.weight = weight, cfg.kernel = *K;
+          cfg.n = 21;
+          cfg.ends = ends;
+          cfg.h_ratio = h_ratio;
+          cfg.weight = weight;
+          cfg.kernel = *K;
           const rod::System S(cfg);
           const std::size_t N = cfg.n, last = ends == rod::Case::insulated ? N - 1 : N - 2;  // unknowns 1..last
           const Vec H = sph::Particles(S.x, 1.0).dx;
@@ -103,21 +109,24 @@ TEST_CASE("rod: with mirrors H K is symmetric (H the cells) with Gershgorin disc
 
 TEST_CASE("rod: explicit Euler is bounded just below 2/rho(kappa D2) and grows just above it; leapfrog always grows") {
   rod::Config cfg;
-  cfg.n = 51, cfg.times = {0.02};
+  cfg.n = 51;
+  cfg.times = {0.02};
   cfg.dt_factor = 0.98;
   const rod::Result below = rod::run(cfg);
   CHECK_MESSAGE(!below.blew_up, "dt = 0.98 x " << below.dt_stable << " s grew at step " << below.blowup_step);
   if (!below.blew_up) CHECK_MESSAGE(max_error(below) < 1e-9, "near steady state at t = 0.02 s, error " << max_error(below));
   cfg.dt_factor = 1.02;
   CHECK(rod::run(cfg).blew_up);
-  cfg.dt_factor = 0.1, cfg.integrator = sph::Integrator::leapfrog;
+  cfg.dt_factor = 0.1;
+  cfg.integrator = sph::Integrator::leapfrog;
   CHECK_MESSAGE(rod::run(cfg).blew_up, "Richardson's leapfrog at 0.1 x the Euler limit: expected growth");
   CHECK(rod::blowup_cause(cfg).find("leapfrog") != std::string::npos);
 }
 
 TEST_CASE("rod: output times are hit exactly") {
   rod::Config cfg;
-  cfg.n = 11, cfg.times = {3.3e-4, 1e-4, 1.234567e-3};
+  cfg.n = 11;
+  cfg.times = {3.3e-4, 1e-4, 1.234567e-3};
   const rod::Result R = rod::run(cfg);
   REQUIRE(R.profiles.size() == 3);
   CHECK(R.profiles[0].t == 1e-4);
@@ -160,7 +169,8 @@ TEST_CASE("rod, h = dx: the limit kappa dt/dx^2 = 1/(2 cos^2(pi/2(N-1))) by hand
   // −(4/Δx²) sin²(mπ/2(N − 1)), m = 1..N − 2.
   for (std::size_t n : {21, 41}) {
     rod::Config r;
-    r.n = n, r.h_ratio = 1;
+    r.n = n;
+    r.h_ratio = 1;
     const double D = rod::dt_stable(r) * r.kappa / std::pow(rod::spacing(r), 2);
     const double exact = 0.5 / std::pow(std::cos(pi / (2 * double(n - 1))), 2);
     INFO("N = " << n << ": predicted " << D << ", exact " << exact);
@@ -174,7 +184,9 @@ TEST_CASE("rod, h/dx just above 1/2: the (1, -2, 1)/dx^2 rows of h = dx; at 1/2 
   // such weights and leaves (u_{I−1} − 2u_I + u_{I+1})/Δx². Not to the last digit: the weights go
   // as (2 − s)³, so the positions' round-off (~3e-15 Δx) enters magnified by 3/(2 − s): 1e-8.
   rod::Config r;
-  r.n = 21, r.h_ratio = 0.5 + 1e-6, r.times = {1e-3};
+  r.n = 21;
+  r.h_ratio = 0.5 + 1e-6;
+  r.times = {1e-3};
   const rod::System S(r);
   const double dx = rod::spacing(r);
   double d = 0;
@@ -191,7 +203,8 @@ TEST_CASE("rod, h/dx just above 1/2: the (1, -2, 1)/dx^2 rows of h = dx; at 1/2 
   REQUIRE(T1.profiles.size() == 1);
   CHECK(max_abs_diff(T.profiles[0].T, T1.profiles[0].T) < 1e-8);
   for (rod::Boundary boundary : {rod::Boundary::ghost, rod::Boundary::paper}) {
-    r.h_ratio = 0.5, r.boundary = boundary;
+    r.h_ratio = 0.5;
+    r.boundary = boundary;
     CHECK_THROWS_WITH_AS(rod::System{r}, doctest::Contains("Eq. 12 needs 1; use a larger h"), std::invalid_argument);
   }
 }
@@ -200,7 +213,10 @@ TEST_CASE("rod, 2h = L with mirrors and h = L with the paper's ends: bounded and
   for (rod::Boundary boundary : {rod::Boundary::ghost, rod::Boundary::paper})
     for (rod::Case ends : {rod::Case::both_hot, rod::Case::insulated}) {
       rod::Config r;
-      r.n = 11, r.h_ratio = boundary == rod::Boundary::ghost ? 5 : 10, r.boundary = boundary, r.ends = ends;
+      r.n = 11;
+      r.h_ratio = boundary == rod::Boundary::ghost ? 5 : 10;
+      r.boundary = boundary;
+      r.ends = ends;
       r.times = {0.02, 10};
       const rod::Result T = rod::run(r);
       INFO(std::string(boundary == rod::Boundary::ghost ? "ghost" : "paper") << std::string(ends == rod::Case::both_hot ? ", both hot" : ", insulated"));
@@ -211,7 +227,8 @@ TEST_CASE("rod, 2h = L with mirrors and h = L with the paper's ends: bounded and
       CHECK_MESSAGE(T.profiles[1].max_error < 1e-9, "t = 10 s: max |T - 1| = " << T.profiles[1].max_error);
     }
   rod::Config r;
-  r.n = 11, r.h_ratio = 10;  // 2h = 2L with mirrors: one reflection cannot cover it
+  r.n = 11;
+  r.h_ratio = 10;  // 2h = 2L with mirrors: one reflection cannot cover it
   CHECK_THROWS_WITH_AS(rod::System{r}, doctest::Contains("mirror particles cannot cover it"), std::invalid_argument);
 }
 
@@ -220,7 +237,9 @@ TEST_CASE("rod, n = 3: one unknown, dt = dx^2 by hand; Euler lands on the steady
   // T_2 = 0: T_2^k = 1 − (1 − 2f)^k at Δt = f·2/|λ|: f = 1/2 lands on 1 in one step; f = 1.02 gives
   // 1 + 1.04^k for odd k, first past 10 at k = 57 (1.04^57 = 9.35); f = 0.98 decays like 0.96^k.
   rod::Config r;
-  r.n = 3, r.times = {1}, r.h_ratio = 1;
+  r.n = 3;
+  r.times = {1};
+  r.h_ratio = 1;
   const double dx2 = rod::spacing(r) * rod::spacing(r);
   CHECK(rod::dt_stable(r) / dx2 == doctest::Approx(1).epsilon(1e-12));
   r.dt_factor = 0.5;
@@ -245,7 +264,9 @@ TEST_CASE("rod with mirrors: where the off-diagonal entries of kappa T_xx turn n
   // and 2.85 (Wendland C2), and fail from the next step of 0.05 on (n = 101, both ends hot).
   const auto most_negative = [](const sph::Kernel& K, double h_ratio) {  // relative to max |K_II|
     rod::Config r;
-    r.n = 101, r.h_ratio = h_ratio, r.kernel = K;
+    r.n = 101;
+    r.h_ratio = h_ratio;
+    r.kernel = K;
     const rod::System S(r);
     double diag = 0, negative = 0;
     for (std::size_t I = 1; I + 1 < r.n; ++I)
@@ -268,7 +289,8 @@ TEST_CASE("rod, n = 10^5: the system builds; five Euler steps keep 0 <= T <= 1 (
   // row reaches 2 particles (2h = 2.8Δx): after 5 steps T_I = 0 for 10 < I < N − 11.
   const std::size_t n = 100000;
   rod::Config r;
-  r.n = n, r.h_ratio = 1.4;
+  r.n = n;
+  r.h_ratio = 1.4;
   const rod::System S(r);
   double diag = 0, negative = 0;
   for (std::size_t I = 1; I + 1 < n; ++I) {
@@ -284,7 +306,8 @@ TEST_CASE("rod, n = 10^5: the system builds; five Euler steps keep 0 <= T <= 1 (
   for (int k = 0; k < 5; ++k) sph::step(sph::Integrator::euler, G, k / diag, 1 / diag, T, T_prev);
   double lo = 1, hi = 0, beyond = 0;
   for (std::size_t I = 0; I < n; ++I) {
-    lo = std::min(lo, T[I]), hi = std::max(hi, T[I]);
+    lo = std::min(lo, T[I]);
+    hi = std::max(hi, T[I]);
     if (I > 10 && I + 11 < n) keep_max(beyond, std::abs(T[I]));
   }
   CHECK(all_finite(T));

@@ -106,7 +106,10 @@ TEST_CASE("sbp: D·1 = 0 and D x = 1 at every particle, ends included, on unifor
         const Vec d1 = D.apply(one), dl = D.apply(lin);
         const double s1 = terms(D, one), sl = terms(D, lin);
         double e1 = 0, el = 0;
-        for (std::size_t I = 0; I < P.size(); ++I) e1 = std::max(e1, std::abs(d1[I])), el = std::max(el, std::abs(dl[I] - 1));
+        for (std::size_t I = 0; I < P.size(); ++I) {
+          e1 = std::max(e1, std::abs(d1[I]));
+          el = std::max(el, std::abs(dl[I] - 1));
+        }
         CHECK(e1 <= 64 * eps * s1);
         CHECK(el <= 64 * eps * sl);
       }
@@ -133,7 +136,8 @@ TEST_CASE("sbp: Q = diag(H)·D satisfies Q + Q^T = B (summation by parts), Q·1 
             r += Q;
           }
           rows = std::max(rows, std::abs(r));
-          Hsum += S.H[I], Hmin = std::min(Hmin, S.H[I] / P.dx[I]);
+          Hsum += S.H[I];
+          Hmin = std::min(Hmin, S.H[I] / P.dx[I]);
         }
         CHECK(sym <= 64 * eps * qmax);
         // The discrete integration by parts itself, for two random fields u, w:
@@ -141,11 +145,13 @@ TEST_CASE("sbp: Q = diag(H)·D satisfies Q + Q^T = B (summation by parts), Q·1 
         std::mt19937 gen(11);
         std::uniform_real_distribution<double> ran(-1, 1);
         Vec u(N), w(N);
-        for (std::size_t I = 0; I < N; ++I) u[I] = ran(gen), w[I] = ran(gen);
+        for (std::size_t I = 0; I < N; ++I) { u[I] = ran(gen); w[I] = ran(gen); }
         const Vec Du = S.D.apply(u), Dw = S.D.apply(w);
         double ibp = 0, size = 0;
-        for (std::size_t I = 0; I < N; ++I)
-          ibp += S.H[I] * (u[I] * Dw[I] + Du[I] * w[I]), size += S.H[I] * (std::abs(u[I] * Dw[I]) + std::abs(Du[I] * w[I]));
+        for (std::size_t I = 0; I < N; ++I) {
+          ibp += S.H[I] * (u[I] * Dw[I] + Du[I] * w[I]);
+          size += S.H[I] * (std::abs(u[I] * Dw[I]) + std::abs(Du[I] * w[I]));
+        }
         CHECK(std::abs(ibp - (u[N - 1] * w[N - 1] - u[0] * w[0])) <= 64 * eps * size);
         CHECK(rows <= 64 * eps * qmax);
         CHECK(Hmin > 0.85);  // the weighed cell condition: ≥ 0.93 in the sweep of the header (0.28 without it)
@@ -164,9 +170,9 @@ TEST_CASE("sbp with nearest neighbours only: the textbook SBP operator, H = the 
   double err = 0, herr = 0;
   for (std::size_t I = 0; I < N; ++I) {
     Vec want(N, 0);
-    if (I == 0) want[0] = -1 / (x[1] - x[0]), want[1] = -want[0];
-    else if (I == N - 1) want[N - 1] = 1 / (x[N - 1] - x[N - 2]), want[N - 2] = -want[N - 1];
-    else want[I + 1] = 1 / (x[I + 1] - x[I - 1]), want[I - 1] = -want[I + 1];
+    if (I == 0) { want[0] = -1 / (x[1] - x[0]); want[1] = -want[0]; }
+    else if (I == N - 1) { want[N - 1] = 1 / (x[N - 1] - x[N - 2]); want[N - 2] = -want[N - 1]; }
+    else { want[I + 1] = 1 / (x[I + 1] - x[I - 1]); want[I - 1] = -want[I + 1]; }
     for (std::size_t J = 0; J < N; ++J) err = std::max(err, std::abs(D[I * N + J] - want[J]) * P.dx[I]);
     herr = std::max(herr, std::abs(S.H[I] - P.dx[I]) / P.dx[I]);
   }
@@ -199,8 +205,12 @@ TEST_CASE("bar with sbp, strong end values: skew-adjoint in the energy norm, max
           double growth = 0, scale = 0;
           for (std::size_t i = 0; i < m; ++i) {
             double g = 0, s = 0;
-            for (std::size_t j = 0; j < m; ++j) g += std::abs(A[i * m + j] + A[j * m + i]) / 2, s += std::abs(A[i * m + j]);
-            growth = std::max(growth, g), scale = std::max(scale, s);
+            for (std::size_t j = 0; j < m; ++j) {
+              g += std::abs(A[i * m + j] + A[j * m + i]) / 2;
+              s += std::abs(A[i * m + j]);
+            }
+            growth = std::max(growth, g);
+            scale = std::max(scale, s);
           }
           CHECK(scale > 0.5 * bar.c() / dx);
           CHECK(growth <= 64 * eps * scale);
@@ -221,8 +231,9 @@ TEST_CASE("bar with sbp, strong end values: energy bounded over 20 transits at j
     std::mt19937 gen(5);
     std::uniform_real_distribution<double> u(-1, 1);
     Vec v(n), sigma(n);
-    for (std::size_t I = 0; I < n; ++I) sigma[I] = 1e8 * u(gen), v[I] = sigma[I] / (bar.rho * bar.c()) * u(gen);
-    v[n - 1] = 0, sigma[0] = 0;
+    for (std::size_t I = 0; I < n; ++I) { sigma[I] = 1e8 * u(gen); v[I] = sigma[I] / (bar.rho * bar.c()) * u(gen); }
+    v[n - 1] = 0;
+    sigma[0] = 0;
     const auto energy = [&] {
       double e = 0;
       for (std::size_t I = 0; I < n; ++I) e += 0.5 * H[I] * (bar.rho * v[I] * v[I] + sigma[I] * sigma[I] / bar.E);
@@ -246,7 +257,8 @@ TEST_CASE("bar with sbp, strong end values: energy bounded over 20 transits at j
       kick();
       const double r = energy() / e0;
       if (!(r < 1e6)) return 1e6;
-      hi = std::max(hi, r), lo = std::min(lo, r);
+      hi = std::max(hi, r);
+      lo = std::min(lo, r);
     }
     return hi;
   };
@@ -277,7 +289,11 @@ TEST_CASE("sbp in the bar of Fig. 4, n = 501: bounded, relative L1 at mid-bar <=
                         {&sph::quintic, 1.2, 0.45, 7}, {&sph::wendland_c2, 1.5, 0.45, 7}};
   for (const Case& c : cases) {
     bar::Config cfg;
-    cfg.method = "sbp", cfg.kernel = *c.K, cfg.h_ratio = c.h_ratio, cfg.layout.jitter = c.jitter, cfg.layout.seed = c.seed;
+    cfg.method = "sbp";
+    cfg.kernel = *c.K;
+    cfg.h_ratio = c.h_ratio;
+    cfg.layout.jitter = c.jitter;
+    cfg.layout.seed = c.seed;
     cfg.modes = 0;
     CAPTURE(std::string(c.K->name));
     CAPTURE(c.h_ratio);
@@ -294,7 +310,10 @@ TEST_CASE("sbp in the bar of Fig. 4, n = 501: bounded, relative L1 at mid-bar <=
   }
   // Twenty transits, the longest run the issue asks for: bounded (|σ| ≤ 10 GPa all along).
   bar::Config cfg;
-  cfg.method = "sbp", cfg.layout.jitter = 0.45, cfg.layout.seed = 7, cfg.modes = 0;
+  cfg.method = "sbp";
+  cfg.layout.jitter = 0.45;
+  cfg.layout.seed = 7;
+  cfg.modes = 0;
   cfg.t_end = 20 * cfg.L / bar::wave_speed(cfg);
   const bar::Result R = bar::run(cfg);
   CHECK_FALSE(R.blew_up);
@@ -419,13 +438,20 @@ TEST_CASE("sbp applied twice (rod, Fig. 5): D·D·1 = 0 and D·D·x = 0, H·(D Z
         for (std::size_t I = 1; I < last; ++I) T[I] = u(gen);
         double q = 0, scale = 0;
         for (std::size_t I = 1; I < last; ++I)
-          for (std::size_t J = 0; J < n; ++J) q += T[I] * S.H[I] * K[I * n + J] * T[J], scale += std::abs(T[I] * S.H[I] * K[I * n + J] * T[J]);
+          for (std::size_t J = 0; J < n; ++J) {
+            q += T[I] * S.H[I] * K[I * n + J] * T[J];
+            scale += std::abs(T[I] * S.H[I] * K[I * n + J] * T[J]);
+          }
         CHECK(q <= 1e-12 * scale);
       }
       if (!insulated)  // constants and linears have zero second derivative, at every row
         for (std::size_t I = 0; I < n; ++I) {
           double one = 0, lin = 0, terms = 0;
-          for (std::size_t J = 0; J < n; ++J) one += K[I * n + J], lin += K[I * n + J] * L.x[J], terms += std::abs(K[I * n + J]);
+          for (std::size_t J = 0; J < n; ++J) {
+            one += K[I * n + J];
+            lin += K[I * n + J] * L.x[J];
+            terms += std::abs(K[I * n + J]);
+          }
           CHECK(std::abs(one) <= 1e-11 * terms);
           CHECK(std::abs(lin) <= 1e-11 * terms);
         }

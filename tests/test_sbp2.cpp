@@ -96,7 +96,9 @@ TEST_CASE("sbp2: Q + Q^T = B, Q 1 = 0, H > 0, and H integrates cubics exactly") 
         for (std::size_t J = 0; J < N; ++J) {
           const double Q = S.H[I] * helpers::entry(S.D, I, J), QT = S.H[J] * helpers::entry(S.D, J, I);
           const double B = I != J ? 0 : I == 0 ? -1 : I == N - 1 ? 1 : 0;
-          qmax = std::max(qmax, std::abs(Q)), sym = std::max(sym, std::abs(Q + QT - B)), r += Q;
+          qmax = std::max(qmax, std::abs(Q));
+          sym = std::max(sym, std::abs(Q + QT - B));
+          r += Q;
         }
         rows = std::max(rows, std::abs(r));
         CHECK(S.H[I] > 0);
@@ -219,8 +221,10 @@ TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, w
       methods::Weights2 uncapped;
       uncapped.cap = 0;
       const sph::Operator D = methods::sbp2_dx(P), D0 = methods::sbp2(P, uncapped).D;
-      for (std::size_t I = 5; I + 5 < x.size(); ++I)
-        capped = std::max(capped, std::abs(third_moment(D, x, I))), free = std::max(free, std::abs(third_moment(D0, x, I)));
+      for (std::size_t I = 5; I + 5 < x.size(); ++I) {
+        capped = std::max(capped, std::abs(third_moment(D, x, I)));
+        free = std::max(free, std::abs(third_moment(D0, x, I)));
+      }
     }
     CAPTURE(jitter);
     MESSAGE("largest interior |m3| / dx^2: " << capped << " with the cap, " << free << " without");
@@ -250,8 +254,12 @@ TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bo
       double growth = 0, scale = 0;
       for (std::size_t i = 0; i < m; ++i) {
         double g = 0, s = 0;
-        for (std::size_t j = 0; j < m; ++j) g += std::abs(A[i * m + j] + A[j * m + i]) / 2, s += std::abs(A[i * m + j]);
-        growth = std::max(growth, g), scale = std::max(scale, s);
+        for (std::size_t j = 0; j < m; ++j) {
+          g += std::abs(A[i * m + j] + A[j * m + i]) / 2;
+          s += std::abs(A[i * m + j]);
+        }
+        growth = std::max(growth, g);
+        scale = std::max(scale, s);
       }
       CHECK(growth <= 64 * eps * scale);
     }
@@ -259,7 +267,12 @@ TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bo
   // layouts: bounded, and the largest |σ| near the exact 2|p0| (the fixed end).
   for (unsigned seed : {3u, 7u}) {
     bar::Config cfg;
-    cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.layout.jitter = 0.49, cfg.layout.seed = seed, cfg.modes = 0, cfg.n = 201;
+    cfg.method = "sbp2";
+    cfg.h_ratio = 2.5;
+    cfg.layout.jitter = 0.49;
+    cfg.layout.seed = seed;
+    cfg.modes = 0;
+    cfg.n = 201;
     cfg.t_end = 20 * cfg.L / bar::wave_speed(cfg);
     const bar::Result R = bar::run(cfg);
     CHECK_FALSE(R.blew_up);
@@ -290,10 +303,12 @@ TEST_CASE("sbp2 on Fig. 2's 100 sin x over 24 seeds: order 2.0 +- 0.25 at every 
           for (std::size_t I = 0; I < n; ++I) {
             const double err = std::abs(d[I] - 100 * std::cos(x[I]));
             if (I == 0 || I == n - 1) e = std::max(e, err);
-            else if (I >= 5 && I + 5 < n) i = std::max(i, err), squares += err * err, ++count, all.push_back(err);
+            else if (I >= 5 && I + 5 < n) { i = std::max(i, err); squares += err * err; ++count; all.push_back(err); }
           }
         }
-        ends.push_back(e), inner.push_back(i), rms.push_back(std::sqrt(squares / count));
+        ends.push_back(e);
+        inner.push_back(i);
+        rms.push_back(std::sqrt(squares / count));
         std::sort(all.begin(), all.end());
         p99.push_back(all[std::size_t(0.99 * double(all.size() - 1))]);
       }
@@ -313,8 +328,13 @@ TEST_CASE("bar of Fig. 4 with sbp2 and the smooth pulse, jitter 0.45: L1 <= 0.00
   std::vector<double> l1;
   for (std::size_t n : {126, 251, 501, 1001}) {
     bar::Config cfg;
-    cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.pulse = bar::Pulse::smooth, cfg.modes = 0;
-    cfg.n = n, cfg.layout.jitter = 0.45, cfg.layout.seed = 3;
+    cfg.method = "sbp2";
+    cfg.h_ratio = 2.5;
+    cfg.pulse = bar::Pulse::smooth;
+    cfg.modes = 0;
+    cfg.n = n;
+    cfg.layout.jitter = 0.45;
+    cfg.layout.seed = 3;
     const bar::Result R = bar::run(cfg);
     REQUIRE_FALSE(R.blew_up);
     l1.push_back(R.l1);
@@ -326,7 +346,11 @@ TEST_CASE("bar of Fig. 4 with sbp2 and the smooth pulse, jitter 0.45: L1 <= 0.00
   }
   // The control: the degree-one sbp on the same layout, 20 times the error at n = 501.
   bar::Config cfg;
-  cfg.method = "sbp", cfg.pulse = bar::Pulse::smooth, cfg.modes = 0, cfg.layout.jitter = 0.45, cfg.layout.seed = 3;
+  cfg.method = "sbp";
+  cfg.pulse = bar::Pulse::smooth;
+  cfg.modes = 0;
+  cfg.layout.jitter = 0.45;
+  cfg.layout.seed = 3;
   CHECK(bar::run(cfg).l1 > 10 * l1[2]);
 }
 
@@ -343,7 +367,8 @@ TEST_CASE("rod of Fig. 5 with sbp2 twice: H (D Z D) symmetric and non-positive, 
       for (std::size_t I = 1; I < last; ++I)
         for (std::size_t J = 1; J < last; ++J) {
           const double a = S.H[I] * helpers::entry(D2, I, J), b = S.H[J] * helpers::entry(D2, J, I);
-          big = std::max(big, std::abs(a)), asym = std::max(asym, std::abs(a - b));
+          big = std::max(big, std::abs(a));
+          asym = std::max(asym, std::abs(a - b));
         }
       CHECK(asym <= 1e-11 * big);
       // Exact for quadratics, damping included (its third differences vanish on them): T = x²
@@ -387,8 +412,14 @@ TEST_CASE("rod of Fig. 5 with sbp2 twice: H (D Z D) symmetric and non-positive, 
         std::vector<double> e;
         for (std::size_t n : {41, 161}) {
           rod::Config cfg;
-          cfg.n = n, cfg.ends = ends, cfg.times = {2e-3}, cfg.integrator = sph::Integrator::heun;
-          cfg.method = "sbp2", cfg.h_ratio = 2.5, cfg.layout.jitter = 0.3, cfg.layout.seed = seed;
+          cfg.n = n;
+          cfg.ends = ends;
+          cfg.times = {2e-3};
+          cfg.integrator = sph::Integrator::heun;
+          cfg.method = "sbp2";
+          cfg.h_ratio = 2.5;
+          cfg.layout.jitter = 0.3;
+          cfg.layout.seed = seed;
           rod::System S(cfg);  // its κ T_,xx is sbp_dxx(P, insulated, 2), κ = 1
           const sph::Particles P(S.x, cfg.h_ratio * rod::spacing(cfg));
           REQUIRE(helpers::max_abs_diff(S.K.c, methods::sbp_dxx(P, ends == rod::Case::insulated, 2).c) == 0);

@@ -36,7 +36,7 @@ TEST_CASE("march: leapfrog's closing and opening half kicks merged give the step
   kicks = 0;
   std::size_t levels = 0;
   const std::size_t last = sph::march(sph::Integrator::leapfrog, S, 0, 0.1, 100, p2, q2,
-                                      [&](std::size_t, double, const Vec&, const Vec&) { return ++levels, true; });
+                                      [&](std::size_t, double, const Vec&, const Vec&) { ++levels; return true; });
   CHECK(last == 100);
   CHECK(levels == 101);  // levels 0..100
   CHECK(kicks == 101);
@@ -61,13 +61,15 @@ TEST_CASE("one step of each integrator on the oscillator, by hand") {
   sph::step(sph::Integrator::euler, S, 0, tau, p, q);
   CHECK(p == Vec{1, -tau});
   CHECK(q == Vec{tau, 1});
-  p = {1, 0}, q = {0, 1};
+  p = {1, 0};
+  q = {0, 1};
   sph::step(sph::Integrator::symplectic, S, 0, tau, p, q);
   CHECK(p[0] == 1);
   CHECK(q[0] == doctest::Approx(tau).epsilon(1e-15));
   CHECK(p[1] == doctest::Approx(-tau).epsilon(1e-15));
   CHECK(q[1] == doctest::Approx(1 - tau * tau).epsilon(1e-15));
-  p = {1, 0}, q = {0, 1};
+  p = {1, 0};
+  q = {0, 1};
   sph::step(sph::Integrator::leapfrog, S, 0, tau, p, q);
   CHECK(p[0] == doctest::Approx(1 - tau * tau / 2).epsilon(1e-15));
   CHECK(q[0] == doctest::Approx(tau).epsilon(1e-15));
@@ -115,14 +117,16 @@ TEST_CASE("one field, u' = lambda u: Euler gives (1 + lambda dt)^n; Richardson's
   CHECK(prev.empty());  // Euler keeps no history
   // leapfrog: u¹ = 1 + λΔt (Euler start), then u^{n+1} = u^{n−1} + 2Δtλu^n; the roots of
   // ζ² − 2λΔt ζ − 1 = 0 are λΔt ± √((λΔt)² + 1), one of modulus > 1 for every λΔt ≠ 0.
-  u = {1}, prev.clear();
+  u = {1};
+  prev.clear();
   double a = 1, b = 1 + lambda * dt;  // u^{n−1}, u^n by hand
   sph::step(sph::Integrator::leapfrog, F, 0, dt, u, prev);
   CHECK(u[0] == doctest::Approx(b).epsilon(1e-15));
   for (int k = 1; k < 60; ++k) {
     sph::step(sph::Integrator::leapfrog, F, k * dt, dt, u, prev);
     const double c = a + 2 * dt * lambda * b;
-    a = b, b = c;
+    a = b;
+    b = c;
   }
   CHECK(u[0] == doctest::Approx(b).epsilon(1e-12));
   // the growing root ζ = λΔt − √((λΔt)² + 1) = −1.344 dominates: the other, 0.744, is
@@ -132,7 +136,8 @@ TEST_CASE("one field, u' = lambda u: Euler gives (1 + lambda dt)^n; Richardson's
   CHECK(u[0] / prev[0] == doctest::Approx(zeta).epsilon(1e-12));
   // fix is applied after each step
   F.fix = [](double, Vec& v) { v[0] = 7; };
-  u = {1}, prev.clear();
+  u = {1};
+  prev.clear();
   sph::step(sph::Integrator::euler, F, 0, dt, u, prev);
   CHECK(u[0] == 7);
 }
