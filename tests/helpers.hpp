@@ -376,7 +376,9 @@ inline void check_particle_derivatives(const sph::Kernel& K) {
         if (J > I && s < K.support && !(P.dw_dx(I, J) < 0)) ++wrong_sign;
         if (P.d2w_dx2(I, J) != K.d2w_ds2(s, h) / (h * h)) ++asymmetric;
       }
-    CHECK_MESSAGE(worst <= 1e-8 * scale, std::string(K.name) << ", h = " << h << ": dw_dx vs central difference " << worst);
+    CHECK_MESSAGE(worst <= 1e-8 * scale, std::string(K.name) << ", h = " << h << ": dw_dx vs central difference " << worst
+                                             << " (allowed " << 1e-8 * scale << "; Particles::dw_dx is Eq. 7's chain rule"
+                                             << " on the kernel's dw/ds: a miss there, with dw/ds right, is in Eq. 7)");
     CHECK_MESSAGE(asymmetric == 0, std::string(K.name) << ": " << asymmetric << " pairs break the symmetries of Eq. 7");
     CHECK_MESSAGE(wrong_sign == 0, std::string(K.name) << ": " << wrong_sign << " pairs with x_J > x_I and dw_dx >= 0");
   }
