@@ -76,13 +76,11 @@ int main(int argc, char** argv) {
     const double dt = advection::time_step(cfg);
     const std::size_t steps = ex::step_count(cfg.t_end, dt, "--t-end / --cfl") + std::size_t(cfg.profiles);
     const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
-    ex::Work work;
-    work.particle_steps = N * double(steps) * (cfg.integrator == advection::Integrator::rk4 ? 4 : 1) * W / 5;
-    work.rows = N * cfg.profiles;
-    work.bytes = ex::Work::csv_bytes(work.rows, 4);
-    work.memory = ex::operator_bytes(N, W) * 3 + N * 8 * (8 + 2.0 * cfg.profiles);  // operators being built; state; profiles
-    work.progress_flag = "";
-    work.check("advection", output);
+    const double rates = cfg.integrator == advection::Integrator::rk4 ? 4 : 1;  // rate evaluations a step
+    const double cost = N * double(steps) * rates * W / 5;
+    // memory: the operators being built; the state; the profiles
+    const double memory = ex::operator_bytes(N, W) * 3 + N * 8 * (8 + 2.0 * cfg.profiles);
+    ex::Work(cost, N * cfg.profiles, 4, memory).no_progress_flag().check("advection", output);
 
     // 3. Run. Warn first when the step is above the predicted limit (rk4, leapfrog) or the
     //    integrator cannot be stable at all (euler).

@@ -387,26 +387,26 @@ int main(int argc, char** argv) {
     // is built before the timings and kept (about 160 B per particle: positions, the three systems'
     // state, the fused arrays, the march's own v and σ); the whole-program children run first, one
     // at a time (about 120 B per particle, fig4_stress_wave's own estimate).
-    ex::Work estimate;
-    estimate.ns = 3;
+    const double unit_ns = 3;  // a particle-step here, in ns
     constexpr double variants = 7;
-    double march_memory = 0, child_memory = 0, timings = 0;
+    double cost = 0, rows = 0, march_memory = 0, child_memory = 0, timings = 0;
     for (std::size_t n : ns) {
       const double riemann = with_riemann ? 3 : 0;  // (riemann: up to three times the others a particle-step)
-      estimate.particle_steps += (variants + riemann) * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
-      march_memory += (176 + riemann * 16) * double(n), timings += (variants + (with_riemann ? 1 : 0)) * double(repeats);
-      estimate.rows += variants;
+      cost += (variants + riemann) * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
+      march_memory += (176 + riemann * 16) * double(n);
+      timings += (variants + (with_riemann ? 1 : 0)) * double(repeats);
+      rows += variants;
     }
     for (const WholeRun& run : whole_runs) {
       const double one = double(run.n) * (double(run.steps) + 230);
-      estimate.particle_steps += one * (one * estimate.ns * 1e-9 > long_s ? 1 : double(repeats));
-      child_memory = std::max(child_memory, 120 * double(run.n)), timings += double(repeats);
-      estimate.rows += 1;
+      cost += one * (one * unit_ns * 1e-9 > long_s ? 1 : double(repeats));
+      child_memory = std::max(child_memory, 120 * double(run.n));
+      timings += double(repeats);
+      rows += 1;
     }
-    estimate.memory = std::max(march_memory, child_memory);
-    estimate.bytes = ex::Work::csv_bytes(estimate.rows, 10);
-    estimate.note = "a whole-program run over " + ex::fmt(long_s, 3) + " s is timed once";
-    estimate.check("bench", output);
+    ex::Work(cost, rows, 10, std::max(march_memory, child_memory))
+        .ns_each(unit_ns).noting("a whole-program run over " + ex::fmt(long_s, 3) + " s is timed once")
+        .check("bench", output);
     ex::Progress progress(timings, show_progress);
     double timed = 0;
     const auto tick = [&] { progress.tick(timed += 1); };

@@ -364,19 +364,18 @@ int main(int argc, char** argv) {
     //    where MSPH holds four operators of n rows at once (its pair, returned by copy), N − 1
     //    doubling from --n0 up to (n0 − 1)·2^(levels − 1) + 1.
     const auto level_n = [](std::size_t first, long level) { return (first - 1) * (std::size_t(1) << level) + 1; };
-    ex::Work work;
     std::vector<double> costs;  // per study and level, in the order they run
+    double total = 0, csv_rows = 0;
     for (const Study& st : studies)
       for (long level = 0; level < st.levels; ++level) {
         costs.push_back(st.cost(level_n(st.n0, level)));
-        work.particle_steps += costs.back();
-        work.rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
+        total += costs.back();
+        csv_rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
       }
     const double finest = double(level_n(std::size_t(n0), levels - 1));
-    work.memory = 4 * ex::operator_bytes(finest, W) + 100 * finest;
-    work.unit = "kernel sums and particle-steps";
-    work.bytes = ex::Work::csv_bytes(work.rows, 8);
-    work.check("convergence", output);
+    ex::Work(total, csv_rows, 8, 4 * ex::operator_bytes(finest, W) + 100 * finest)
+        .counted_in("kernel sums and particle-steps")
+        .check("convergence", output);
 
     // 4. Run them: one CSV row per (study, region, N); one printed line per (study, region)
     //    with the errors at the coarsest and finest N and the observed order of each step. A
@@ -406,7 +405,7 @@ int main(int argc, char** argv) {
     std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
     std::fprintf(rep, "%-5s %-16s %-12s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
                  "method", "region", "N", "error", "N", "error");
-    ex::Progress shown(work.particle_steps, progress);
+    ex::Progress shown(total, progress);
     double done = 0;
     std::size_t next_cost = 0;
     for (const Study& st : studies) {

@@ -45,14 +45,10 @@ int main(int argc, char** argv) {
 
     // 2. The output, opened now so that a path that cannot be written fails before the work,
     //    and the work, estimated first: two sums over at most the ten points per row, and the
-    //    writing, which is most of it.
+    //    writing, which is most of it; in memory, the ten points and a row at a time.
     ex::Output out(output);
-    ex::Work work;
-    work.rows = double(hs.size()) * double(samples);
-    work.particle_steps = work.rows * 2 * 10, work.unit = "kernel terms";
-    work.bytes = ex::Work::csv_bytes(work.rows, 5);
-    work.memory = 1e6;  // the ten points and a row at a time
-    work.check("fig1_interpolation", output);
+    const double rows = double(hs.size()) * double(samples);
+    ex::Work(rows * 2 * 10, rows, 5, 1e6).counted_in("kernel terms").check("fig1_interpolation", output);
 
     // 3. The data: y = x² at the ten points of the paper.
     sph::Vec X, y;
@@ -63,7 +59,7 @@ int main(int argc, char** argv) {
     out.line("h,x,exact,sph,cspm");
     struct Err { double end = 0, interior = 0; };
     std::vector<Err> e_sph(hs.size()), e_cspm(hs.size());
-    ex::Progress shown(work.rows, progress);
+    ex::Progress shown(rows, progress);
     for (std::size_t k = 0; k < hs.size(); ++k) {
       const sph::Particles P(X, hs[k], K);
       for (long i = 0; i < samples; ++i) {

@@ -137,13 +137,11 @@ int main(int argc, char** argv) {
     const std::size_t K = std::size_t(virtual_k);
     {
       const double W = double(ex::band_width(P)), rows = double(N), Nv = double(N + 2 * K);
-      ex::Work work;
-      work.particle_steps = 16 * rows * (W + 20) + (K > 0 ? 6 * Nv * (W + 20) : 0);
-      work.unit = "kernel sums", work.ns = 5, work.progress_flag = "";
-      work.rows = rows;
-      work.bytes = ex::Work::csv_bytes(rows, K > 0 ? 6 : 5);
-      work.memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
-      work.check("fig3_second_derivative", output);
+      const double sums = 16 * rows * (W + 20) + (K > 0 ? 6 * Nv * (W + 20) : 0);
+      const double memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
+      ex::Work(sums, rows, K > 0 ? 6 : 5, memory)
+          .counted_in("kernel sums").ns_each(5).no_progress_flag()
+          .check("fig3_second_derivative", output);
     }
     const sph::Weight S = weight == "kernel" ? sph::Weight::kernel : sph::Weight::absgrad;
     sph::Vec u(N);

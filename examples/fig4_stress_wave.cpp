@@ -137,19 +137,19 @@ int main(int argc, char** argv) {
                                                             " asks for more than 10^6 snapshots; take a larger K");
       for (std::size_t k = 0; k <= steps; k += std::size_t(field_every)) cfg.snapshots.push_back(double(k) * bar::time_step(cfg));
     }
-    ex::Work work;
     const double N = double(cfg.n), levels = double(steps) + 1, snaps = double(cfg.snapshots.size());
     // The march, plus the modal reference at every level: about 25 ns a mode (square pulse; the
     // smooth one's closed form about 45), i.e. 3 or 5 of the estimate's 10-ns units.
     // (riemann: one pass of two limited slopes and a face per particle, about 3 units a
     // particle-step: make bench's riemann table)
-    work.particle_steps = (cfg.method == "riemann" ? 3 : 1) * N * double(steps) +
-                          (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
-    work.rows = levels / double(every) + snaps * N;
-    work.bytes = ex::Work::csv_bytes(levels / double(every), 4);  // the history; the field on its own file system
-    if (!field.empty()) work.other_outputs.push_back({field, ex::Work::csv_bytes(snaps * N, 6)});
-    work.memory = N * 120 + levels * 32 + snaps * N * 16;  // positions, state, one operator being built; history; snapshots
-    work.check("fig4_stress_wave", output);
+    const double cost = (cfg.method == "riemann" ? 3 : 1) * N * double(steps) +
+                        (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
+    // memory: positions, state, one operator being built; the history; the snapshots
+    const double memory = N * 120 + levels * 32 + snaps * N * 16;
+    // the history of 4 columns, and the field's snapshots of 6 on the field's own file system
+    ex::Work(cost, levels / double(every), 4, memory)
+        .also_writing(field, snaps * N, 6)
+        .check("fig4_stress_wave", output);
 
     // 3. The system, built once. Warn when the requested step exceeds the predicted limit:
     //    Δt·ω_max ≤ 2 for symplectic Euler and leapfrog. The Gershgorin bound on ω_max costs

@@ -133,18 +133,18 @@ int main(int argc, char** argv) {
                                  std::to_string(cases.size()) + " cases, more than the " +
                                  ex::human_count(ex::max_steps) + " a run may take");
     }
-    ex::Work work;
+    double cost = 0, rows = 0, memory = 0;
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const double N = double(cfg.n), W = double(systems[k]->K.width), T = double(distinct.size());
       const double rates = cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
-      work.particle_steps += N * (rates * steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
-      work.rows += N * T;
-      work.memory += ex::operator_bytes(N, W) + N * T * 24;  // κ D2, the profiles (T, T_exact)
+      cost += N * (rates * steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
+      rows += N * T;
+      memory += ex::operator_bytes(N, W) + N * T * 24;  // κ D2, the profiles (T, T_exact)
     }
-    work.memory += 3 * ex::operator_bytes(double(cfg.n), double(systems[0]->K.width)) + 200 * double(cfg.n);
-    work.bytes = ex::Work::csv_bytes(work.rows, 5);
-    if (bounded) work.note = "at most: steps counted with a lower bound of the stable dt";
-    work.check("fig5_heat", output);
+    memory += 3 * ex::operator_bytes(double(cfg.n), double(systems[0]->K.width)) + 200 * double(cfg.n);
+    ex::Work(cost, rows, 5, memory)
+        .noting(bounded ? "at most: steps counted with a lower bound of the stable dt" : "")
+        .check("fig5_heat", output);
 
     // 3. The step of each case, --dt-factor × 2/ρ(κ D2) (ρ by power iteration on the assembled
     //    operator). A warning comes first when the step exceeds the predicted limit 2/ρ(κ D2)

@@ -86,14 +86,12 @@ int main(int argc, char** argv) {
     bar::Config base;
     base.n = std::size_t(n), base.modes = 0;
     const std::size_t steps = ex::step_count(base.t_end, bar::time_step(base), "--n");
-    ex::Work work;
-    for (const Run& r : runs) work.particle_steps += (r.method == "riemann" ? 3 : 1) * double(n) * double(steps);
-    work.rows = double(runs.size());
-    work.bytes = ex::Work::csv_bytes(work.rows, 10);
-    work.memory = double(methods::worker_threads()) * (400 * double(n) + 40 * double(steps));
-    work.ns = 10 / double(methods::worker_threads());
-    work.note = "on " + std::to_string(methods::worker_threads()) + " threads";
-    work.check("fronts", output);
+    double cost = 0;
+    for (const Run& r : runs) cost += (r.method == "riemann" ? 3 : 1) * double(n) * double(steps);
+    const double threads = double(methods::worker_threads());
+    ex::Work(cost, double(runs.size()), 10, threads * (400 * double(n) + 40 * double(steps)))
+        .ns_each(10 / threads).noting("on " + std::to_string(methods::worker_threads()) + " threads")
+        .check("fronts", output);
     ex::Progress shown(double(runs.size()), progress);
 
     // 3. Every run, on every core (a run that grows is a result: l1 and peak inf).

@@ -173,13 +173,9 @@ int main(int argc, char** argv) {
     const std::size_t steps = ex::step_count(base.t_end, bar::time_step(base), "--n");
     const std::size_t timed_steps = std::max<std::size_t>(20, std::size_t((quick ? 2e5 : 2e6) / double(n)));
     const double kernels = double(sph::kernels().size()), N = double(n);
-    ex::Work work;
-    work.particle_steps = kernels * N * (double(steps) + 1000 + 10 * double(timed_steps));
-    work.rows = kernels + 1;
-    work.bytes = ex::Work::csv_bytes(work.rows, 16);
-    work.memory = N * 400 + double(steps) * 32;  // operators, state; the history at the probe
-    work.progress_flag = "";
-    work.check("kernels", output);
+    const double cost = kernels * N * (double(steps) + 1000 + 10 * double(timed_steps));
+    const double memory = N * 400 + double(steps) * 32;  // operators, state; the history at the probe
+    ex::Work(cost, kernels + 1, 16, memory).no_progress_flag().check("kernels", output);
 
     // 3. Measure every kernel.
     std::vector<Row> rows;

@@ -211,18 +211,17 @@ int main(int argc, char** argv) {
     const double dt = bar::time_step(base), transit = base.L / bar::wave_speed(base);
     const std::size_t steps = ex::step_count(base.t_end, dt, "--n"), long_steps = ex::step_count(transits * transit, dt, "--n");
     const double N = double(n), threads = double(ex::worker_threads());
-    ex::Work work;
-    double width = 1;
+    double cost = 0, width = 1;
     for (const Row& r : rows) {
       const double w = double(ex::band_width(methods::Layout{}, base.n, r.h_ratio, *r.K));
-      work.particle_steps += N * double(2 * steps + long_steps) + 500 * 2 * N * w, width = std::max(width, w);
+      cost += N * double(2 * steps + long_steps) + 500 * 2 * N * w;
+      width = std::max(width, w);
     }
-    work.rows = double(rows.size());
-    work.bytes = ex::Work::csv_bytes(work.rows, 15);
-    work.memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + 24 * double(long_steps));  // a row per thread
-    work.ns = 10 / threads;
-    work.note = "on " + ex::human_count(threads) + " threads";
-    work.check("sbp_sweep", output);
+    // memory: a row per thread
+    const double memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + 24 * double(long_steps));
+    ex::Work(cost, double(rows.size()), 15, memory)
+        .ns_each(10 / threads).noting("on " + ex::human_count(threads) + " threads")
+        .check("sbp_sweep", output);
     ex::Progress shown(double(rows.size()), progress);
 
     // 4. Every row; a refusal of the operator is a result, any other error names its row.

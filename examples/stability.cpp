@@ -183,9 +183,8 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
   //    500 power iterations) and bar::max_growth_rate (4·10 transits at a quarter of the limit).
   std::size_t total_rows = 0;
   {
-    ex::Work work;
     const double runs = std::ceil(std::log2(0.2 / o.tol)) + 4;
-    double width = 1, particles = 0;
+    double cost = 0, width = 1, particles = 0;
     if (o.scene != "rod")
       for (double h_ratio : o.h_ratios) {
         bar::Config cfg;
@@ -201,7 +200,7 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
           throw std::runtime_error(std::string(e.what()) + " (in transits L/c; one step at the stability limit, h/dx = " +
                                    ex::fmt(h_ratio, 6) + ", n = " + std::to_string(cfg.n) + ")");
         }
-        work.particle_steps += 2 * N * (steps * (2 * runs + 20) + 2 * 40 / step + 30000);
+        cost += 2 * N * (steps * (2 * runs + 20) + 2 * 40 / step + 30000);
         width = std::max(width, double(ex::band_width(cfg.layout, cfg.n, h_ratio, cfg.kernel)));
         particles = std::max(particles, N);
         total_rows += 4;
@@ -216,15 +215,13 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
           const double dt = rod::dt_safe(S), N = double(cfg.n);
           const double steps = double(ex::step_count(o.t_end, dt, "--t-end"));
           ex::step_count(o.t_end, smallest * dt, "--t-end");
-          work.particle_steps += N * (steps * (runs + 10) + 25500);
+          cost += N * (steps * (runs + 10) + 25500);
           width = std::max(width, double(S.K.width)), particles = std::max(particles, N);
           total_rows += 1;
         }
-    work.rows = double(total_rows);
-    work.bytes = ex::Work::csv_bytes(work.rows, 12);
-    work.memory = 10 * ex::operator_bytes(particles, width) + 1000 * particles;
-    work.note = "at most: steps counted with a lower bound of the stable dt";
-    work.check("stability", o.output);
+    ex::Work(cost, double(total_rows), 12, 10 * ex::operator_bytes(particles, width) + 1000 * particles)
+        .noting("at most: steps counted with a lower bound of the stable dt")
+        .check("stability", o.output);
   }
   ex::Progress shown(double(total_rows), progress);
 
@@ -422,9 +419,8 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   // each h/Δx: an upper bound there, an estimate for the other rows; rows re-measured over
   // 4 × --transits come on top. The rows run on every core.
   {
-    ex::Work work;
     const double N = double(o.n);
-    double width = 1;
+    double cost = 0, width = 1;
     for (double h_ratio : o.h_ratios) {
       bar::Config cfg = base;
       cfg.h_ratio = h_ratio, cfg.integrator = sph::Integrator::leapfrog;
@@ -435,17 +431,16 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
                                  " steps a row, more than the " + ex::human_count(ex::max_steps) + " a run may take");
       double count = 0;
       for (const MapRow& r : rows) count += r.h_ratio == h_ratio;
-      work.particle_steps += (o.exact ? 4 * N * N * N : 2 * N * steps) * count;
+      cost += (o.exact ? 4 * N * N * N : 2 * N * steps) * count;
       width = std::max(width, double(ex::band_width(cfg.layout, cfg.n, h_ratio, cfg.kernel)));
     }
-    work.rows = double(rows.size());
-    work.bytes = ex::Work::csv_bytes(work.rows, 9);
-    work.memory = double(ex::worker_threads()) * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N +
-                                                  (o.exact ? 32 * N * N : 0));  // a row per thread
-    work.ns = 10 / double(ex::worker_threads());
-    work.note = "on " + std::to_string(ex::worker_threads()) + " threads" +
-                (o.exact ? std::string() : "; rows re-measured over 4 x --transits come on top");
-    work.check("stability", o.output);
+    const double threads = double(ex::worker_threads());
+    const double memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + (o.exact ? 32 * N * N : 0));
+    ex::Work(cost, double(rows.size()), 9, memory)  // memory: a row per thread
+        .ns_each(10 / threads)
+        .noting("on " + std::to_string(ex::worker_threads()) + " threads" +
+                (o.exact ? std::string() : "; rows re-measured over 4 x --transits come on top"))
+        .check("stability", o.output);
   }
   ex::Progress shown(double(rows.size()), progress);
 

@@ -517,7 +517,7 @@ int main(int argc, char** argv) {
     // 3. The work, before any run. Memory first (the largest n of each scene: the operators being
     //    built and folded, the state, the history at the probe), so that the rod's step counts
     //    below, which build its operators, are only counted when they fit.
-    ex::Work work;
+    double memory = 0;
     std::size_t bar_max = 0, rod_max = 0;
     for (const Job& j : jobs) (j.row.scene == "bar" ? bar_max : rod_max) = std::max(j.row.scene == "bar" ? bar_max : rod_max, j.row.n);
     for (const Job& j : jobs) {
@@ -526,10 +526,9 @@ int main(int argc, char** argv) {
       if (n != (is_bar ? bar_max : rod_max)) continue;
       const double N = double(n), h = std::isnan(j.row.h_ratio) ? 1 : j.row.h_ratio;
       const double W = double(ex::band_width(is_bar ? j.bar_cfg.layout : j.rod_cfg.layout, n, h, kernel));
-      work.memory = std::max(work.memory, 6 * ex::operator_bytes(N, W) + 200 * N + 24 * double(j.steps));
+      memory = std::max(memory, 6 * ex::operator_bytes(N, W) + 200 * N + 24 * double(j.steps));
     }
-    work.rows = double(jobs.size());
-    work.bytes = ex::Work::csv_bytes(work.rows, 15);
+    ex::Work work(0, double(jobs.size()), 15, memory);
     work.check("tradeoff", output);
     // The rod's steps: to rod_t at Δt = dt_factor × 2/(the Gershgorin bound of κ D2), a lower bound
     // of the stable step (an upper bound of the steps), plus the power iteration that fixes Δt
@@ -545,8 +544,7 @@ int main(int argc, char** argv) {
       }
       work.particle_steps += j.units * (j.units * work.ns * 1e-9 > long_s ? 1 : double(repeats));
     }
-    work.note = "the bar's runs that grow stop early";
-    work.check("tradeoff", output);
+    work.noting("the bar's runs that grow stop early").check("tradeoff", output);
 
     // 4. Every run of the grid, in order: the bar (Eq. 13 marched to t_end, the L1 error of σ at
     //    the probe), then the rod (Eq. 16 marched to rod_t, the largest error there).

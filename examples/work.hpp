@@ -3,13 +3,11 @@
 // computing, so that a mistyped flag (--t-end 1 instead of 1e-3, --n 1e7) is refused or
 // announced in the first second instead of filling the disk or running all night:
 //
+//   ex::Output out(output);  // first: a path that cannot be written fails at once (common.hpp)
 //   const std::size_t steps = ex::step_count(t_end, dt, "--t-end / --cfl");  // refuses 0 and runaway counts
-//   ex::Work w;
-//   w.particle_steps = double(n) * double(steps);   // the cost: ~10 ns each
-//   w.rows = double(steps / every);                 // CSV rows written
-//   w.bytes = ex::Work::csv_bytes(w.rows, 4);       // 4 columns
-//   w.memory = double(steps / every) * 4 * 8;       // what is kept in memory, bytes
-//   w.check("fig4_stress_wave", output);            // throws (status 2) or announces a long run
+//   const double rows = double(steps / every);
+//   // the cost (n × steps particle-steps, ~10 ns each), the CSV (rows of 4 numbers), the memory
+//   ex::Work(double(n) * double(steps), rows, 4, rows * 4 * 8).check("fig4_stress_wave", output);
 //   ex::Progress progress(double(steps), show_progress);  // --progress, or stderr is a terminal
 //   for (std::size_t k = 0; k < steps; ++k) { ...; progress.tick(double(k + 1)); }
 //
@@ -152,6 +150,38 @@ struct Work {
   static constexpr double ns_per_byte = 20;
   std::string note;
   std::string progress_flag = "--progress";  // named in the announcement; "" for a program without one
+
+  // A program's estimate in one statement: the constructor takes the four numbers every
+  // estimate has (the cost in particle-steps, the CSV's rows and the numbers in a row, the
+  // memory in bytes); the setters below set the rest where a program needs it, each returning
+  // the Work; check() ends the statement:
+  //   ex::Work(rows * 20, rows, 5, 1e6).counted_in("kernel terms").check("fig1_interpolation", output);
+  Work() = default;
+  Work(double cost, double csv_rows, double columns, double memory_bytes)
+      : particle_steps(cost), rows(csv_rows), bytes(csv_bytes(csv_rows, columns)), memory(memory_bytes) {}
+  Work& counted_in(const char* what) {  // the cost's unit, when not particle-steps
+    unit = what;
+    return *this;
+  }
+  Work& ns_each(double ns_per_unit) {  // when a unit costs other than 10 ns
+    ns = ns_per_unit;
+    return *this;
+  }
+  Work& noting(const std::string& what) {  // what the estimate assumes
+    note = what;
+    return *this;
+  }
+  Work& no_progress_flag() {  // for a program without --progress
+    progress_flag = "";
+    return *this;
+  }
+  // A second file (path "" for none): its rows count with the others, its bytes against its
+  // own file system.
+  Work& also_writing(const std::string& path, double csv_rows, double columns) {
+    rows += csv_rows;
+    if (!path.empty()) other_outputs.push_back({path, csv_bytes(csv_rows, columns)});
+    return *this;
+  }
 
   // Estimated wall time: the units at ns each (or at ns_per_particle_step), plus the writing.
   double seconds() const { return seconds(ns); }

@@ -43,19 +43,14 @@ int main(int argc, char** argv) {
     cfg.kernel = est.K(), cfg.layout = est.layout(cli);
 
     // 2. The output, opened before any computing (a path that cannot be written fails now), and
-    //    the work estimated: one pass over the band of neighbours a step (work.hpp's Work: its
-    //    particle_steps at ~10 ns each give the time it announces, rows and bytes the CSV, memory
-    //    what is held; check() refuses what cannot fit and announces a long run).
+    //    the work estimated: one pass over the band of neighbours a step (work.hpp's Work: the
+    //    particle-steps at ~10 ns each give the time it announces, then the CSV's rows and
+    //    columns, the memory held; check() refuses what cannot fit and announces a long run).
     ex::Output out(output);
     const std::size_t steps = ex::step_count(cfg.t_end, scene::time_step(cfg), "--t-end / --cfl");
     const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
-    ex::Work work;
-    work.particle_steps = N * double(steps) * W / 5;  // a band of W neighbours costs about W/5 particle-steps
-    work.rows = N;
-    work.bytes = ex::Work::csv_bytes(work.rows, 3);
-    work.memory = ex::operator_bytes(N, W) * 3 + N * 8 * 6;
-    work.progress_flag = "";
-    work.check(program, output);
+    const double cost = N * double(steps) * W / 5;  // a band of W neighbours costs about W/5 particle-steps
+    ex::Work(cost, N, 3, ex::operator_bytes(N, W) * 3 + N * 8 * 6).no_progress_flag().check(program, output);
 
     // 3. Run; warn above the predicted limit, stop with status 3 on growth.
     const double limit = scene::stable_cfl(scene::System(cfg));
