@@ -247,7 +247,7 @@ Operator neighbour_operator(const Particles& P) {
   std::size_t width = 1;
   for (std::size_t I = 0; I < N; ++I) {
     const auto [a, b] = P.neighbours(I);
-    first[I] = a, width = std::max(width, b - a);
+    first[I] = a; width = std::max(width, b - a);
   }
   for (std::size_t& f : first) f = std::min(f, N - width);  // windows stay inside [0, N)
   return Operator(std::move(first), width);
@@ -406,11 +406,11 @@ std::pair<Operator, Operator> msph_dx_dxx(const Particles& P) {
     for (std::size_t J = first; J < last; ++J) {
       const double r = P.x[J] - P.x[I];
       const double W1 = P.dw_dx(I, J) * P.dx[J], W2 = P.w(P.x[I], J) * P.dx[J];
-      a1[J - first] = W1, a2[J - first] = W2;
-      s1 += W1, s2 += W2;
-      B1 += r * W1, B2 += r * W2, C1 += r * r * W1, C2 += r * r * W2;
+      a1[J - first] = W1; a2[J - first] = W2;
+      s1 += W1; s2 += W2;
+      B1 += r * W1; B2 += r * W2; C1 += r * r * W1; C2 += r * r * W2;
     }
-    a1[I - first] -= s1, a2[I - first] -= s2;
+    a1[I - first] -= s1; a2[I - first] -= s2;
     const double det = (B1 * C2 - B2 * C1) / 2;
     if (!(std::abs(det) > 1e-12 * (std::abs(B1 * C2) + std::abs(B2 * C1)) / 2))
       fail("MSPH's 2x2 system is singular at particle " + std::to_string(I) +
@@ -469,16 +469,17 @@ void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflec
       double c = E.c[i * W + k];
       if (j < kL) {  // left ghost j mirrors real particle kL − j
         col[k] = kL - j;
-        if (left == Reflect::odd) bL.resize(std::max(bL.size(), I + 1)), bL[I] += 2 * c, c = -c;
+        if (left == Reflect::odd) { bL.resize(std::max(bL.size(), I + 1)); bL[I] += 2 * c; c = -c; }
       } else if (j >= kL + N) {  // right ghost mirrors real particle N − 2 − (j − kL − N)
         col[k] = N - 2 - (j - kL - N);
-        if (right == Reflect::odd)
-          bR.resize(std::max(bR.size(), N - I)), bR[N - 1 - I] += 2 * c, c = -c;
+        if (right == Reflect::odd) {
+          bR.resize(std::max(bR.size(), N - I)); bR[N - 1 - I] += 2 * c; c = -c;
+        }
       } else {
         col[k] = j - kL;
       }
       row[k] = c;
-      if (c != 0) lo = std::min(lo, col[k]), hi = std::max(hi, col[k]);
+      if (c != 0) { lo = std::min(lo, col[k]); hi = std::max(hi, col[k]); }
     }
     const std::size_t fn = lo > hi ? std::min(I, N - Wn) : std::min(lo, N - Wn);
     if (lo <= hi && hi >= fn + Wn) fail("fold_ghosts: a folded row does not fit its window");
@@ -487,8 +488,8 @@ void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflec
       if (row[k] != 0) D.c[I * Wn + (col[k] - fn)] += row[k];
     D.first[I] = fn;
   }
-  D.width = Wn, D.first.resize(N), D.c.resize(N * Wn);
-  D.bL = std::move(bL), D.bR = std::move(bR);
+  D.width = Wn; D.first.resize(N); D.c.resize(N * Wn);
+  D.bL = std::move(bL); D.bR = std::move(bR);
 }
 // The particles of x and their mirrors at both ends, kL and kR of them (sph::assemble).
 Particles with_mirrors(const Vec& x, double h, const Kernel& K, std::size_t& kL, std::size_t& kR) {
@@ -496,7 +497,7 @@ Particles with_mirrors(const Vec& x, double h, const Kernel& K, std::size_t& kL,
   if (!(r <= length))
     fail("the support " + num(r) + " of the " + K.name + " kernel is longer than the layout (" +
          num(length) + "): mirror particles cannot cover it; use h <= " + num(length / K.support));
-  kL = ghosts_needed(x, r, true), kR = ghosts_needed(x, r, false);
+  kL = ghosts_needed(x, r, true); kR = ghosts_needed(x, r, false);
   return Particles(mirrored(x, kL, kR), h, K);
 }
 }  // namespace
@@ -527,16 +528,16 @@ void step(Integrator method, const TwoFields& S, double t, double dt, Vec& p, Ve
       p_old = p;
       S.kick(t, q, dt, p);
       S.drift(t, p_old, dt, q);
-      S.fix_p(t + dt, p), S.fix_q(t + dt, q);
+      S.fix_p(t + dt, p); S.fix_q(t + dt, q);
       break;
     case Integrator::symplectic:  // p from the old q, then q from the new p
-      S.kick(t, q, dt, p), S.fix_p(t + dt, p);
-      S.drift(t + dt, p, dt, q), S.fix_q(t + dt, q);
+      S.kick(t, q, dt, p); S.fix_p(t + dt, p);
+      S.drift(t + dt, p, dt, q); S.fix_q(t + dt, q);
       break;
     case Integrator::leapfrog:  // half kick, drift, half kick
-      S.kick(t, q, dt / 2, p), S.fix_p(t + dt / 2, p);
-      S.drift(t + dt / 2, p, dt, q), S.fix_q(t + dt, q);
-      S.kick(t + dt, q, dt / 2, p), S.fix_p(t + dt, p);
+      S.kick(t, q, dt / 2, p); S.fix_p(t + dt / 2, p);
+      S.drift(t + dt / 2, p, dt, q); S.fix_q(t + dt, q);
+      S.kick(t + dt, q, dt / 2, p); S.fix_p(t + dt, p);
       break;
     case Integrator::heun:
       throw std::invalid_argument(
@@ -555,15 +556,15 @@ std::size_t march(Integrator method, const TwoFields& S, double t0, double dt, s
     }
   }
   if (!level(0, t0, p, q)) return 0;
-  S.kick(t0, q, dt / 2, p), S.fix_p(t0 + dt / 2, p);  // the opening half kick
+  S.kick(t0, q, dt / 2, p); S.fix_p(t0 + dt / 2, p);  // the opening half kick
   for (std::size_t n = 1;; ++n) {
-    S.drift(t(n) - dt / 2, p, dt, q), S.fix_q(t(n), q);  // q reaches level n
+    S.drift(t(n) - dt / 2, p, dt, q); S.fix_q(t(n), q);  // q reaches level n
     if (!level(n, t(n), p, q)) return n;
     if (n == steps) {
-      S.kick(t(n), q, dt / 2, p), S.fix_p(t(n), p);  // the closing half kick
+      S.kick(t(n), q, dt / 2, p); S.fix_p(t(n), p);  // the closing half kick
       return n;
     }
-    S.kick(t(n), q, dt, p), S.fix_p(t(n) + dt / 2, p);  // two half kicks as one
+    S.kick(t(n), q, dt, p); S.fix_p(t(n) + dt / 2, p);  // two half kicks as one
   }
 }
 
