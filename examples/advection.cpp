@@ -62,12 +62,17 @@ int main(int argc, char** argv) {
     est.add(cli);
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
-    cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.cfl = cfl, cfg.t_end = t_end, cfg.method = method;
+    cfg.n = std::size_t(n);
+    cfg.h_ratio = h_ratio;
+    cfg.cfl = cfl;
+    cfg.t_end = t_end;
+    cfg.method = method;
     cfg.boundary = boundary == "mirror" ? advection::Boundary::mirror : advection::Boundary::one_sided;
     cfg.integrator = integrator == "euler"      ? advection::Integrator::euler
                      : integrator == "leapfrog" ? advection::Integrator::leapfrog
                                                 : advection::Integrator::rk4;
-    cfg.kernel = est.K(), cfg.layout = est.layout(cli);
+    cfg.kernel = est.K();
+    cfg.layout = est.layout(cli);
 
     // 2. The output, opened now (a path that cannot be written fails before the work), and the
     //    work, estimated first: rk4 evaluates the rate four times a step, each a pass over the

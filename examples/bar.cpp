@@ -28,7 +28,10 @@ System::System(const Config& cfg_)
   // start past it, as when its coefficient of σ_1 vanishes)
   for (std::size_t I = 0; I < std::min(D.rows(), 2 * D.width + D.bL.size()); ++I)
     p_weight.push_back((D.first[I] == 0 ? D.c[I * D.width] : 0) + (I < D.bL.size() ? D.bL[I] : 0));
-  if (!one_operator(cfg)) D = sph::Operator(), D = derivative(cfg, x, Field::v);  // the first freed before
+  if (!one_operator(cfg)) {  // the first freed before
+    D = sph::Operator();
+    D = derivative(cfg, x, Field::v);
+  }
   D.scale(one_operator(cfg) ? cfg.rho * cfg.E : cfg.E);                          // D_v·E
   const double g_sigma = methods::gershgorin_bound(D);
   A_sigma = fast::Operator(D);
@@ -197,11 +200,16 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     }
     R.max_bar = std::max(R.max_bar, largest);
     const double s = (1 - theta) * s_i + theta * s_i1, s_exact = sigma_images(cfg, cfg.probe, t);
-    R.t.push_back(t), R.sigma.push_back(s), R.sigma_exact.push_back(s_exact);
+    R.t.push_back(t);
+    R.sigma.push_back(s);
+    R.sigma_exact.push_back(s_exact);
     R.max_probe = std::max(R.max_probe, std::abs(s));
     err += std::abs(s - s_exact);
     norm += std::abs(s_exact);
-    if (cfg.modes > 0) R.sigma_modal.push_back(modal(t)), err_modal += std::abs(R.sigma_modal.back() - s_exact);
+    if (cfg.modes > 0) {
+      R.sigma_modal.push_back(modal(t));
+      err_modal += std::abs(R.sigma_modal.back() - s_exact);
+    }
     for (std::size_t k = 0; k < snap_steps.size(); ++k)
       if (snap_steps[k] == n) (staggered && n > 0 ? pending : R.snapshots).push_back({t, sigma_, v_});
     R.steps = n;
@@ -241,7 +249,10 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
     sph::march(cfg.integrator, S.fields(), 0, S.dt, steps, v, sigma, level);
   }
   if (!R.blew_up)
-    for (Snapshot& s : pending) s.v = v, R.snapshots.push_back(std::move(s));  // the last level: v is complete
+    for (Snapshot& s : pending) {  // the last level: v is complete
+      s.v = v;
+      R.snapshots.push_back(std::move(s));
+    }
   R.l1 = norm > 0 ? err / norm : 0;
   R.l1_modal = norm > 0 ? err_modal / norm : 0;
   return R;

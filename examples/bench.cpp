@@ -136,14 +136,19 @@ struct Fused {
     const auto W = [&](double k) { return cfg.kernel.dw_ds(k * dx / h, h) / h; };  // ∂w/∂x at x_J − x_I = kΔx > 0
     const double D = 2 * dx * dx * (1 * W(1) + 2 * W(2));  // Σ_j (x_j − x_I) W_j Δx_j over j = ±1, ±2 (W odd in j)
     const double c1 = W(1) * dx / D, c2 = W(2) * dx / D;  // Eq. 10: W_k Δx_J / Σ_j (x_j − x_I) W_j Δx_j
-    k1 = c1 / cfg.rho, k2 = c2 / cfg.rho, s1 = c1 * cfg.E, s2 = c2 * cfg.E;
+    k1 = c1 / cfg.rho;
+    k2 = c2 / cfg.rho;
+    s1 = c1 * cfg.E;
+    s2 = c2 * cfg.E;
   }
   // v += a·D_σ σ / ρ (σ's ghosts: odd about p(t) at x = 0, even at x = L), then v_N = 0.
   FAST_INLINE void kick(double t, double a) {
     double* s = sigma.data() + G;
     const double g = bar::p(cfg, t);
-    s[-1] = 2 * g - s[1], s[-2] = 2 * g - s[2];
-    s[N] = s[N - 2], s[N + 1] = s[N - 3];
+    s[-1] = 2 * g - s[1];
+    s[-2] = 2 * g - s[2];
+    s[N] = s[N - 2];
+    s[N + 1] = s[N - 3];
     double* u = v.data() + G;
     stencil(N, a * k1, a * k2, sigma.data(), u);  // σ_{I+k} = sigma[I + G + k]: unsigned indices only
     u[N - 1] = 0;  // fixed at x = L (Eq. 15)
@@ -152,8 +157,10 @@ struct Fused {
   // σ reaches.
   FAST_INLINE void drift(double t, double a) {
     double* u = v.data() + G;
-    u[-1] = u[1], u[-2] = u[2];
-    u[N] = -u[N - 2], u[N + 1] = -u[N - 3];
+    u[-1] = u[1];
+    u[-2] = u[2];
+    u[N] = -u[N - 2];
+    u[N + 1] = -u[N - 3];
     double* s = sigma.data() + G;
     stencil(N, a * s1, a * s2, v.data(), s);  // v_{I+k} = v[I + G + k]
     s[0] = bar::p(cfg, t);  // σ(0, t) = p(t) (Eq. 14)
@@ -175,7 +182,8 @@ struct Fused {
   }
   FAST_NARROW_VECTORS void march_narrow(std::size_t steps) { march_body(steps); }
   FAST_INLINE void march_body(std::size_t steps) {
-    std::fill(v.begin(), v.end(), 0.0), std::fill(sigma.begin(), sigma.end(), 0.0);
+    std::fill(v.begin(), v.end(), 0.0);
+    std::fill(sigma.begin(), sigma.end(), 0.0);
     sigma[G] = bar::p(cfg, 0);
     kick(0, dt / 2);
     for (std::size_t n = 1; n <= steps; ++n) {
@@ -230,7 +238,10 @@ struct Size {
     fd = std::make_unique<bar::System>(c);
     c.method = "sbp";
     sbp = std::make_unique<bar::System>(c);
-    if (with_riemann) c.method = "riemann", riemann = std::make_unique<bar::System>(c);
+    if (with_riemann) {
+      c.method = "riemann";
+      riemann = std::make_unique<bar::System>(c);
+    }
     c.method = "cspm";
     fused = std::make_unique<Fused>(c);
     triad = std::make_unique<Triad>(n);
@@ -346,7 +357,12 @@ int main(int argc, char** argv) {
     cli.flag("--progress", show_progress, "show progress on standard error (shown anyway on a terminal for long runs)");
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     for (int i = 1; i < argc; ++i)  // --quick sets the defaults; the other flags apply on top of it
-      if (std::string(argv[i]) == "--quick") sizes = {1e3, 1e4}, whole_sizes = {1e3, 1e4}, work = 2e6, repeats = 1;
+      if (std::string(argv[i]) == "--quick") {
+        sizes = {1e3, 1e4};
+        whole_sizes = {1e3, 1e4};
+        work = 2e6;
+        repeats = 1;
+      }
     cli.parse(argc, argv);
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
     std::FILE* r = out.report();
@@ -447,7 +463,9 @@ int main(int argc, char** argv) {
           const double wall = median(walls);
           whole_ns_ps[w] = wall / (double(n) * double(steps)) * 1e9;
           whole_bytes[w] = ch.peak_bytes / double(n);
-          whole_steps[w] = steps, whole_timings[w] = walls.size(), whole_wall[w] = wall;
+          whole_steps[w] = steps;
+          whole_timings[w] = walls.size();
+          whole_wall[w] = wall;
         }
       }
     }
@@ -552,7 +570,10 @@ int main(int argc, char** argv) {
     std::fprintf(r, "\n  triad rate: ");
     for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.0f GB/s", i ? "," : "", S[i]->n, 48 / ns_ps[i][6]);
     double lo = 1e300, hi = 0;
-    for (std::size_t i = 0; i < S.size(); ++i) lo = std::min(lo, ns_ps[i][1]), hi = std::max(hi, ns_ps[i][1]);
+    for (std::size_t i = 0; i < S.size(); ++i) {
+      lo = std::min(lo, ns_ps[i][1]);
+      hi = std::max(hi, ns_ps[i][1]);
+    }
     std::fprintf(r, "\n  cspm-run ns per particle-step from n = %zu to %zu: %.3g to %.3g (max/min %.2f)\n", S.front()->n,
                  S.back()->n, lo, hi, hi / lo);
     if (!no_whole && whole_ns.size() >= 2) {

@@ -30,7 +30,11 @@ bool Cli::to_integer(const std::string& s, long& x) {
   char* end = nullptr;
   errno = 0;
   const long i = std::strtol(s.c_str(), &end, 10);
-  if (!*end) return errno == 0 && (x = i, true);
+  if (!*end) {
+    if (errno != 0) return false;
+    x = i;
+    return true;
+  }
   if (s.find_first_not_of("+-0123456789.eE") != std::string::npos) return false;  // no hex, inf, nan
   double d;
   if (!to_real(s, d) || d != std::floor(d) || std::abs(d) > 9e18) return false;
@@ -76,7 +80,10 @@ void Cli::choice(const std::string& name, std::string& v, const std::vector<std:
   for (const auto& a : allowed) accepts += (accepts.empty() ? "" : "|") + a;
   add(name, "WORD", help, v, [&v, allowed](const std::string& s) {
     for (const auto& a : allowed)
-      if (s == a) return v = s, true;
+      if (s == a) {
+        v = s;
+        return true;
+      }
     return false;
   }, true, "one of " + accepts);
   opts_.back().choices = accepts;  // --help lists them
@@ -84,8 +91,11 @@ void Cli::choice(const std::string& name, std::string& v, const std::vector<std:
 
 void Cli::text(const std::string& name, std::string& v, const std::string& meta,
                const std::string& help, const std::string& alias) {
-  add(name, meta, help, v, [&v](const std::string& s) { return !s.empty() && (v = s, true); }, true,
-      "a non-empty " + meta, alias);
+  add(name, meta, help, v, [&v](const std::string& s) {
+    if (s.empty()) return false;
+    v = s;
+    return true;
+  }, true, "a non-empty " + meta, alias);
 }
 
 void Cli::parse(int argc, char** argv) {
@@ -96,8 +106,11 @@ void Cli::parse(int argc, char** argv) {
       throw Exit{0};
     }
     bool has_value = false;
-    if (const auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos)
-      value = a.substr(eq + 1), a = a.substr(0, eq), has_value = true;
+    if (const auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      has_value = true;
+    }
     const Opt* o = find(a);
     if (!o) error("unknown flag '" + a + "' (see --help)");
     if (!o->takes_value) {
@@ -124,10 +137,20 @@ void Cli::error(const std::string& what) const {
 
 bool Cli::decimal(const std::string& s) {
   std::size_t i = 0, digits = 0;
-  const auto run = [&] { std::size_t k = 0; while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++k; return k; };
+  const auto run = [&] {  // past the digits at i; how many
+    std::size_t k = 0;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') {
+      ++i;
+      ++k;
+    }
+    return k;
+  };
   if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
   digits += run();
-  if (i < s.size() && s[i] == '.') ++i, digits += run();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    digits += run();
+  }
   if (digits == 0) return false;
   if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
     ++i;
@@ -213,8 +236,14 @@ std::string Output::commit() {
   if (!file_) throw std::logic_error("ex::Output: commit() of '" + path_ + "' after a failed commit()");
   errno = 0;
   if (std::fflush(file_) != 0 || std::ferror(file_)) fail(errno ? errno : EIO);
-  if (mode_ == Mode::standard_output) return committed_ = true, "-";
-  if (mode_ == Mode::standard_error) return committed_ = true, path_;
+  if (mode_ == Mode::standard_output) {
+    committed_ = true;
+    return "-";
+  }
+  if (mode_ == Mode::standard_error) {
+    committed_ = true;
+    return path_;
+  }
   if (mode_ == Mode::temporary && ::fsync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS &&
       errno != ENOTSUP)
     fail(errno);
@@ -225,8 +254,11 @@ std::string Output::commit() {
   if (mode_ == Mode::temporary) {
     if (std::rename(tmp_.c_str(), target_.c_str()) != 0) fail(errno);
     Slot& s = slots()[slot_];
-    s.tmp[0] = 0, s.ncut = 0;  // renamed: nothing to remove any more, the directories stay
-    tmp_.clear(), created_.clear();
+    // renamed: nothing to remove any more, the directories stay
+    s.tmp[0] = 0;
+    s.ncut = 0;
+    tmp_.clear();
+    created_.clear();
   }
   committed_ = true;
   return path_;
@@ -287,8 +319,11 @@ void Output::open() {
   bool exists = false;
   if (::stat(p.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) is_directory();
-    exists = true, chr_ = S_ISCHR(st.st_mode);
-    key_.has_ino = true, key_.dev = st.st_dev, key_.ino = st.st_ino;
+    exists = true;
+    chr_ = S_ISCHR(st.st_mode);
+    key_.has_ino = true;
+    key_.dev = st.st_dev;
+    key_.ino = st.st_ino;
     if (!chr_ && same_file(1, st)) return use_standard(Mode::standard_output);
     if (!chr_ && same_file(2, st)) return use_standard(Mode::standard_error);
     if (!S_ISREG(st.st_mode)) {  // a device, a fifo, a socket: written through, never replaced
@@ -334,7 +369,10 @@ void Output::open() {
   std::free(real);
   struct stat ds;
   if (::stat(dir.c_str(), &ds) != 0) fail(errno);
-  key_.has_dir = true, key_.dir_dev = ds.st_dev, key_.dir_ino = ds.st_ino, key_.name = name;
+  key_.has_dir = true;
+  key_.dir_dev = ds.st_dev;
+  key_.dir_ino = ds.st_ino;
+  key_.name = name;
   enlist();
   create_temporary(exists, bits);
 }
@@ -391,7 +429,9 @@ std::size_t Output::take_slot() {
   for (std::size_t k = 0; k < max_slots; ++k) {
     Slot& s = slots()[k];
     if (s.used) continue;
-    s.tmp[0] = 0, s.dirs[0] = 0, s.ncut = 0;
+    s.tmp[0] = 0;
+    s.dirs[0] = 0;
+    s.ncut = 0;
     s.used = 1;
     return k;
   }
@@ -460,7 +500,8 @@ void Output::abandon() {
   if (slot_ < max_slots) {
     Slot& s = slots()[slot_];
     s.used = 0;
-    s.tmp[0] = 0, s.ncut = 0;
+    s.tmp[0] = 0;
+    s.ncut = 0;
     slot_ = max_slots;
   }
   if (!tmp_.empty()) ::unlink(tmp_.c_str());
@@ -490,7 +531,10 @@ void Output::install_handlers() {
 void Output::remove_all_temporaries() {
   for (std::size_t k = 0; k < max_slots; ++k) {
     Slot& s = slots()[k];
-    if (s.used && s.tmp[0]) ::unlink(s.tmp), s.tmp[0] = 0;
+    if (s.used && s.tmp[0]) {
+      ::unlink(s.tmp);
+      s.tmp[0] = 0;
+    }
   }
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t k = 0; k < max_slots; ++k) {

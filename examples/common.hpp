@@ -260,7 +260,9 @@ struct EstimateFlags {
   methods::Layout layout(const Cli& cli) const {
     if (graded && jitter > 0) cli.error("--graded and --jitter cannot be combined (choose one layout)");
     methods::Layout L;
-    L.graded = graded, L.jitter = jitter, L.seed = unsigned(seed);
+    L.graded = graded;
+    L.jitter = jitter;
+    L.seed = unsigned(seed);
     return L;
   }
 };

@@ -160,7 +160,8 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
       if (I == 0 || I == n - 1) ends = std::max(ends, e);
       if (I >= k && I + k < n) {
         interior = std::isnan(interior) ? e : std::max(interior, e);
-        squares += e * e, ++count;
+        squares += e * e;
+        ++count;
         inside.push_back(e);
       }
     }
@@ -179,8 +180,13 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
 // cspm; sbp and sbp2 close their own), the paper's square pulse or the smooth one.
 Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, const Setup& setup) {
   bar::Config cfg;
-  cfg.n = n, cfg.modes = 0, cfg.snapshots = {cfg.t_end}, cfg.pulse = pulse;
-  cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.method = method;
+  cfg.n = n;
+  cfg.modes = 0;
+  cfg.snapshots = {cfg.t_end};
+  cfg.pulse = pulse;
+  cfg.kernel = setup.kernel;
+  cfg.layout = setup.layout;
+  cfg.method = method;
   if (method == "sbp2") cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
   if (method.rfind("riemann", 0) == 0) {  // riemann (mc), riemann_superbee, riemann_first (no reconstruction)
     cfg.method = "riemann";
@@ -204,8 +210,14 @@ Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, co
 // On a jittered layout, the worst over the seeds (as Figs. 2–3).
 Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const char* method) {
   rod::Config cfg;
-  cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3}, cfg.method = method;
-  cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.integrator = setup.rod_integrator;
+  cfg.n = n;
+  cfg.ends = ends;
+  cfg.boundary = boundary;
+  cfg.times = {2e-3};
+  cfg.method = method;
+  cfg.kernel = setup.kernel;
+  cfg.layout = setup.layout;
+  cfg.integrator = setup.rod_integrator;
   if (cfg.method == std::string("sbp2")) cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
   // The draws on every core (methods::parallel_for), each its own run; their largest errors are
   // then taken in order, so the result does not depend on which thread ran which draw.
@@ -314,8 +326,12 @@ int main(int argc, char** argv) {
       const auto rod_cost = [setup](Case ends, Boundary boundary) {
         return [setup, ends, boundary](std::size_t n) {
           rod::Config cfg;
-          cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
-          cfg.kernel = setup.kernel, cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
+          cfg.n = n;
+          cfg.ends = ends;
+          cfg.boundary = boundary;
+          cfg.times = {2e-3};
+          cfg.kernel = setup.kernel;
+          cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
           const double steps = std::ceil(cfg.times.back() / (cfg.dt_factor * rod::dt_safe(rod::System(cfg))));
           const double seeds = setup.layout.jitter > 0 ? double(setup.seeds) : 1;
           return seeds * double(n) * ((setup.rod_integrator == sph::Integrator::heun ? 2 : 1) * steps + 500);
@@ -429,7 +445,10 @@ int main(int argc, char** argv) {
         std::fprintf(rep, "%-5s %-16s %-12s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
                      region.c_str(), st.n0, errs.front(), n_last, errs.back());
         std::size_t g = 0, n_grew = st.n0;  // the first level that grew, and its N
-        while (g < errs.size() && !std::isinf(errs[g])) ++g, n_grew = 2 * n_grew - 1;
+        while (g < errs.size() && !std::isinf(errs[g])) {
+          ++g;
+          n_grew = 2 * n_grew - 1;
+        }
         for (std::size_t k = 1; k < g; ++k) std::fprintf(rep, " %5.2f", std::log2(errs[k - 1] / errs[k]));
         if (g < errs.size()) {
           // Eq. 10 off the lattice: its operator's spectrum leaves the imaginary axis (docs/findings.md).
@@ -441,7 +460,9 @@ int main(int argc, char** argv) {
       }
     }
     const std::string path = out.commit();
-    std::fclose(rep), rep = nullptr;  // the table is complete: print it
+    // the table is complete: print it
+    std::fclose(rep);
+    rep = nullptr;
     std::fwrite(table, 1, table_size, out.report());
     if (path != "-") std::fprintf(out.report(), "wrote %s\n", path.c_str());
   });

@@ -44,12 +44,21 @@ inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
     for (std::size_t i = 0; i < m; ++i) {
       double c = 0, r = 0;
       for (std::size_t j = 0; j < m; ++j)
-        if (j != i) c += std::abs(a(j, i)), r += std::abs(a(i, j));
+        if (j != i) {
+          c += std::abs(a(j, i));
+          r += std::abs(a(i, j));
+        }
       if (c == 0 || r == 0) continue;
       const double total = c + r;
       double f = 1, cf2 = c;  // cf2 = c·f², compared with r
-      while (cf2 < r / 2) f *= 2, cf2 *= 4;
-      while (cf2 > r * 2) f /= 2, cf2 /= 4;
+      while (cf2 < r / 2) {
+        f *= 2;
+        cf2 *= 4;
+      }
+      while (cf2 > r * 2) {
+        f /= 2;
+        cf2 /= 4;
+      }
       if ((cf2 + r) / f < 0.95 * total) {  // c·f + r/f
         changed = true;
         for (std::size_t j = 0; j < m; ++j) a(i, j) /= f;
@@ -118,7 +127,8 @@ inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
             lambda[n - 1] = lambda[n] = x + zz;
             if (zz != 0) lambda[n] = x - w / zz;
           } else {
-            lambda[n - 1] = Complex(x + p, z), lambda[n] = Complex(x + p, -z);
+            lambda[n - 1] = Complex(x + p, z);
+            lambda[n] = Complex(x + p, -z);
           }
           n -= 2;
         } else {  // a double-shift QR step on the block l..n
@@ -127,7 +137,8 @@ inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
             shift += x;
             for (long i = 0; i <= n; ++i) a(i, i) -= x;
             const double s = std::abs(a(n, n - 1)) + std::abs(a(n - 1, n - 2));
-            y = x = 0.75 * s, w = -0.4375 * s * s;
+            y = x = 0.75 * s;
+            w = -0.4375 * s * s;
           }
           ++its;
           // The first column of (H − s1)(H − s2), s1 s2 the shifts, from the row m where the
@@ -142,7 +153,9 @@ inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
             q = a(mm + 1, mm + 1) - z - r - s0;
             r = a(mm + 2, mm + 1);
             const double s = std::abs(p) + std::abs(q) + std::abs(r);
-            p /= s, q /= s, r /= s;
+            p /= s;
+            q /= s;
+            r /= s;
             if (mm == l) break;
             const double u1 = std::abs(a(mm, mm - 1)) * (std::abs(q) + std::abs(r));
             const double v1 = std::abs(p) * (std::abs(a(mm - 1, mm - 1)) + std::abs(z) + std::abs(a(mm + 1, mm + 1)));
@@ -155,9 +168,15 @@ inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
           // Chase the bulge: a 3 × 3 Householder reflection at each k from mm to n − 1.
           for (long k = mm; k <= n - 1; ++k) {
             if (k != mm) {
-              p = a(k, k - 1), q = a(k + 1, k - 1), r = k + 1 != n ? a(k + 2, k - 1) : 0;
+              p = a(k, k - 1);
+              q = a(k + 1, k - 1);
+              r = k + 1 != n ? a(k + 2, k - 1) : 0;
               x = std::abs(p) + std::abs(q) + std::abs(r);
-              if (x != 0) p /= x, q /= x, r /= x;
+              if (x != 0) {
+                p /= x;
+                q /= x;
+                r /= x;
+              }
             }
             const double s = (p >= 0 ? 1 : -1) * std::sqrt(p * p + q * q + r * r);
             if (s == 0) continue;
@@ -167,7 +186,11 @@ inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
               a(k, k - 1) = -s * x;
             }
             p += s;
-            x = p / s, y = q / s, z = r / s, q /= p, r /= p;
+            x = p / s;
+            y = q / s;
+            z = r / s;
+            q /= p;
+            r /= p;
             for (long j = k; j <= n; ++j) {  // rows k, k+1, k+2
               p = a(k, j) + q * a(k + 1, j);
               if (k + 1 != n) {

@@ -52,7 +52,10 @@ int main(int argc, char** argv) {
 
     // 3. The data: y = x² at the ten points of the paper.
     sph::Vec X, y;
-    for (int i = 1; i <= 10; ++i) X.push_back(i), y.push_back(double(i) * i);
+    for (int i = 1; i <= 10; ++i) {
+      X.push_back(i);
+      y.push_back(double(i) * i);
+    }
     const auto exact = [](double x) { return x * x; };
 
     // 4. Fit on the grid and write one row per (h, x); record the largest errors.
@@ -69,7 +72,8 @@ int main(int argc, char** argv) {
         const bool end = (i == 0 || i == samples - 1);
         double& es = end ? e_sph[k].end : e_sph[k].interior;
         double& ec = end ? e_cspm[k].end : e_cspm[k].interior;
-        es = std::max(es, std::abs(s - u)), ec = std::max(ec, std::abs(c - u));
+        es = std::max(es, std::abs(s - u));
+        ec = std::max(ec, std::abs(c - u));
         shown.tick(double(k) * double(samples) + double(i + 1));
       }
     }

@@ -100,15 +100,23 @@ int main(int argc, char** argv) {
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
 
-    cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.cfl = cfl, cfg.t_end = t_end;
-    cfg.probe = probe, cfg.modes = int(modes);
+    cfg.n = std::size_t(n);
+    cfg.h_ratio = h_ratio;
+    cfg.cfl = cfl;
+    cfg.t_end = t_end;
+    cfg.probe = probe;
+    cfg.modes = int(modes);
     cfg.pulse = pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
     cfg.integrator = integrator == "euler"        ? sph::Integrator::euler
                      : integrator == "symplectic" ? sph::Integrator::symplectic
                                                   : sph::Integrator::leapfrog;
     cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
-    cfg.method = method, cfg.kernel = est.K(), cfg.layout = est.layout(cli);
-    cfg.limiter = limiter, cfg.viscosity = viscosity, cfg.primitive = variables == "primitive";
+    cfg.method = method;
+    cfg.kernel = est.K();
+    cfg.layout = est.layout(cli);
+    cfg.limiter = limiter;
+    cfg.viscosity = viscosity;
+    cfg.primitive = variables == "primitive";
     for (const char* flag : {"--limiter", "--variables"})
       if (ex::given(argc, argv, flag) && method != "riemann")
         cli.error(std::string(flag) + " is riemann's reconstruction: add --method riemann (or drop " + flag + ")");

@@ -81,14 +81,19 @@ int main(int argc, char** argv) {
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
 
-    cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.times = times, cfg.dt_factor = dt_factor;
+    cfg.n = std::size_t(n);
+    cfg.h_ratio = h_ratio;
+    cfg.times = times;
+    cfg.dt_factor = dt_factor;
     cfg.integrator = integrator == "heun"       ? sph::Integrator::heun
                      : integrator == "leapfrog" ? sph::Integrator::leapfrog
                      : integrator == "symplectic" ? sph::Integrator::symplectic
                                                   : sph::Integrator::euler;
     cfg.boundary = boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
     cfg.weight = weight == "kernel" ? sph::Weight::kernel : sph::Weight::absgrad;
-    cfg.method = method, cfg.kernel = est.K(), cfg.layout = est.layout(cli);
+    cfg.method = method;
+    cfg.kernel = est.K();
+    cfg.layout = est.layout(cli);
     std::vector<std::pair<std::string, rod::Case>> cases;
     if (which != "insulated") cases.push_back({"both-hot", rod::Case::both_hot});
     if (which != "both-hot") cases.push_back({"insulated", rod::Case::insulated});
@@ -104,7 +109,10 @@ int main(int argc, char** argv) {
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
     const auto steps_through = [&](double dt) {  // what rod::run takes; refuses a runaway count
       double steps = 0, t = 0;
-      for (double t_out : distinct) steps += std::max(1.0, std::ceil((t_out - t) / dt * (1 - 1e-9))), t = t_out;
+      for (double t_out : distinct) {
+        steps += std::max(1.0, std::ceil((t_out - t) / dt * (1 - 1e-9)));
+        t = t_out;
+      }
       if (distinct.back() >= dt) ex::step_count(distinct.back(), dt, "--times / --dt-factor");
       return steps;
     };

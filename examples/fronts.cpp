@@ -69,7 +69,10 @@ int main(int argc, char** argv) {
     const std::vector<ex::NamedLayout> named = ex::layouts(cli, layout_list, unsigned(seed));
     std::vector<std::string> layouts;
     std::vector<methods::Layout> where;
-    for (const ex::NamedLayout& L : named) layouts.push_back(L.name), where.push_back(L.layout);
+    for (const ex::NamedLayout& L : named) {
+      layouts.push_back(L.name);
+      where.push_back(L.layout);
+    }
     ex::Output out(output);  // opened now: a path that cannot be written fails before the work
 
     // 2. The runs: every layout and pulse; viscosity on cspm (mirrors) and sbp at every alpha,
@@ -84,7 +87,8 @@ int main(int argc, char** argv) {
         runs.push_back({"riemann", "mc", "primitive", layouts[k], 0, pulse, where[k]});
       }
     bar::Config base;
-    base.n = std::size_t(n), base.modes = 0;
+    base.n = std::size_t(n);
+    base.modes = 0;
     const std::size_t steps = ex::step_count(base.t_end, bar::time_step(base), "--n");
     double cost = 0;
     for (const Run& r : runs) cost += (r.method == "riemann" ? 3 : 1) * double(n) * double(steps);
@@ -98,11 +102,18 @@ int main(int argc, char** argv) {
     methods::parallel_for(runs.size(), [&](std::size_t i) {
       Run& r = runs[i];
       bar::Config cfg = base;
-      cfg.method = r.method, cfg.pulse = r.pulse, cfg.layout = r.where, cfg.viscosity = r.alpha;
-      if (r.method == "riemann") cfg.limiter = r.limiter, cfg.primitive = r.variables == "primitive";
+      cfg.method = r.method;
+      cfg.pulse = r.pulse;
+      cfg.layout = r.where;
+      cfg.viscosity = r.alpha;
+      if (r.method == "riemann") {
+        cfg.limiter = r.limiter;
+        cfg.primitive = r.variables == "primitive";
+      }
       const bar::Result R = bar::run(cfg);
       r.grew = R.blew_up;
-      r.l1 = R.blew_up ? INFINITY : R.l1, r.peak = R.blew_up ? INFINITY : R.max_probe;
+      r.l1 = R.blew_up ? INFINITY : R.l1;
+      r.peak = R.blew_up ? INFINITY : R.max_probe;
     }, [&](std::size_t k) { shown.tick(double(k)); });
     shown.tick(double(runs.size()));
 

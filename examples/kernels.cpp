@@ -93,7 +93,9 @@ int neighbours(const sph::Kernel& K, double h_ratio) {
 std::vector<double> ns_per_particle_step(const std::vector<bar::Config>& configs, std::size_t steps) {
   std::vector<std::unique_ptr<bar::System>> systems;
   for (bar::Config cfg : configs) {
-    cfg.layout.jitter = 0.25, cfg.layout.seed = 1, cfg.p0 = 0;
+    cfg.layout.jitter = 0.25;
+    cfg.layout.seed = 1;
+    cfg.p0 = 0;
     systems.push_back(std::make_unique<bar::System>(cfg));
   }
   std::vector<std::vector<double>> t(systems.size());
@@ -115,7 +117,8 @@ std::vector<double> ns_per_particle_step(const std::vector<bar::Config>& configs
 }
 // The widest row of the bar's operators on that jittered layout: what each timed row pays.
 std::size_t timed_width(bar::Config cfg) {
-  cfg.layout.jitter = 0.25, cfg.layout.seed = 1;
+  cfg.layout.jitter = 0.25;
+  cfg.layout.seed = 1;
   return bar::derivatives(cfg, cfg.layout.on(0, cfg.L, cfg.n)).first.width;
 }
 
@@ -169,7 +172,9 @@ int main(int argc, char** argv) {
     // 2. The work: per kernel, the bar's run (steps × n), the power iteration (500 × 2n), and the
     //    timings (6 rounds × timed_steps × n, jittered: wider rows than a uniform layout's).
     bar::Config base;
-    base.n = std::size_t(n), base.h_ratio = bar_h_ratio, base.modes = 0;
+    base.n = std::size_t(n);
+    base.h_ratio = bar_h_ratio;
+    base.modes = 0;
     const std::size_t steps = ex::step_count(base.t_end, bar::time_step(base), "--n");
     const std::size_t timed_steps = std::max<std::size_t>(20, std::size_t((quick ? 2e5 : 2e6) / double(n)));
     const double kernels = double(sph::kernels().size()), N = double(n);
@@ -194,7 +199,8 @@ int main(int argc, char** argv) {
         const std::string what = e.what();
         throw std::invalid_argument(what + (what.find("larger h") != std::string::npos ? " (h is set by --bar-h-ratio)" : ""));
       }
-      rows.push_back(r), configs.push_back(cfg);
+      rows.push_back(r);
+      configs.push_back(cfg);
     }
     const std::vector<double> ns = ns_per_particle_step(configs, timed_steps);
     for (std::size_t k = 0; k < rows.size(); ++k) rows[k].ns = ns[k];

@@ -32,7 +32,8 @@ void band_factor(Vec& band, std::size_t M, std::size_t w, const Vec* K = nullptr
       const double* Gj = &band[(i - k) * W];
       double s = Gi[k];
       for (std::size_t m = std::min(w, i); m > k; --m) s -= e[m] * Gj[m - k];  // G(i,l) d_l G(j,l)
-      Gi[k] = s / Gj[0], e[k] = Gi[k] * band[(i - k) * W];
+      Gi[k] = s / Gj[0];
+      e[k] = Gi[k] * band[(i - k) * W];
     }
     double d = Gi[0];
     for (std::size_t k = std::min(w, i); k >= 1; --k) d -= Gi[k] * Gi[k] * band[(i - k) * W];
@@ -59,7 +60,10 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
   const std::size_t N = P.size(), reach = degree == 2 ? 3 : 1;
   std::vector<std::size_t> last(N);
   std::size_t b = 1;  // neighbours on one side
-  for (std::size_t I = 0; I < N; ++I) last[I] = P.near(P.x[I]).second, b = std::max(b, last[I] - 1 - I);
+  for (std::size_t I = 0; I < N; ++I) {
+    last[I] = P.near(P.x[I]).second;
+    b = std::max(b, last[I] - 1 - I);
+  }
   // 2. Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the
   //    flux across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are
   //    the values z of the pairs that skip a particle (J ≥ I + 2), and each nearest pair carries
@@ -147,7 +151,10 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
   std::size_t w = 0;  // half bandwidth of the normal matrix
   const auto widen = [&](const auto& gg) {
     std::size_t lo = Z, hi = 0;
-    for (const auto& e : gg) lo = std::min(lo, e.first), hi = std::max(hi, e.first);
+    for (const auto& e : gg) {
+      lo = std::min(lo, e.first);
+      hi = std::max(hi, e.first);
+    }
     if (hi > lo) w = std::max(w, hi - lo);
   };
   terms([&](const auto& gg, double, double) { widen(gg); });
@@ -157,7 +164,8 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
   thread_local Vec band, unfactored;
   const std::size_t size = Z * (w + 1);
   if (band.capacity() < size) band.reserve(size + size / 4);  // (room for the blocks to come)
-  band.assign(size, 0), unfactored.clear();
+  band.assign(size, 0);
+  unfactored.clear();
   Vec rhs(Z, 0), z(Z, 0);
   const auto add_to = [&](Vec& normal, const auto& gg, double c, double omega) {
     for (const auto& e : gg) {
@@ -178,7 +186,8 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
   Vec coef, target;
   constraints([&](std::size_t, const auto& gg, double c) {
     for (const auto& e : gg) col.push_back(e.first), coef.push_back(e.second);
-    row_start.push_back(col.size()), target.push_back(c);
+    row_start.push_back(col.size());
+    target.push_back(c);
   });
   Vec lambda(target.size(), 0);
   // z from the normal matrix (band, or unfactored when kept) and rhs, the multipliers kept; a pass
@@ -202,9 +211,13 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
       for (std::size_t I = 0; I < target.size(); ++I) {
         double G = -target[I];
         for (std::size_t q = row_start[I]; q < row_start[I + 1]; ++q) G += coef[q] * z[col[q]];
-        lambda[I] += omega * G, miss = std::max(miss, std::abs(G));
+        lambda[I] += omega * G;
+        miss = std::max(miss, std::abs(G));
       }
-      if (miss < best_miss) best_miss = miss, best = z;
+      if (miss < best_miss) {
+        best_miss = miss;
+        best = z;
+      }
       // held, at the rounding floor (~10⁻¹⁴), or no longer falling; at most 500 passes
       if (!(miss > (last ? 1e-15 : 1e-9) && miss < 0.9 * before) || ++passes == 500) break;
       before = miss;
@@ -234,14 +247,18 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
     for (std::size_t K = 0; K + 1 < N; ++K)
       for (std::size_t J = K + 1; J < last[K]; ++J) {
         const double p = pair(K, J), d = P.x[J] - P.x[K];
-        H[K] += p * d, H[J] += p * d, C3[K] += p * d * d * d, C3[J] += p * d * d * d;
+        H[K] += p * d;
+        H[J] += p * d;
+        C3[K] += p * d * d * d;
+        C3[J] += p * d * d * d;
       }
     bool changed = false;
     for (std::size_t I = from; I + from < N; ++I) {
       const double over = std::abs(C3[I] / H[I]) / (mu.cap * dx_layout * dx_layout);  // |m3_I| / (cap·Δx²)
       if (!(over > 1) || cubic_factor[I] >= 100) continue;
       const double before = cubic_factor[I];
-      cubic_factor[I] = std::min(100.0, before * over * over), changed = true;
+      cubic_factor[I] = std::min(100.0, before * over * over);
+      changed = true;
       row_terms(I, 3, [&](const auto& gg, double c, double omega) { add_to(unfactored, gg, c, omega * (1 - before / cubic_factor[I])); });
     }
     if (!changed) break;
@@ -303,7 +320,10 @@ SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_
   //    sbp2's constraints G = 0 at a seam mix two solves, so they are met again there (below).
   const std::size_t margin = std::max<std::size_t>(256, 64 * b);
   const double dx_layout = sph::mean_spacing(P.x);  // (a block's own would cap differently)
-  const auto put = [&](std::size_t K, std::size_t J, double s) { D.at(K, J) = s, D.at(J, K) = -s; };
+  const auto put = [&](std::size_t K, std::size_t J, double s) {
+    D.at(K, J) = s;
+    D.at(J, K) = -s;
+  };
   try {  // (band_factor's error, said for this operator)
   if (N / 2 <= core + margin) {
     sbp_pairs(P, mu, degree, dx_layout, put);
@@ -351,8 +371,12 @@ SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_
         double delta = 0;
         for (std::size_t i = 0; i < m; ++i) delta -= C[i * z.size() + q] * G[i];
         const auto [K, J] = z[q];
-        D.at(K, J) += delta, D.at(J, K) -= delta;
-        for (std::size_t g = K; g < J; ++g) D.at(g, g + 1) -= delta, D.at(g + 1, g) += delta;
+        D.at(K, J) += delta;
+        D.at(J, K) -= delta;
+        for (std::size_t g = K; g < J; ++g) {
+          D.at(g, g + 1) -= delta;
+          D.at(g + 1, g) += delta;
+        }
       }
     }
   }
@@ -367,10 +391,12 @@ SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_
     double F = 0;
     for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
       for (std::size_t J = I + 1; J < last[K]; ++J) F += D.at(K, J);
-    D.at(I, I + 1) += 0.5 - F, D.at(I + 1, I) -= 0.5 - F;
+    D.at(I, I + 1) += 0.5 - F;
+    D.at(I + 1, I) -= 0.5 - F;
   }
   // 4. Q = S + B/2, 5. H = Q x (as Σ_J Q_IJ (x_J − x_I)), 6. D = H⁻¹ Q.
-  D.at(0, 0) -= 0.5, D.at(N - 1, N - 1) += 0.5;
+  D.at(0, 0) -= 0.5;
+  D.at(N - 1, N - 1) += 0.5;
   for (std::size_t I = 0; I < N; ++I) {
     double H = 0;
     for (std::size_t k = 0; k < D.width; ++k) H += D.c[I * D.width + k] * (P.x[D.first[I] + k] - P.x[I]);
@@ -387,7 +413,8 @@ SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_
     double m2 = 0, scale = 0;
     for (std::size_t k = 0; k < D.width; ++k) {
       const double d = P.x[D.first[I] + k] - P.x[I], t = D.c[I * D.width + k] * d * d;
-      m2 += t, scale += std::abs(t);
+      m2 += t;
+      scale += std::abs(t);
     }
     if (!(std::abs(m2) <= 1e-10 * scale))
       throw std::invalid_argument("sbp2: cannot be exact for quadratics at " + where(I) + " (second moment " +

@@ -45,9 +45,13 @@ inline sph::Operator fd(const sph::Particles& P, bool second) {
     const std::size_t i0 = I, i1 = I == 0 ? 1 : I == N - 1 ? N - 2 : I - 1, i2 = I == 0 ? 2 : I == N - 1 ? N - 3 : I + 1;
     const double a = P.x[i1] - P.x[i0], b = P.x[i2] - P.x[i0];
     if (second) {
-      D.at(I, i0) = 2 / (a * b), D.at(I, i1) = 2 / (a * (a - b)), D.at(I, i2) = 2 / (b * (b - a));
+      D.at(I, i0) = 2 / (a * b);
+      D.at(I, i1) = 2 / (a * (a - b));
+      D.at(I, i2) = 2 / (b * (b - a));
     } else {
-      D.at(I, i0) = -(1 / a + 1 / b), D.at(I, i1) = b / (a * (b - a)), D.at(I, i2) = -a / (b * (b - a));
+      D.at(I, i0) = -(1 / a + 1 / b);
+      D.at(I, i1) = b / (a * (b - a));
+      D.at(I, i2) = -a / (b * (b - a));
     }
   }
   return D;
@@ -256,7 +260,13 @@ struct Weights {
 //      at jitter 0.3, whose tail stays below 1.5, but raises the bar's smooth-pulse error on some
 //      layouts: finding 8.)
 struct Weights2 : Weights {
-  Weights2() { cell = 1e4, quadratic = 0, cubic = 10, size = 10, cap = 1.5; }
+  Weights2() {
+    cell = 1e4;
+    quadratic = 0;
+    cubic = 10;
+    size = 10;
+    cap = 1.5;
+  }
 };
 // The smoothing length the programs use for sbp2 where a study compares methods: a support of
 // five mean spacings for a kernel of support 2h (h/Δx = 2.5: the cubic spline, Wendland C2), six

@@ -111,7 +111,8 @@ struct Acoustic {
       const double left = J == 0 ? x[0] : (x[J - 1] + x[J]) / 2, right = J + 1 == N ? x[N - 1] : (x[J] + x[J + 1]) / 2;
       centre[J] = (left + right) / 2;
     }
-    share_pad.assign(N + 4, 1), inv_H.assign(N + 4, 0);
+    share_pad.assign(N + 4, 1);
+    inv_H.assign(N + 4, 0);
     share_pad[0] = share_pad[1] = 0;
     for (std::size_t J = 1; J < N; ++J) share_pad[J + 1] = H[J] / (H[J - 1] + H[J]);
     for (std::size_t J = 0; J < N; ++J) inv_H[J + 1] = 1 / H[J];
@@ -121,7 +122,8 @@ struct Acoustic {
   // limit Δt → 0 of step's, with both ends explicit); power, when given, receives −σ*_0 v*_0,
   // the work of p at x = 0 per unit time.
   void rates(double t, const Vec& v, const Vec& sigma, Vec& v_dot, Vec& sigma_dot, double* power = nullptr) const {
-    v_dot.resize(x.size()), sigma_dot.resize(x.size());
+    v_dot.resize(x.size());
+    sigma_dot.resize(x.size());
     const double P = dispatch<false>({p(t), 0.0, v.data(), sigma.data(), v_dot.data(), sigma_dot.data(), nullptr});
     if (power) *power = P;
   }
@@ -204,7 +206,10 @@ struct Acoustic {
     Tally tally(double scale) const {
       double de = 0;
       std::uint64_t big = 0;
-      for (std::size_t l = 0; l < W; ++l) de += e[l], big = std::max(big, m[l]);
+      for (std::size_t l = 0; l < W; ++l) {
+        de += e[l];
+        big = std::max(big, m[l]);
+      }
       return {scale * de, fast::from_magnitude_bits(big)};
     }
   };
@@ -249,10 +254,16 @@ struct Acoustic {
   double pass(const Job& j) const {
     const std::size_t N = x.size(), last = (N - 1) / T * T;  // the last tile's start
     thread_local Vec ta, tb, fa, fb;  // a tile's a, b and α, β (see tile)
-    ta.resize(T + 4), tb.resize(T + 4), fa.resize(T + 2), fb.resize(T + 2);
+    ta.resize(T + 4);
+    tb.resize(T + 4);
+    fa.resize(T + 2);
+    fb.resize(T + 2);
     const Job* jobs[most_steps] = {&j};
     std::size_t K = 1;
-    while (jobs[K - 1]->then && K < most_steps) jobs[K] = jobs[K - 1]->then, ++K;
+    while (jobs[K - 1]->then && K < most_steps) {
+      jobs[K] = jobs[K - 1]->then;
+      ++K;
+    }
     Sweep sweeps[most_steps];
     for (Sweep& w : sweeps) w = {ta.data(), tb.data(), fa.data(), fb.data(), {0, 0, 0, 0}, 0, {}};
     for (std::size_t front = 0; front <= last + (K - 1) * T; front += T)
@@ -307,15 +318,26 @@ struct Acoustic {
     std::size_t m0 = I0 >= 2 ? 0 : 2 - I0;
     const std::size_t m1 = std::min(n + 4, N + 2 - I0);  // J in [0, N)
     for (std::size_t m = 0; m < m0; ++m) A[m] = B[m] = 0;
-    if (step && I0 > 0) A[0] = carry[0], A[1] = carry[1], B[0] = carry[2], B[1] = carry[3], m0 = 2;
+    if (step && I0 > 0) {
+      A[0] = carry[0];
+      A[1] = carry[1];
+      B[0] = carry[2];
+      B[1] = carry[3];
+      m0 = 2;
+    }
     for (std::size_t m = m1; m < n + 4; ++m) A[m] = B[m] = 0;
     const double* sg = j.sigma + (I0 + m0 - 2);
     const double* vv = j.v + (I0 + m0 - 2);
     for (std::size_t m = 0; m < m1 - m0; ++m) {
       const double sj = sg[m], zv = Z * vv[m];
-      A[m0 + m] = prim ? sj : sj - zv, B[m0 + m] = prim ? zv : sj + zv;
+      A[m0 + m] = prim ? sj : sj - zv;
+      B[m0 + m] = prim ? zv : sj + zv;
     }
-    carry[0] = A[n], carry[1] = A[n + 1], carry[2] = B[n], carry[3] = B[n + 1];  // J = I0 + n − 2, I0 + n − 1
+    // J = I0 + n − 2, I0 + n − 1
+    carry[0] = A[n];
+    carry[1] = A[n + 1];
+    carry[2] = B[n];
+    carry[3] = B[n + 1];
     // α, β at J = I0 − 1 … I0 + n (local k = J − I0 + 1)
     double* FA = w.FA;
     double* FB = w.FB;
@@ -337,7 +359,10 @@ struct Acoustic {
     if (const std::size_t kN = N - I0; kN <= n + 1) {
       const double nuN = cdt * ih[kN];
       const double aN = step ? (a_of(kN + 1) + nuN * FA[kN - 1]) / (1 + nuN) : FA[kN];
-      if (step) FA[kN] = aN, FB[kN] = (b_of(kN + 1) + nuN * aN) / (1 + nuN);
+      if (step) {
+        FA[kN] = aN;
+        FB[kN] = (b_of(kN + 1) + nuN * aN) / (1 + nuN);
+      }
       if (kN == n) FB[n + 1] = aN;  // the b entering at x = L
     }
     if (step) {  // (the lanes copied to a local: the compiler then knows no store to σ or v changes them)

@@ -70,13 +70,17 @@ void measure_operator(Row& r, const bar::Config& cfg) {
   const sph::Particles P(x, cfg.h_ratio * bar::spacing(cfg), cfg.kernel);
   const methods::SBP S = r.method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);  // may refuse
   const sph::Operator& D = S.D;
-  r.h_min = INFINITY, r.h_max = 0, r.quad = 0;
+  r.h_min = INFINITY;
+  r.h_max = 0;
+  r.quad = 0;
   for (std::size_t I = 0; I < P.size(); ++I) {
-    r.h_min = std::min(r.h_min, S.H[I] / P.dx[I]), r.h_max = std::max(r.h_max, S.H[I] / P.dx[I]);
+    r.h_min = std::min(r.h_min, S.H[I] / P.dx[I]);
+    r.h_max = std::max(r.h_max, S.H[I] / P.dx[I]);
     double m2 = 0, scale = 0;  // with D·1 = 0 and D x = 1, Σ_J D_IJ (x_J − x_I)² = (D x²)_I − 2x_I
     for (std::size_t k = 0; k < D.width; ++k) {
       const double d = x[D.first[I] + k] - x[I], t = D.c[I * D.width + k] * d * d;
-      m2 += t, scale += std::abs(t);
+      m2 += t;
+      scale += std::abs(t);
     }
     if (scale > 0) r.quad = std::max(r.quad, std::abs(m2) / scale);
   }
@@ -104,14 +108,21 @@ struct Worst {
   double h_ratio = NAN;
   std::string why;  // the first refusal's message
   void add(const Row& r, double cfl_run) {
-    ++rows, h_ratio = r.h_ratio;
+    ++rows;
+    h_ratio = r.h_ratio;
     if (r.refused) {
       if (refused++ == 0) why = r.why;
       return;
     }
-    h_min = std::min(h_min, r.h_min), h_max = std::max(h_max, r.h_max), quad = std::max(quad, r.quad);
-    cfl = std::min(cfl, r.cfl), l1_square = std::max(l1_square, r.l1_square), l1_smooth = std::max(l1_smooth, r.l1_smooth);
-    unbounded += !r.bounded, grew += std::isinf(r.l1_square) || std::isinf(r.l1_smooth), slow += r.cfl < cfl_run;
+    h_min = std::min(h_min, r.h_min);
+    h_max = std::max(h_max, r.h_max);
+    quad = std::max(quad, r.quad);
+    cfl = std::min(cfl, r.cfl);
+    l1_square = std::max(l1_square, r.l1_square);
+    l1_smooth = std::max(l1_smooth, r.l1_smooth);
+    unbounded += !r.bounded;
+    grew += std::isinf(r.l1_square) || std::isinf(r.l1_smooth);
+    slow += r.cfl < cfl_run;
   }
   bool measured() const { return rows > refused; }
 };
@@ -197,9 +208,13 @@ int main(int argc, char** argv) {
         if ((method != "both" && method != m) || (kernel != "all" && kernel != K->name)) continue;
         Row r(m, K, h_ratio > 0 ? h_ratio : m == "sbp2" ? methods::sbp2_h_ratio(*K) : 1.2, methods::Layout{});
         for (double j : levels)
-          for (long s = 1; s <= (j > 0 ? seeds : 1); ++s)
-            r.layout.jitter = j, r.layout.seed = unsigned(s), rows.push_back(r);
-        r.layout = methods::Layout{}, r.layout.graded = true;
+          for (long s = 1; s <= (j > 0 ? seeds : 1); ++s) {
+            r.layout.jitter = j;
+            r.layout.seed = unsigned(s);
+            rows.push_back(r);
+          }
+        r.layout = methods::Layout{};
+        r.layout.graded = true;
         if (!no_graded) rows.push_back(r);
       }
 
@@ -207,7 +222,8 @@ int main(int argc, char** argv) {
     //    20 transits once) and stable_cfl's power iteration (500 × 2n × the band width, counted on
     //    the uniform layout: a jittered one is a little wider). The rows run on every core.
     bar::Config base;
-    base.n = std::size_t(n), base.modes = 0;
+    base.n = std::size_t(n);
+    base.modes = 0;
     const double dt = bar::time_step(base), transit = base.L / bar::wave_speed(base);
     const std::size_t steps = ex::step_count(base.t_end, dt, "--n"), long_steps = ex::step_count(transits * transit, dt, "--n");
     const double N = double(n), threads = double(ex::worker_threads());
@@ -228,12 +244,17 @@ int main(int argc, char** argv) {
     ex::parallel_for(rows.size(), [&](std::size_t i) {
       Row& r = rows[i];
       bar::Config cfg = base;
-      cfg.method = r.method, cfg.kernel = *r.K, cfg.h_ratio = r.h_ratio, cfg.layout = r.layout;
+      cfg.method = r.method;
+      cfg.kernel = *r.K;
+      cfg.h_ratio = r.h_ratio;
+      cfg.layout = r.layout;
       try {
         try {
           measure_operator(r, cfg);
         } catch (const std::invalid_argument& e) {
-          r = Row(r.method, r.K, r.h_ratio, r.layout), r.refused = true, r.why = e.what();
+          r = Row(r.method, r.K, r.h_ratio, r.layout);
+          r.refused = true;
+          r.why = e.what();
           return;
         }
         measure_bar(r, cfg, steps, long_steps);
@@ -276,8 +297,10 @@ int main(int argc, char** argv) {
           const double j = graded ? 0 : levels[level];
           Worst w;
           for (const Row& r : rows)
-            if (r.method == m && r.K == K && r.layout.graded == graded && r.layout.jitter == j)
-              w.add(r, base.cfl), all.add(r, base.cfl);
+            if (r.method == m && r.K == K && r.layout.graded == graded && r.layout.jitter == j) {
+              w.add(r, base.cfl);
+              all.add(r, base.cfl);
+            }
           if (w.rows == 0) continue;
           const bool on = w.measured();
           std::fprintf(f, "  %-6s %-12s %5.3g %-9s %5zu %7s %7s %8s %7s %9s %9s %5zu %7zu\n", m.c_str(), K->name, w.h_ratio,

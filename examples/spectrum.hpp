@@ -28,13 +28,18 @@ inline std::function<void(const Vec&, Vec&)> linear_rhs(const System& S) {
   return [&S](const Vec& in, Vec& out) {
     const std::size_t N = S.x.size();
     thread_local Vec v, sigma;
-    v.assign(in.begin(), in.begin() + long(N)), sigma.assign(in.begin() + long(N), in.end());
-    v.back() = 0, sigma[0] = 0;  // prescribed values carry no unknown
+    v.assign(in.begin(), in.begin() + long(N));
+    sigma.assign(in.begin() + long(N), in.end());
+    // prescribed values carry no unknown
+    v.back() = 0;
+    sigma[0] = 0;
     out.assign(2 * N, 0);
     thread_local Vec d;
-    d.assign(N, 0), S.A_v.apply_add(sigma, d, 1);
+    d.assign(N, 0);
+    S.A_v.apply_add(sigma, d, 1);
     std::copy(d.begin(), d.end() - 1, out.begin());
-    d.assign(N, 0), S.A_sigma.apply_add(v, d, 1);
+    d.assign(N, 0);
+    S.A_sigma.apply_add(v, d, 1);
     std::copy(d.begin() + 1, d.end(), out.begin() + long(N) + 1);
   };
 }
@@ -59,7 +64,8 @@ inline double safe_cfl(const System& S) {
 // M as ρc·v and both are weighted by the square root of the particle's cell, so that the
 // Euclidean norm is the wave energy ½ Σ Δx_I (ρv² + σ²/E) (up to a constant). docs/stability.md measures its noise.
 inline double max_growth_rate(Config cfg, double transits = 10) {
-  cfg.p0 = 0, cfg.integrator = sph::Integrator::leapfrog;
+  cfg.p0 = 0;
+  cfg.integrator = sph::Integrator::leapfrog;
   cfg.cfl = 0.25 * stable_cfl(cfg);
   const System S(cfg);
   const sph::TwoFields F = S.fields();
@@ -69,11 +75,18 @@ inline double max_growth_rate(Config cfg, double transits = 10) {
   for (std::size_t I = 0; I < N; ++I)
     w[I] = std::sqrt((S.x[std::min(I + 1, N - 1)] - S.x[I == 0 ? 0 : I - 1]) / (2 * spacing(cfg)));
   const auto M = [&](const Vec& in, Vec& out) {
-    for (std::size_t I = 0; I < N; ++I) v[I] = in[I] / (Z * w[I]), sigma[I] = in[N + I] / w[I];
-    v.back() = 0, sigma[0] = 0;
+    for (std::size_t I = 0; I < N; ++I) {
+      v[I] = in[I] / (Z * w[I]);
+      sigma[I] = in[N + I] / w[I];
+    }
+    v.back() = 0;
+    sigma[0] = 0;
     sph::step(cfg.integrator, F, 0, S.dt, v, sigma);
     out.resize(2 * N);
-    for (std::size_t I = 0; I < N; ++I) out[I] = Z * w[I] * v[I], out[N + I] = w[I] * sigma[I];
+    for (std::size_t I = 0; I < N; ++I) {
+      out[I] = Z * w[I] * v[I];
+      out[N + I] = w[I] * sigma[I];
+    }
   };
   const int iterations = int(std::ceil(transits * cfg.L / (2 * S.dt * S.c)));  // M twice per iteration
   return std::log(methods::spectral_radius(M, 2 * N, std::max(iterations, 10))) / S.dt;
@@ -84,7 +97,8 @@ inline double max_growth_rate(Config cfg, double transits = 10) {
 // so a slow growth is seen as surely as a fast one. The map uses it up to n = max_exact_n.
 constexpr std::size_t max_exact_n = 600;
 inline double max_growth_rate_exact(Config cfg) {
-  cfg.p0 = 0, cfg.integrator = sph::Integrator::leapfrog;
+  cfg.p0 = 0;
+  cfg.integrator = sph::Integrator::leapfrog;
   const System S(cfg);
   const std::size_t m = 2 * cfg.n;
   const auto A = linear_rhs(S);

@@ -122,30 +122,43 @@ void bisect(const std::function<Run(double)>& run, double g, double smallest, do
   double lo = 0.9 * g, hi = 1.1 * g;
   Run at_lo = run(lo);
   while (at_lo.grew) {
-    hi = lo, lo /= 2;
+    hi = lo;
+    lo /= 2;
     if (lo < smallest) {
       const Run r = run(smallest);
       if (r.grew) {
-        row.measured = 0, row.steps = r.steps;
+        row.measured = 0;
+        row.steps = r.steps;
         return;
       }
-      lo = smallest, at_lo = r;
+      lo = smallest;
+      at_lo = r;
       break;
     }
     at_lo = run(lo);
   }
   Run at_hi = run(hi);
-  for (int k = 0; k < 20 && !at_hi.grew; ++k) lo = hi, at_lo = at_hi, hi *= 2, at_hi = run(hi);
+  for (int k = 0; k < 20 && !at_hi.grew; ++k) {
+    lo = hi;
+    at_lo = at_hi;
+    hi *= 2;
+    at_hi = run(hi);
+  }
   // At most 200 halvings, and none once the bracket has no number between its ends (--tol has
   // a floor of 1e-12, far above that, but the search must end whatever it is given).
   for (int k = 0; k < 200 && hi - lo > tol * lo; ++k) {
     const double mid = (lo + hi) / 2;
     if (!(mid > lo && mid < hi)) break;
     const Run r = run(mid);
-    if (r.grew) hi = mid;
-    else lo = mid, at_lo = r;
+    if (r.grew) {
+      hi = mid;
+    } else {
+      lo = mid;
+      at_lo = r;
+    }
   }
-  row.measured = lo, row.steps = at_lo.steps;
+  row.measured = lo;
+  row.steps = at_lo.steps;
 }
 
 const char* name(sph::Integrator i) {
@@ -188,7 +201,10 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
     if (o.scene != "rod")
       for (double h_ratio : o.h_ratios) {
         bar::Config cfg;
-        cfg.n = o.n ? std::size_t(o.n) : 101, cfg.modes = 0, cfg.kernel = o.kernel, cfg.h_ratio = h_ratio;
+        cfg.n = o.n ? std::size_t(o.n) : 101;
+        cfg.modes = 0;
+        cfg.kernel = o.kernel;
+        cfg.h_ratio = h_ratio;
         cfg.integrator = sph::Integrator::leapfrog;
         const bar::System S(cfg);
         const double N = double(cfg.n), step = bar::safe_cfl(S) / (N - 1);  // one step at the limit, in transits L/c
@@ -209,14 +225,18 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
       for (double h_ratio : o.h_ratios)
         for (rod::Boundary boundary : {rod::Boundary::ghost, rod::Boundary::paper}) {
           rod::Config cfg;
-          cfg.n = o.n ? std::size_t(o.n) : 41, cfg.kernel = o.kernel, cfg.h_ratio = h_ratio, cfg.boundary = boundary;
+          cfg.n = o.n ? std::size_t(o.n) : 41;
+          cfg.kernel = o.kernel;
+          cfg.h_ratio = h_ratio;
+          cfg.boundary = boundary;
           cfg.ends = o.ends == "insulated" ? rod::Case::insulated : rod::Case::both_hot;
           const rod::System S(cfg);
           const double dt = rod::dt_safe(S), N = double(cfg.n);
           const double steps = double(ex::step_count(o.t_end, dt, "--t-end"));
           ex::step_count(o.t_end, smallest * dt, "--t-end");
           cost += N * (steps * (runs + 10) + 25500);
-          width = std::max(width, double(S.K.width)), particles = std::max(particles, N);
+          width = std::max(width, double(S.K.width));
+          particles = std::max(particles, N);
           total_rows += 1;
         }
     ex::Work(cost, double(total_rows), 12, 10 * ex::operator_bytes(particles, width) + 1000 * particles)
@@ -230,7 +250,9 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
   //    one-sided ends with leapfrog only.
   if (o.scene != "rod") {
     bar::Config base;
-    base.n = o.n ? std::size_t(o.n) : 101, base.modes = 0, base.kernel = o.kernel;
+    base.n = o.n ? std::size_t(o.n) : 101;
+    base.modes = 0;
+    base.kernel = o.kernel;
     const double c = bar::wave_speed(base), transit = base.L / c;
     base.t_end = o.transits * transit;
     for (double h_ratio : o.h_ratios) {
@@ -240,7 +262,8 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
       const double floor = smallest * bar::stable_cfl(ghost);  // the smallest Δt tried
       for (bar::Boundary boundary : {bar::Boundary::ghost, bar::Boundary::paper}) {
         bar::Config cfg = base;
-        cfg.boundary = boundary, cfg.integrator = sph::Integrator::leapfrog;
+        cfg.boundary = boundary;
+        cfg.integrator = sph::Integrator::leapfrog;
         // Predicted: 2c/(ω_max Δx) if every eigenvalue is imaginary (max Re λ below the noise), else 0.
         const double max_re = (cfg.n <= bar::max_exact_n ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg)) * transit;
         const double limit = bar::stable_cfl(cfg);
@@ -257,9 +280,13 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
         for (sph::Integrator integrator : integrators) {
           cfg.integrator = integrator;
           Row row{"bar", name(integrator), name(boundary), "c*dt/dx"};
-          row.h_ratio = h_ratio, row.n = cfg.n;
-          if (integrator != sph::Integrator::euler)  // forward Euler: no Δt (its region misses iω)
-            row.predicted = predicted, row.converged = converged, row.max_re = max_re;
+          row.h_ratio = h_ratio;
+          row.n = cfg.n;
+          if (integrator != sph::Integrator::euler) {  // forward Euler: no Δt (its region misses iω)
+            row.predicted = predicted;
+            row.converged = converged;
+            row.max_re = max_re;
+          }
           // Measured: bar::run from the pulse, bounded for the whole run or not.
           auto run = [cfg](double cfl) mutable {
             cfg.cfl = cfl;
@@ -283,16 +310,21 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
   // 2. The rod: forward Euler with mirror particles and with the paper's one-sided ends.
   if (o.scene != "bar") {
     rod::Config base;
-    base.n = o.n ? std::size_t(o.n) : 41, base.times = {o.t_end}, base.kernel = o.kernel;
+    base.n = o.n ? std::size_t(o.n) : 41;
+    base.times = {o.t_end};
+    base.kernel = o.kernel;
     base.ends = o.ends == "insulated" ? rod::Case::insulated : rod::Case::both_hot;
-    base.integrator = sph::Integrator::euler, base.weight = sph::Weight::absgrad;
+    base.integrator = sph::Integrator::euler;
+    base.weight = sph::Weight::absgrad;
     const double dx = rod::spacing(base), unit = base.kappa / (dx * dx);  // κ·Δt/Δx² per second of Δt
     for (double h_ratio : o.h_ratios)
       for (rod::Boundary boundary : {rod::Boundary::ghost, rod::Boundary::paper}) {
         rod::Config cfg = base;
-        cfg.h_ratio = h_ratio, cfg.boundary = boundary;
+        cfg.h_ratio = h_ratio;
+        cfg.boundary = boundary;
         Row row{"rod", "euler", boundary == rod::Boundary::ghost ? "ghost" : "paper", "kappa*dt/dx^2"};
-        row.h_ratio = h_ratio, row.n = cfg.n;
+        row.h_ratio = h_ratio;
+        row.n = cfg.n;
         const rod::System S(cfg);
         const double dt_stable = rod::dt_stable(S);  // 2/ρ(κ D2), what rod::run uses
         row.predicted = dt_stable * unit;
@@ -341,10 +373,14 @@ void limits(const LimitsOptions& o, ex::Output& out, bool progress) {
     std::size_t zero = 0, zero_grew = 0;
     for (const Row& r : rows) {
       if (r.scene != which) continue;
-      if (r.predicted == 0) ++zero, zero_grew += r.measured == 0;
-      if (r.predicted > 0 && r.measured > 0)
-        pred = std::max(pred, std::abs(r.predicted / r.measured - 1)),
+      if (r.predicted == 0) {
+        ++zero;
+        zero_grew += r.measured == 0;
+      }
+      if (r.predicted > 0 && r.measured > 0) {
+        pred = std::max(pred, std::abs(r.predicted / r.measured - 1));
         conv = std::max(conv, std::abs(r.converged / r.measured - 1));
+      }
     }
     if (pred >= 0)
       std::fprintf(f, "  %s: where a dt is stable, |predicted/measured - 1| <= %.1e and |converged/measured - 1| <= %.1e\n",
@@ -400,14 +436,20 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
         r.written = true;
         for (double jitter : o.jitters)
           for (unsigned seed : o.seeds)
-            if (jitter > 0) r.layout.jitter = jitter, r.layout.seed = seed, rows.push_back(r);
+            if (jitter > 0) {
+              r.layout.jitter = jitter;
+              r.layout.seed = seed;
+              rows.push_back(r);
+            }
         r.layout = methods::Layout{};
         r.layout.graded = true;
         rows.push_back(r);
       }
 
   bar::Config base;
-  base.n = std::size_t(o.n), base.modes = 0, base.kernel = o.kernel;
+  base.n = std::size_t(o.n);
+  base.modes = 0;
+  base.kernel = o.kernel;
   const double transit = base.L / bar::wave_speed(base);
 
   // The work, estimated before any row runs (ex::Work). --rates qr: the QR algorithm on the
@@ -423,7 +465,8 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
     double cost = 0, width = 1;
     for (double h_ratio : o.h_ratios) {
       bar::Config cfg = base;
-      cfg.h_ratio = h_ratio, cfg.integrator = sph::Integrator::leapfrog;
+      cfg.h_ratio = h_ratio;
+      cfg.integrator = sph::Integrator::leapfrog;
       const bar::System S(cfg);
       const double steps = std::max(20.0, 4 * o.transits * (N - 1) / bar::safe_cfl(S)) + 1000;
       if (!(steps <= ex::max_steps))
@@ -447,7 +490,10 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   // 2. max Re λ per row (in 1/s; times L/c: per transit).
   auto growth = [&](const MapRow& r, double transits) {
     bar::Config cfg = base;
-    cfg.method = r.method, cfg.boundary = r.boundary, cfg.h_ratio = r.h_ratio, cfg.layout = r.layout;
+    cfg.method = r.method;
+    cfg.boundary = r.boundary;
+    cfg.h_ratio = r.h_ratio;
+    cfg.layout = r.layout;
     try {
       return (o.exact ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg, transits)) * transit;
     } catch (const std::invalid_argument& e) {  // sbp2 below three neighbours a side: n/a, not a failure
@@ -652,8 +698,11 @@ int main(int argc, char** argv) {
       o.h_ratios = h_ratios.empty() ? std::vector<double>{1, 1.2, 1.5, 2} : h_ratios;
       o.jitters = jitters.empty() ? std::vector<double>{0, 0.1, 0.2, 0.3, 0.45} : jitters;
       o.seeds = seed_list.empty() ? std::vector<unsigned>{1, 2, 3} : seed_list;
-      o.n = n ? n : 101, o.transits = transits > 0 ? transits : 40, o.kernel = est.K();
-      o.output = output, o.exact = rates == "qr";
+      o.n = n ? n : 101;
+      o.transits = transits > 0 ? transits : 40;
+      o.kernel = est.K();
+      o.output = output;
+      o.exact = rates == "qr";
       if (o.exact && ex::given(argc, argv, "--transits"))
         cli.error("--transits sets the power iteration's run (--rates power); --rates qr takes every eigenvalue and "
                   "needs none (drop --transits, or add --rates power)");

@@ -134,8 +134,11 @@ class LiteralSums {
         const double r = P.x[J] - P.x[i], du = u_all[J] - u_all[i];
         const double W = P.dw_dx(i, J);
         const double S = weight == sph::Weight::absgrad ? std::abs(W) : P.w(P.x[i], J);
-        num += du * W * P.dx[J], den += r * W * P.dx[J];                    // Eq. 10
-        A += du * S * P.dx[J], B += r * S * P.dx[J], C += r * r * S * P.dx[J];  // Eq. 12
+        num += du * W * P.dx[J];  // Eq. 10
+        den += r * W * P.dx[J];
+        A += du * S * P.dx[J];  // Eq. 12
+        B += r * S * P.dx[J];
+        C += r * r * S * P.dx[J];
       }
       const double u_x = slope_right && I == N - 1 ? gR : num / den;
       out[I] = (A - u_x * B) / (C / 2);
@@ -183,14 +186,18 @@ bar::Result literal_bar(const bar::Config& cfg, std::size_t steps) {
   Vec v(N, 0), sigma(N, 0);
   sigma[0] = bar::p(cfg, 0);
   bar::Result R;
-  R.x = x, R.dt = dt;
+  R.x = x;
+  R.dt = dt;
   const std::size_t i = std::min(std::size_t(std::upper_bound(x.begin(), x.end(), cfg.probe) - x.begin()), N - 1) - 1;
   const double theta = (cfg.probe - x[i]) / (x[i + 1] - x[i]);
   double err = 0, norm = 0, energy_after_pulse = 0;
   const double limit = cfg.blowup * std::abs(cfg.p0);
   const auto level = [&](std::size_t n, double t, const Vec& v_, const Vec& sigma_) {  // as bar::run's
     double largest = 0, sum = 0;
-    for (double s : sigma_) largest = std::max(largest, std::abs(s)), sum += s;
+    for (double s : sigma_) {
+      largest = std::max(largest, std::abs(s));
+      sum += s;
+    }
     bool grown = !(largest <= limit && std::isfinite(sum));
     if (!grown && cfg.integrator == sph::Integrator::euler && t >= cfg.t_pulse) {
       double energy = 0;
@@ -200,14 +207,19 @@ bar::Result literal_bar(const bar::Config& cfg, std::size_t steps) {
       grown = energy > 1.5 * energy_after_pulse;
     }
     if (grown) {
-      R.blew_up = true, R.blowup_step = n, R.blowup_time = t;
+      R.blew_up = true;
+      R.blowup_step = n;
+      R.blowup_time = t;
       return false;
     }
     R.max_bar = std::max(R.max_bar, largest);
     const double s = (1 - theta) * sigma_[i] + theta * sigma_[i + 1], s_exact = bar::sigma_images(cfg, cfg.probe, t);
-    R.t.push_back(t), R.sigma.push_back(s), R.sigma_exact.push_back(s_exact);
+    R.t.push_back(t);
+    R.sigma.push_back(s);
+    R.sigma_exact.push_back(s_exact);
     R.max_probe = std::max(R.max_probe, std::abs(s));
-    err += std::abs(s - s_exact), norm += std::abs(s_exact);
+    err += std::abs(s - s_exact);
+    norm += std::abs(s_exact);
     R.steps = n;
     return true;
   };
@@ -262,7 +274,9 @@ rod::Result literal_rod(const rod::Config& cfg) {
       bool grown = false;
       for (double u : T) grown |= !(std::abs(u) <= limit);
       if (grown) {
-        R.blew_up = true, R.blowup_step = R.steps, R.blowup_time = t;
+        R.blew_up = true;
+        R.blowup_step = R.steps;
+        R.blowup_time = t;
         return R;
       }
     }
@@ -418,8 +432,12 @@ int main(int argc, char** argv) {
     // --quick changes the defaults, so it is read first and the other flags apply on top of it.
     for (int i = 1; i < argc; ++i)
       if (std::string(argv[i]) == "--quick") {
-        bar_n = {51, 101}, rod_n = {11, 21, 41}, hs = {1, 1.5};
-        literal_max_bar = 51, literal_max_rod = 21, repeats = 1;
+        bar_n = {51, 101};
+        rod_n = {11, 21, 41};
+        hs = {1, 1.5};
+        literal_max_bar = 51;
+        literal_max_rod = 21;
+        repeats = 1;
       }
     cli.parse(argc, argv);
     // (--quick's n ≤ 101 reach neither pulse's targets: its own pairs show a ranking)
@@ -444,7 +462,8 @@ int main(int argc, char** argv) {
     // (0.5 and 0.25 on the uniform layout: ./examples/fronts).
     std::vector<std::string> bar_methods = methods::dx_names(), rod_methods = {"cspm", "fd", "sbp", "sbp2"};
     for (const char* m : {"riemann", "cspm+v0.5", "sbp+v0.25"}) bar_methods.push_back(m);
-    bar_methods.push_back("literal"), rod_methods.push_back("literal");
+    bar_methods.push_back("literal");
+    rod_methods.push_back("literal");
     // fd has no h; sbp2 needs three neighbours a side: its own h (methods::sbp2_h_ratio), and
     // those of --h-ratios above it.
     auto h_list = [&](const std::string& method) {
@@ -477,9 +496,13 @@ int main(int argc, char** argv) {
                 for (double h : h_list(method)) {
                   Job j;
                   bar::Config& cfg = j.bar_cfg;
-                  cfg.n = n, cfg.t_end = bar_t_end, cfg.modes = 0, cfg.integrator = integrator;
+                  cfg.n = n;
+                  cfg.t_end = bar_t_end;
+                  cfg.modes = 0;
+                  cfg.integrator = integrator;
                   cfg.pulse = pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
-                  cfg.layout = L.layout, cfg.kernel = kernel;
+                  cfg.layout = L.layout;
+                  cfg.kernel = kernel;
                   if (method != "fd" && method != "riemann") cfg.h_ratio = h;
                   cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
                   cfg.method = method == "literal" ? "cspm" : method.substr(0, method.find('+'));
@@ -502,8 +525,11 @@ int main(int argc, char** argv) {
                 for (double h : h_list(method)) {
                   Job j;
                   rod::Config& cfg = j.rod_cfg;
-                  cfg.n = n, cfg.times = {rod_t}, cfg.integrator = integrator;
-                  cfg.layout = L.layout, cfg.kernel = kernel;
+                  cfg.n = n;
+                  cfg.times = {rod_t};
+                  cfg.integrator = integrator;
+                  cfg.layout = L.layout;
+                  cfg.kernel = kernel;
                   cfg.ends = rod_case == "both-hot" ? rod::Case::both_hot : rod::Case::insulated;
                   if (method != "fd") cfg.h_ratio = h;
                   cfg.boundary = boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
@@ -567,13 +593,18 @@ int main(int argc, char** argv) {
               return bar::run(S, j.steps);
             },
             int(repeats), long_s, r.wall_s, r.repeats);
-        r.dt = R.dt, r.steps = R.steps, r.blew_up = R.blew_up, r.error = R.blew_up ? inf : R.l1;
+        r.dt = R.dt;
+        r.steps = R.steps;
+        r.blew_up = R.blew_up;
+        r.error = R.blew_up ? inf : R.l1;
       } else {
         const rod::Config& cfg = j.rod_cfg;
         const rod::Result R = timed<rod::Result>(
             [&] { return r.method == "literal" ? literal_rod(cfg) : rod::run(cfg); }, int(repeats), long_s, r.wall_s,
             r.repeats);
-        r.dt = R.dt, r.steps = R.steps, r.blew_up = R.blew_up || R.profiles.empty();
+        r.dt = R.dt;
+        r.steps = R.steps;
+        r.blew_up = R.blew_up || R.profiles.empty();
         r.error = r.blew_up ? inf : R.profiles.back().max_error;
       }
       rows.push_back(r);
@@ -629,7 +660,8 @@ int main(int argc, char** argv) {
           std::size_t blown = 0, runs = 0;
           for (const Row& r : rows)
             if (r.scene == sc && r.layout == L.name && r.method == m) {
-              ++runs, blown += r.blew_up;
+              ++runs;
+              blown += r.blew_up;
               if (r.blew_up && std::find(grew.begin(), grew.end(), r.n) == grew.end()) grew.push_back(r.n);
             }
           std::string g;
@@ -663,7 +695,8 @@ int main(int argc, char** argv) {
         for (const Row& c : rows)
           if (c.method == "cspm" && c.scene == l.scene && c.layout == l.layout && c.boundary == l.boundary &&
               c.integrator == l.integrator && c.n == l.n && c.h_ratio == l.h_ratio && !c.blew_up) {
-            worst = std::max(worst, std::abs(l.error - c.error) / c.error), ++pairs;
+            worst = std::max(worst, std::abs(l.error - c.error) / c.error);
+            ++pairs;
             slow = std::max(slow, l.wall_s / c.wall_s);
           }
     if (pairs)
@@ -673,13 +706,15 @@ int main(int argc, char** argv) {
     // (The error is a difference of nearby numbers: on the rod at n = 401 it is 1e-6 of T, so a
     // round-off of 1e-13 in T after 10⁵ steps shows as 1e-7 of it; hence the absolute figure too.)
     double worst_abs = 0;
-    worst = 0, pairs = 0;
+    worst = 0;
+    pairs = 0;
     for (const Row& f : rows)
       if (f.method == "fd" && f.boundary == "ghost" && f.layout == "uniform" && !f.blew_up)
         for (const Row& c : rows)
           if (c.method == "cspm" && c.h_ratio == 1 && c.scene == f.scene && c.layout == f.layout &&
               c.boundary == f.boundary && c.integrator == f.integrator && c.n == f.n && !c.blew_up) {
-            worst = std::max(worst, std::abs(c.error - f.error) / f.error), ++pairs;
+            worst = std::max(worst, std::abs(c.error - f.error) / f.error);
+            ++pairs;
             worst_abs = std::max(worst_abs, std::abs(c.error - f.error));
           }
     if (pairs && kernel.support == 2)

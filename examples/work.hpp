@@ -37,7 +37,10 @@ namespace ex {
 inline std::string human_bytes(double b) {
   const char* unit[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
   std::size_t k = 0;
-  while (std::abs(b) >= 999.5 && k + 1 < sizeof unit / sizeof unit[0]) b /= 1000, ++k;
+  while (std::abs(b) >= 999.5 && k + 1 < sizeof unit / sizeof unit[0]) {
+    b /= 1000;
+    ++k;
+  }
   char buf[48];
   if (!std::isfinite(b)) std::snprintf(buf, sizeof buf, "%g B", b);
   else if (k == 0) std::snprintf(buf, sizeof buf, "%.0f B", b);
@@ -246,7 +249,10 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
   ~Progress() {
-    if (shown_ && !ended_ && tty_) std::fputc('\n', to_), std::fflush(to_);
+    if (shown_ && !ended_ && tty_) {
+      std::fputc('\n', to_);
+      std::fflush(to_);
+    }
   }
 
   void tick(double done) {
@@ -291,7 +297,8 @@ class Progress {
       std::fprintf(to_, "%s\n", s.c_str());
     }
     std::fflush(to_);
-    shown_ = true, printed_at_ = elapsed;
+    shown_ = true;
+    printed_at_ = elapsed;
     if (last) ended_ = true;
   }
 };

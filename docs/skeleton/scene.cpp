@@ -38,9 +38,14 @@ int main(int argc, char** argv) {
     est.add(cli);
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
-    cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.cfl = cfl, cfg.t_end = t_end, cfg.method = method;
+    cfg.n = std::size_t(n);
+    cfg.h_ratio = h_ratio;
+    cfg.cfl = cfl;
+    cfg.t_end = t_end;
+    cfg.method = method;
     cfg.boundary = boundary == "mirror" ? scene::Boundary::mirror : scene::Boundary::one_sided;
-    cfg.kernel = est.K(), cfg.layout = est.layout(cli);
+    cfg.kernel = est.K();
+    cfg.layout = est.layout(cli);
 
     // 2. The output, opened before any computing (a path that cannot be written fails now), and
     //    the work estimated: one pass over the band of neighbours a step (work.hpp's Work: the

@@ -144,7 +144,9 @@ inline Result run(const Config& cfg) {
   const auto level = [&](std::size_t n, double t, const Vec&, const Vec& u) {
     for (std::size_t I = 0; I < cfg.n; ++I) {
       if (!(std::abs(u[I]) <= limit)) {  // nan counts as grown
-        R.blew_up = true, R.blowup_step = n, R.blowup_time = t;
+        R.blew_up = true;
+        R.blowup_step = n;
+        R.blowup_time = t;
         return false;
       }
       R.max_error = std::max(R.max_error, std::abs(u[I] - u_exact(cfg, S.x[I], t)));

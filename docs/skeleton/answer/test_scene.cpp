@@ -53,6 +53,7 @@ TEST_CASE("scene (answer): c^2 D2 is exact for quadratics inside, the run conver
   const double limit = scene::stable_cfl(scene::System(cfg));
   cfg.cfl = 0.98 * limit;
   CHECK_FALSE(scene::run(cfg).blew_up);
-  cfg.cfl = 1.05 * limit, cfg.t_end = 20;
+  cfg.cfl = 1.05 * limit;
+  cfg.t_end = 20;
   CHECK(scene::run(cfg).blew_up);
 }
