@@ -160,7 +160,8 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
       if (I == 0 || I == n - 1) ends = std::max(ends, e);
       if (I >= k && I + k < n) {
         interior = std::isnan(interior) ? e : std::max(interior, e);
-        squares += e * e, ++count;
+        squares += e * e;
+        ++count;
         inside.push_back(e);
       }
     }
@@ -179,8 +180,13 @@ Errors estimate_errors(const Estimate& est, std::size_t n, double h_ratio, const
 // cspm; sbp and sbp2 close their own), the paper's square pulse or the smooth one.
 Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, const Setup& setup) {
   bar::Config cfg;
-  cfg.n = n, cfg.modes = 0, cfg.snapshots = {cfg.t_end}, cfg.pulse = pulse;
-  cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.method = method;
+  cfg.n = n;
+  cfg.modes = 0;
+  cfg.snapshots = {cfg.t_end};
+  cfg.pulse = pulse;
+  cfg.kernel = setup.kernel;
+  cfg.layout = setup.layout;
+  cfg.method = method;
   if (method == "sbp2") cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
   if (method.rfind("riemann", 0) == 0) {  // riemann (mc), riemann_superbee, riemann_first (no reconstruction)
     cfg.method = "riemann";
@@ -204,8 +210,14 @@ Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, co
 // On a jittered layout, the worst over the seeds (as Figs. 2–3).
 Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const char* method) {
   rod::Config cfg;
-  cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3}, cfg.method = method;
-  cfg.kernel = setup.kernel, cfg.layout = setup.layout, cfg.integrator = setup.rod_integrator;
+  cfg.n = n;
+  cfg.ends = ends;
+  cfg.boundary = boundary;
+  cfg.times = {2e-3};
+  cfg.method = method;
+  cfg.kernel = setup.kernel;
+  cfg.layout = setup.layout;
+  cfg.integrator = setup.rod_integrator;
   if (cfg.method == std::string("sbp2")) cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
   // The draws on every core (methods::parallel_for), each its own run; their largest errors are
   // then taken in order, so the result does not depend on which thread ran which draw.
@@ -314,8 +326,12 @@ int main(int argc, char** argv) {
       const auto rod_cost = [setup](Case ends, Boundary boundary) {
         return [setup, ends, boundary](std::size_t n) {
           rod::Config cfg;
-          cfg.n = n, cfg.ends = ends, cfg.boundary = boundary, cfg.times = {2e-3};
-          cfg.kernel = setup.kernel, cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
+          cfg.n = n;
+          cfg.ends = ends;
+          cfg.boundary = boundary;
+          cfg.times = {2e-3};
+          cfg.kernel = setup.kernel;
+          cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
           const double steps = std::ceil(cfg.times.back() / (cfg.dt_factor * rod::dt_safe(rod::System(cfg))));
           const double seeds = setup.layout.jitter > 0 ? double(setup.seeds) : 1;
           return seeds * double(n) * ((setup.rod_integrator == sph::Integrator::heun ? 2 : 1) * steps + 500);
@@ -364,19 +380,18 @@ int main(int argc, char** argv) {
     //    where MSPH holds four operators of n rows at once (its pair, returned by copy), N − 1
     //    doubling from --n0 up to (n0 − 1)·2^(levels − 1) + 1.
     const auto level_n = [](std::size_t first, long level) { return (first - 1) * (std::size_t(1) << level) + 1; };
-    ex::Work work;
     std::vector<double> costs;  // per study and level, in the order they run
+    double total = 0, csv_rows = 0;
     for (const Study& st : studies)
       for (long level = 0; level < st.levels; ++level) {
         costs.push_back(st.cost(level_n(st.n0, level)));
-        work.particle_steps += costs.back();
-        work.rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
+        total += costs.back();
+        csv_rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
       }
     const double finest = double(level_n(std::size_t(n0), levels - 1));
-    work.memory = 4 * ex::operator_bytes(finest, W) + 100 * finest;
-    work.unit = "kernel sums and particle-steps";
-    work.bytes = ex::Work::csv_bytes(work.rows, 8);
-    work.check("convergence", output);
+    ex::Work(total, csv_rows, 8, 4 * ex::operator_bytes(finest, W) + 100 * finest)
+        .counted_in("kernel sums and particle-steps")
+        .check("convergence", output);
 
     // 4. Run them: one CSV row per (study, region, N); one printed line per (study, region)
     //    with the errors at the coarsest and finest N and the observed order of each step. A
@@ -406,7 +421,7 @@ int main(int argc, char** argv) {
     std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
     std::fprintf(rep, "%-5s %-16s %-12s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
                  "method", "region", "N", "error", "N", "error");
-    ex::Progress shown(work.particle_steps, progress);
+    ex::Progress shown(total, progress);
     double done = 0;
     std::size_t next_cost = 0;
     for (const Study& st : studies) {
@@ -430,7 +445,10 @@ int main(int argc, char** argv) {
         std::fprintf(rep, "%-5s %-16s %-12s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
                      region.c_str(), st.n0, errs.front(), n_last, errs.back());
         std::size_t g = 0, n_grew = st.n0;  // the first level that grew, and its N
-        while (g < errs.size() && !std::isinf(errs[g])) ++g, n_grew = 2 * n_grew - 1;
+        while (g < errs.size() && !std::isinf(errs[g])) {
+          ++g;
+          n_grew = 2 * n_grew - 1;
+        }
         for (std::size_t k = 1; k < g; ++k) std::fprintf(rep, " %5.2f", std::log2(errs[k - 1] / errs[k]));
         if (g < errs.size()) {
           // Eq. 10 off the lattice: its operator's spectrum leaves the imaginary axis (docs/findings.md).
@@ -442,7 +460,9 @@ int main(int argc, char** argv) {
       }
     }
     const std::string path = out.commit();
-    std::fclose(rep), rep = nullptr;  // the table is complete: print it
+    // the table is complete: print it
+    std::fclose(rep);
+    rep = nullptr;
     std::fwrite(table, 1, table_size, out.report());
     if (path != "-") std::fprintf(out.report(), "wrote %s\n", path.c_str());
   });

@@ -81,14 +81,19 @@ int main(int argc, char** argv) {
     cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
     cli.parse(argc, argv);
 
-    cfg.n = std::size_t(n), cfg.h_ratio = h_ratio, cfg.times = times, cfg.dt_factor = dt_factor;
+    cfg.n = std::size_t(n);
+    cfg.h_ratio = h_ratio;
+    cfg.times = times;
+    cfg.dt_factor = dt_factor;
     cfg.integrator = integrator == "heun"       ? sph::Integrator::heun
                      : integrator == "leapfrog" ? sph::Integrator::leapfrog
                      : integrator == "symplectic" ? sph::Integrator::symplectic
                                                   : sph::Integrator::euler;
     cfg.boundary = boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
     cfg.weight = weight == "kernel" ? sph::Weight::kernel : sph::Weight::absgrad;
-    cfg.method = method, cfg.kernel = est.K(), cfg.layout = est.layout(cli);
+    cfg.method = method;
+    cfg.kernel = est.K();
+    cfg.layout = est.layout(cli);
     std::vector<std::pair<std::string, rod::Case>> cases;
     if (which != "insulated") cases.push_back({"both-hot", rod::Case::both_hot});
     if (which != "both-hot") cases.push_back({"insulated", rod::Case::insulated});
@@ -104,7 +109,10 @@ int main(int argc, char** argv) {
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
     const auto steps_through = [&](double dt) {  // what rod::run takes; refuses a runaway count
       double steps = 0, t = 0;
-      for (double t_out : distinct) steps += std::max(1.0, std::ceil((t_out - t) / dt * (1 - 1e-9))), t = t_out;
+      for (double t_out : distinct) {
+        steps += std::max(1.0, std::ceil((t_out - t) / dt * (1 - 1e-9)));
+        t = t_out;
+      }
       if (distinct.back() >= dt) ex::step_count(distinct.back(), dt, "--times / --dt-factor");
       return steps;
     };
@@ -133,18 +141,18 @@ int main(int argc, char** argv) {
                                  std::to_string(cases.size()) + " cases, more than the " +
                                  ex::human_count(ex::max_steps) + " a run may take");
     }
-    ex::Work work;
+    double cost = 0, rows = 0, memory = 0;
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const double N = double(cfg.n), W = double(systems[k]->K.width), T = double(distinct.size());
       const double rates = cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
-      work.particle_steps += N * (rates * steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
-      work.rows += N * T;
-      work.memory += ex::operator_bytes(N, W) + N * T * 24;  // κ D2, the profiles (T, T_exact)
+      cost += N * (rates * steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
+      rows += N * T;
+      memory += ex::operator_bytes(N, W) + N * T * 24;  // κ D2, the profiles (T, T_exact)
     }
-    work.memory += 3 * ex::operator_bytes(double(cfg.n), double(systems[0]->K.width)) + 200 * double(cfg.n);
-    work.bytes = ex::Work::csv_bytes(work.rows, 5);
-    if (bounded) work.note = "at most: steps counted with a lower bound of the stable dt";
-    work.check("fig5_heat", output);
+    memory += 3 * ex::operator_bytes(double(cfg.n), double(systems[0]->K.width)) + 200 * double(cfg.n);
+    ex::Work(cost, rows, 5, memory)
+        .noting(bounded ? "at most: steps counted with a lower bound of the stable dt" : "")
+        .check("fig5_heat", output);
 
     // 3. The step of each case, --dt-factor × 2/ρ(κ D2) (ρ by power iteration on the assembled
     //    operator). A warning comes first when the step exceeds the predicted limit 2/ρ(κ D2)
