@@ -282,8 +282,10 @@ int main(int argc, char** argv) {
                  "jitter. H/dx: H_I/dx_I; quad: max |sum_J D_IJ (x_J - x_I)^2| / sum_J |...|; cfl: stable c*dt/dx;\n"
                  "L1: at mid-bar over %g us at c*dt/dx = %g (inf: grew); unbnd: grew within %g transits (square pulse)\n",
                  n, seeds, base.t_end * 1e6, base.cfl, transits);
-    std::fprintf(f, "  %-6s %-12s %5s %-9s %5s %7s %7s %8s %7s %9s %9s %5s %7s\n", "method", "kernel", "h/dx", "layout",
-                 "rows", "H/dx>=", "H/dx<=", "quad<=", "cfl>=", "L1 sq<=", "L1 sm<=", "unbnd", "refused");
+    int name_width = 12;  // the kernels' column: as wide as the longest name (a kernel added by the recipe too)
+    for (const sph::Kernel* K : sph::kernels()) name_width = std::max(name_width, int(std::strlen(K->name)));
+    std::fprintf(f, "  %-6s %-*s %5s %-9s %5s %7s %7s %8s %7s %9s %9s %5s %7s\n", "method", name_width, "kernel", "h/dx",
+                 "layout", "rows", "H/dx>=", "H/dx<=", "quad<=", "cfl>=", "L1 sq<=", "L1 sm<=", "unbnd", "refused");
     const auto num = [](const char* format, double v, bool measured) {  // "-" when every row was refused
       char buf[32] = "-";
       if (measured) std::snprintf(buf, sizeof buf, format, v);
@@ -303,8 +305,8 @@ int main(int argc, char** argv) {
             }
           if (w.rows == 0) continue;
           const bool on = w.measured();
-          std::fprintf(f, "  %-6s %-12s %5.3g %-9s %5zu %7s %7s %8s %7s %9s %9s %5zu %7zu\n", m.c_str(), K->name, w.h_ratio,
-                       graded ? "graded" : j == 0 ? "uniform" : ("j=" + ex::fmt(j, 4)).c_str(), w.rows,
+          std::fprintf(f, "  %-6s %-*s %5.3g %-9s %5zu %7s %7s %8s %7s %9s %9s %5zu %7zu\n", m.c_str(), name_width, K->name,
+                       w.h_ratio, graded ? "graded" : j == 0 ? "uniform" : ("j=" + ex::fmt(j, 4)).c_str(), w.rows,
                        num("%.3f", w.h_min, on).c_str(), num("%.3f", w.h_max, on).c_str(), num("%.1e", w.quad, on).c_str(),
                        num("%.4f", w.cfl, on).c_str(), num("%.4f", w.l1_square, on).c_str(),
                        num("%.4f", w.l1_smooth, on).c_str(), w.unbounded, w.refused);
