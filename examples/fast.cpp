@@ -86,8 +86,8 @@ Operator::Operator(const sph::Operator& D) : n_(D.rows()), width_(D.width), bL_(
   choose_band();
   // A short run amid rows that differ (sbp2's rows on a uniform layout agree to its solver's
   // round-off, 1e-12 and more, in stretches of a few hundred) would cut the band in two and
-  // leave one part to the rest's loop, which does not vectorize (at 2·10⁵ rows and h = 2.5Δx,
-  // 2.1 ns a row against 0.65 with the band, medians of five). Then the band takes them all,
+  // leave one part to the rest's loop, which does not vectorize (at 20 000 rows and h = 2.5Δx,
+  // 1.88 ns a row against 1.48 with the band, medians of five). Then the band takes them all,
   // the run's rows too.
   const std::size_t run = run_last_ - run_first_, band = band_last_ - band_first_;
   if (n_ - run - band > run) {

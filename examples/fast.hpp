@@ -108,7 +108,7 @@ class Operator {
     for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
     for (std::size_t k = 0; k < bR_.size(); ++k) out[n_ - 1 - k] += a * bR_[k] * gR;
     double big;
-    switch (width_ * 2 + odd_) {  // h/Δx from 1 to 2 gives widths 3 to 7; 2.5 (sbp2's) 9 or 11
+    switch (width_ * 2 + odd_) {  // h/Δx from 1 to 2.5 (sbp2's) gives widths 3 to 11 (2: 9)
       case 7: big = run<3, true, track>(u, out, a); break;
       case 11: big = run<5, true, track>(u, out, a); break;
       case 15: big = run<7, true, track>(u, out, a); break;

@@ -105,6 +105,25 @@ TEST_CASE("fast::Operator: the same result as sph::Operator::apply_add, uniform 
   }
 }
 
+TEST_CASE("fast::Operator: a symmetric stencil (Eq. 12's second derivative) of widths 9 and 11, h/dx = 2 and 2.5") {
+  // The first derivatives above are antisymmetric; a second derivative is symmetric, the other
+  // loop of each width (fast.hpp's run<W, false>).
+  const std::size_t n = 301;
+  const sph::Vec x = sph::uniform_layout(0, 1, n);
+  for (const auto& [h_ratio, width] : {std::pair{2.0, std::size_t(9)}, std::pair{2.5, std::size_t(11)}}) {
+    const sph::Operator D = sph::cspm_dxx(sph::Particles(x, h_ratio / double(n - 1)), sph::Weight::absgrad);
+    const fast::Operator F(D);
+    CAPTURE(h_ratio);
+    REQUIRE(D.width == width);
+    CHECK(F.stored_rows() < 40);  // one shared stencil, and the rows near the ends
+    const sph::Vec u = field(n);
+    sph::Vec a(n, 1.0), b(n, 1.0);
+    D.apply_add(u, a, 0.3);
+    F.apply_add(u, b, 0.3);
+    CHECK(rel_diff(b, a, D, u, 0.3) < 2e-12);
+  }
+}
+
 TEST_CASE("fast::Operator: sbp2 on a uniform layout, whose rows agree only in stretches, goes to the band, not the rows' loop") {
   // sbp2's rows on a uniform layout agree to its solver's round-off, so its longest run of
   // equal rows is a few hundred long; kept, it would cut the band in two and leave one part to
