@@ -31,6 +31,15 @@ sph::Vec field(std::size_t n) {  // a smooth field with no symmetry
   for (std::size_t I = 0; I < n; ++I) u[I] = std::sin(0.37 * double(I)) + 0.01 * double(I);
   return u;
 }
+// out += 0.3·D u from 1 by both operators on field(n): their rel_diff
+double both_ways(const sph::Operator& D, const fast::Operator& F) {
+  const std::size_t n = D.rows();
+  const sph::Vec u = field(n);
+  sph::Vec a(n, 1.0), b(n, 1.0);
+  D.apply_add(u, a, 0.3);
+  F.apply_add(u, b, 0.3);
+  return rel_diff(b, a, D, u, 0.3);
+}
 }  // namespace
 
 TEST_CASE("fast::Operator: from fast::narrow_from particles on (the version with narrower vectors), the same result") {
@@ -116,11 +125,7 @@ TEST_CASE("fast::Operator: a symmetric stencil (Eq. 12's second derivative) of w
     CAPTURE(h_ratio);
     REQUIRE(D.width == width);
     CHECK(F.stored_rows() < 40);  // one shared stencil, and the rows near the ends
-    const sph::Vec u = field(n);
-    sph::Vec a(n, 1.0), b(n, 1.0);
-    D.apply_add(u, a, 0.3);
-    F.apply_add(u, b, 0.3);
-    CHECK(rel_diff(b, a, D, u, 0.3) < 2e-12);
+    CHECK(both_ways(D, F) < 2e-12);
   }
 }
 
@@ -137,11 +142,7 @@ TEST_CASE("fast::Operator: sbp2 on a uniform layout, whose rows agree only in st
     // the ends only: sbp2's correction there fades over some 50–120 rows, and the band takes
     // one end's (measured: 61 rows at h/Δx = 2, 12 at 2.5)
     CHECK(F.rest_rows() <= n / 100);
-    const sph::Vec u = field(n);
-    sph::Vec a(n, 1.0), b(n, 1.0);
-    D.apply_add(u, a, 0.3);
-    F.apply_add(u, b, 0.3);
-    CHECK(rel_diff(b, a, D, u, 0.3) < 2e-12);
+    CHECK(both_ways(D, F) < 2e-12);
   }
 }
 
