@@ -44,8 +44,7 @@ double wendland_f(double s, int d) {
   const double q = s / 2, a = pos(1 - q);
   return d == 1 ? p3(a) * (3 * q + 1) : p4(a) * (4 * q + 1);
 }
-// f_s: 1D −6q(1 − q)², 2D/3D −10q(1 − q)³;
-// f_ss: 1D −3(1 − q)(1 − 3q), 2D/3D −5(1 − q)²(1 − 4q)
+// f_s: 1D −6q(1 − q)², 2D/3D −10q(1 − q)³; f_ss: 1D −3(1 − q)(1 − 3q), 2D/3D −5(1 − q)²(1 − 4q)
 double wendland_fs(double s, int d) {
   const double q = s / 2, a = pos(1 - q);
   return d == 1 ? -6 * q * p2(a) : -10 * q * p3(a);
@@ -452,12 +451,11 @@ Vec mirrored(const Vec& x, std::size_t kL, std::size_t kR) {
 }
 
 namespace {
-// Real row I (row kL + I of E) goes to row I of D, its ghost entries added onto their mirrors'
+// Real row I (row kL + I of E) becomes row I, its ghost entries added onto their mirrors'
 // columns. A mirror lies no farther from I than its ghost does, so the folded row still fits a
-// window of E's width (or of N, when the layout is narrower). In place: row I is written at or
-// before where row kL + I is read.
+// window of E's width (or of N, when the layout is narrower). In place, E becoming the result:
+// row I is written at or before where row kL + I is read.
 void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflect right) {
-  Operator& D = E;
   const std::size_t N = E.rows() - kL - kR, W = E.width, Wn = std::min(W, N);
   Vec row(W), bL, bR;  // boundary weights, grown only as far as ghosts reach in from each end
   std::vector<std::size_t> col(W);
@@ -483,13 +481,13 @@ void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflec
     }
     const std::size_t fn = lo > hi ? std::min(I, N - Wn) : std::min(lo, N - Wn);
     if (lo <= hi && hi >= fn + Wn) fail("fold_ghosts: a folded row does not fit its window");
-    std::fill(D.c.begin() + long(I * Wn), D.c.begin() + long((I + 1) * Wn), 0.0);  // its new place
+    std::fill(E.c.begin() + long(I * Wn), E.c.begin() + long((I + 1) * Wn), 0.0);  // its new place
     for (std::size_t k = 0; k < W; ++k)
-      if (row[k] != 0) D.c[I * Wn + (col[k] - fn)] += row[k];
-    D.first[I] = fn;
+      if (row[k] != 0) E.c[I * Wn + (col[k] - fn)] += row[k];
+    E.first[I] = fn;
   }
-  D.width = Wn; D.first.resize(N); D.c.resize(N * Wn);
-  D.bL = std::move(bL); D.bR = std::move(bR);
+  E.width = Wn; E.first.resize(N); E.c.resize(N * Wn);
+  E.bL = std::move(bL); E.bR = std::move(bR);
 }
 // The particles of x and their mirrors at both ends, kL and kR of them (sph::assemble).
 Particles with_mirrors(const Vec& x, double h, const Kernel& K, std::size_t& kL, std::size_t& kR) {

@@ -70,8 +70,7 @@ struct Particles {
   // The particles J with |x_J − x0| < support, as the index range [first, last) of the
   // sorted x: the paper's sums run over all J, but only these contribute.
   std::pair<std::size_t, std::size_t> near(double x0) const;
-  // near(x_I), found from I outwards
-  std::pair<std::size_t, std::size_t> neighbours(std::size_t I) const;
+  std::pair<std::size_t, std::size_t> neighbours(std::size_t I) const;  // near(x_I), from I out
   double w(double x0, std::size_t J) const;            // w(x0 − x_J)
   double dw_dx(std::size_t I, std::size_t J) const;    // ∂w_IJ/∂x   (Eq. 7)
   double d2w_dx2(std::size_t I, std::size_t J) const;  // ∂²w_IJ/∂x²
