@@ -520,6 +520,25 @@ TEST_CASE("human-readable sizes and durations") {
   CHECK(ex::human_seconds(3 * 86400) == "3.0 days");
 }
 
+TEST_CASE("Work's one-statement form sets the fields the programs set one by one") {
+  // fig4's estimate: 1e6 particle-steps, 100 rows of 4 numbers, 3.2 kB kept, a field file of
+  // 50 rows of 6 numbers beside it.
+  const ex::Work w = ex::Work(1e6, 100, 4, 3.2e3).counted_in("kernel sums").ns_each(7).noting("at most")
+                         .no_progress_flag().also_writing("field.csv", 50, 6);
+  CHECK(w.particle_steps == 1e6);
+  CHECK(w.rows == 150);  // the field's rows count with the history's
+  CHECK(w.bytes == ex::Work::csv_bytes(100, 4));
+  CHECK(w.memory == 3.2e3);
+  CHECK(std::string(w.unit) == "kernel sums");
+  CHECK(w.ns == 7);
+  CHECK(w.note == "at most");
+  CHECK(w.progress_flag.empty());
+  REQUIRE(w.other_outputs.size() == 1);
+  CHECK(w.other_outputs[0].first == "field.csv");
+  CHECK(w.other_outputs[0].second == ex::Work::csv_bytes(50, 6));  // against its own file system
+  CHECK(ex::Work(1, 10, 2, 0).also_writing("", 5, 3).other_outputs.empty());  // "" for none
+}
+
 TEST_CASE("Work names its unit, its note and the progress flag; its time includes the writing") {
   ex::Work w;
   w.bytes = 1e9;  // writing alone: ns_per_byte each
