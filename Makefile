@@ -37,14 +37,18 @@ ifeq ($(origin CXXFLAGS),file)
 TEST_OPT    ?= -O0
 PROGRAM_OPT ?= -O1
 endif
-HOT_PROGRAMS := examples/bench examples/stability
+HOT_PROGRAMS := examples/studies/bench.o examples/studies/stability.o
 WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
 FLAGS     = $(WARN) $(CXXFLAGS)
 # Each compile also writes which headers it read (-MMD -MP, into FILE.d beside its output), and
 # make reads those back: an edit rebuilds only what includes the file edited.
 DEP       = -MMD -MP -MF $@.d -MT $@
 
-EXAMPLES := $(filter-out examples/pages examples/methods examples/common examples/fast examples/bar,$(patsubst %.cpp,%,$(wildcard examples/*.cpp)))
+# The folders of examples/ by role: figures/ (a program per figure of the paper) and studies/ (the
+# programs beyond it) hold the programs; scenes/, operators/ and support/ what they share. Every
+# program is built as examples/NAME, where the README's commands expect it.
+PROGRAM_SRC := $(wildcard examples/figures/*.cpp examples/studies/*.cpp)
+EXAMPLES := $(addprefix examples/,$(notdir $(PROGRAM_SRC:.cpp=)))
 TEST_SRC := $(wildcard tests/*.cpp)
 TEST_OBJ := $(TEST_SRC:.cpp=.o)
 FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4_stress_wave fig5_heat
@@ -55,21 +59,23 @@ all: $(EXAMPLES) tests/run_tests
 sph.o: sph.cpp
 	$(CXX) $(FLAGS) $(DEP) -c $< -o $@
 
-# The examples' shared code, compiled once and linked into every program (and, but for
-# pages.o, into the test runner): the command line and safe output (common.cpp), the
-# summation-by-parts construction (methods.cpp), the bar's march (fast.cpp, bar.cpp), and
-# large blocks on huge pages (pages.cpp).
-SHARED   := examples/common.o examples/methods.o examples/fast.o examples/bar.o
+# The examples' shared code, compiled once and linked into every program (and, but for the huge
+# pages, into the test runner): every .cpp of scenes/, operators/ and support/.
+SHARED   := $(patsubst %.cpp,%.o,$(filter-out examples/support/huge_pages.cpp,$(wildcard examples/scenes/*.cpp examples/operators/*.cpp examples/support/*.cpp)))
+PAGES    := examples/support/huge_pages.o
 examples/%.o: examples/%.cpp
-	$(CXX) $(FLAGS) $(if $(filter $(SHARED) examples/pages.o $(HOT_PROGRAMS:=.o),$@),,$(PROGRAM_OPT)) $(DEP) -I. -c $< -o $@
+	$(CXX) $(FLAGS) $(if $(filter $(SHARED) $(PAGES) $(HOT_PROGRAMS),$@),,$(PROGRAM_OPT)) $(DEP) -I. -c $< -o $@
 
 # A program is its own object linked with the shared ones: an edit of shared code recompiles that
 # code and relinks the programs, and recompiles only the programs that include what was edited.
 # (The objects are named here so that make keeps them: an object only a pattern rule mentions
 # is deleted after the build, and the next make would compile every program again.)
-.SECONDARY: examples/pages.o $(EXAMPLES:=.o)
-examples/%: examples/%.o sph.o examples/pages.o $(SHARED)
-	$(CXX) $(FLAGS) $< sph.o examples/pages.o $(SHARED) -o $@
+.SECONDARY: $(PAGES) $(PROGRAM_SRC:.cpp=.o)
+define program
+examples/$(notdir $(1:.cpp=)): $(1:.cpp=.o) sph.o $(PAGES) $(SHARED)
+	$$(CXX) $$(FLAGS) $$< sph.o $(PAGES) $(SHARED) -o $$@
+endef
+$(foreach p,$(PROGRAM_SRC),$(eval $(call program,$(p))))
 
 # doctest is taken from Debian's doctest-dev; scripts/need-doctest installs it when missing.
 doctest:
@@ -118,20 +124,20 @@ results: $(EXAMPLES)
 # into build-san/ (the examples in parallel), then the suite and scripts/smoke run with those
 # binaries; any finding (UBSan halts on the first, ASan reports leaks) fails the target.
 SAN     := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer
-SAN_SHARED = $(patsubst examples/%,build-san/%,$(SHARED))
+SAN_SHARED = $(addprefix build-san/,$(notdir $(SHARED)))
 SAN_ENV := UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1
 sanitize: | doctest
 	mkdir -p build-san/examples
 	$(CXX) $(WARN) $(SAN) -c sph.cpp -o build-san/sph.o
 	for f in $(SHARED:.o=); do $(CXX) $(WARN) $(SAN) -I. -c $$f.cpp -o build-san/$$(basename $$f).o || exit 1; done
-	printf '%s\n' $(EXAMPLES) | xargs -P "$$(nproc 2>/dev/null || echo 2)" -I{} \
-	  $(CXX) $(WARN) $(SAN) -I. -Iexamples {}.cpp build-san/sph.o $(SAN_SHARED) -o build-san/{}
+	printf '%s\n' $(PROGRAM_SRC:.cpp=) | xargs -P "$$(nproc 2>/dev/null || echo 2)" -I{} sh -c \
+	  '$(CXX) $(WARN) $(SAN) -I. {}.cpp build-san/sph.o $(SAN_SHARED) -o build-san/examples/$$(basename {})'
 	$(CXX) $(WARN) $(SAN) -I. $(TEST_SRC) build-san/sph.o $(SAN_SHARED) -o build-san/run_tests
 	$(SAN_ENV) ./build-san/run_tests
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o examples/*.o $(TEST_OBJ) tests/run_tests $(TEST_LIST) tests/std.hpp.gch $(EXAMPLES) *.d examples/*.d tests/*.d
+	rm -f sph.o examples/*/*.o $(TEST_OBJ) tests/run_tests $(TEST_LIST) tests/std.hpp.gch $(EXAMPLES) *.d examples/*/*.d tests/*.d
 	rm -rf out build-san plots
 
--include $(wildcard *.d examples/*.d tests/*.d)
+-include $(wildcard *.d examples/*/*.d tests/*.d)

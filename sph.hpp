@@ -10,7 +10,7 @@
 // paper is one function that states its formula above the code, built once as an Operator
 // (row I: the coefficients of I's neighbours) and applied to any u. Leaves out: moving
 // particles, 2D/3D sums (only the kernels' 2D/3D normalisation), variable h, and all a scene
-// owns (its parameters, its exact solution); speed tricks live in examples/fast.hpp.
+// owns (its parameters, its exact solution); speed tricks live in examples/support/fast.hpp.
 // Conventions (docs/paper.md, "Conventions"):
 //   s = |x_I − x_J| / h; the kernel is zero for s ≥ its support κ (the cubic spline: κ = 2);
 //   ∂w_IJ/∂x  = d/dx w(x_I − x) at x = x_J = sign(x_J − x_I)·(1/h)·dw/ds (antisymmetric);

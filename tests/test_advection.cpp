@@ -1,4 +1,4 @@
-// test_advection.cpp — the advection scene (examples/advection.hpp): its exact solution on its
+// test_advection.cpp — the advection scene (examples/scenes/advection.hpp): its exact solution on its
 // own, u_x as the scene assembles it (exact on linears with either ends), the observed order
 // under refinement for the smooth pulse, the stability limit of rk4 around the predicted one,
 // the growth of forward Euler and of leapfrog (the damped outflow modes), and why the one-sided
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "examples/advection.hpp"
+#include "examples/scenes/advection.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

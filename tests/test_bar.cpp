@@ -1,4 +1,4 @@
-// test_bar.cpp — the stress wave in the bar (Sec. 5.1, examples/bar.hpp): its exact references on
+// test_bar.cpp — the stress wave in the bar (Sec. 5.1, examples/scenes/bar.hpp): its exact references on
 // their own, the derivatives of Eq. 13 as the scene assembles them (bar::derivative), summation by
 // parts with mirrors, the spectrum (growth rates) with mirrors, with the paper's one-sided ends
 // and on an irregular layout, the integrators' stability limits by hand and around the predicted
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "examples/bar.hpp"
-#include "examples/spectrum.hpp"
-#include "examples/methods.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/scenes/spectrum.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

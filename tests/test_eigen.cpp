@@ -1,4 +1,4 @@
-// test_eigen.cpp — the dense eigenvalue solver of the stability map (examples/eigen.hpp) on
+// test_eigen.cpp — the dense eigenvalue solver of the stability map (examples/support/dense_eigen.hpp) on
 // matrices whose spectrum is known by hand, and on the bar's operator where summation by parts
 // says the spectrum is imaginary.
 #include <doctest/doctest.h>
@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "examples/eigen.hpp"
-#include "examples/spectrum.hpp"
+#include "examples/support/dense_eigen.hpp"
+#include "examples/scenes/spectrum.hpp"
 
 namespace {
 const double pi = 3.14159265358979323846;

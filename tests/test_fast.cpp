@@ -1,4 +1,4 @@
-// test_fast.cpp — the speed layer of the march (examples/fast.hpp) computes what the core's
+// test_fast.cpp — the speed layer of the march (examples/support/fast.hpp) computes what the core's
 // operator computes: the shared stencil of a uniform layout's interior, its antisymmetric
 // form, the rows kept as they are, the boundary data, and the largest |out| it reports for
 // the growth check (nan when a value is not finite).
@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "examples/bar.hpp"
-#include "examples/fast.hpp"
-#include "examples/methods.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/support/fast.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
 
 namespace {
@@ -44,7 +44,7 @@ double both_ways(const sph::Operator& D, const fast::Operator& F) {
 
 TEST_CASE("fast::Operator: from fast::narrow_from particles on (the version with narrower vectors), the same result") {
   // g++ on x86 compiles the march twice and takes the second from narrow_from particles on
-  // (examples/fast.hpp): it must agree with the core's apply as the first does, and its band
+  // (examples/support/fast.hpp): it must agree with the core's apply as the first does, and its band
   // rows to the last bit.
   for (const methods::Layout& layout : {methods::Layout{}, methods::Layout{false, 0.3, 5}}) {
     bar::Config cfg;

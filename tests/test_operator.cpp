@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "examples/methods.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string>
 
-#include "examples/common.hpp"
+#include "examples/support/common.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

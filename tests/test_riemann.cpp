@@ -1,4 +1,4 @@
-// test_riemann.cpp — the upwind (Riemann) flux of the bar (examples/riemann.hpp) and the
+// test_riemann.cpp — the upwind (Riemann) flux of the bar (examples/operators/riemann.hpp) and the
 // artificial viscosity (bar::System::viscous_kick): identities by hand, then Fig. 4's targets
 // against the method of images.
 #include <doctest/doctest.h>
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "examples/bar.hpp"
-#include "examples/riemann.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/operators/riemann.hpp"
 
 using sph::Vec;
 

@@ -1,4 +1,4 @@
-// test_rod.cpp — heat conduction in the rod (Sec. 5.2, examples/rod.hpp): the exact solution on
+// test_rod.cpp — heat conduction in the rod (Sec. 5.2, examples/scenes/rod.hpp): the exact solution on
 // its own, T_,xx as the scene assembles it (rod::second_derivative, rod::System::K), its
 // symmetrisability and real negative spectrum with mirrors, forward Euler's limit by hand and
 // around the predicted one, convergence orders, and the extremes (h/Δx just above ½, 2h = L,
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "examples/rod.hpp"
-#include "examples/spectrum.hpp"
+#include "examples/scenes/rod.hpp"
+#include "examples/scenes/spectrum.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

@@ -1,5 +1,5 @@
 // test_sbp2.cpp — methods::sbp2, the summation-by-parts first derivative exact for quadratics on
-// any layout (examples/methods.hpp), and the scenes closed with it.
+// any layout (examples/operators/methods.hpp), and the scenes closed with it.
 //
 // What is checked, and where the expected values come from:
 //   1. exactness: D·1 = 0, D x = 1, D x² = 2x at every particle, ends included, on uniform, graded
@@ -31,11 +31,11 @@
 #include <string>
 #include <vector>
 
-#include "examples/bar.hpp"
-#include "examples/methods.hpp"
-#include "examples/rod.hpp"
-#include "examples/spectrum.hpp"
-#include "examples/spectrum.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/operators/methods.hpp"
+#include "examples/scenes/rod.hpp"
+#include "examples/scenes/spectrum.hpp"
+#include "examples/scenes/spectrum.hpp"
 #include "helpers.hpp"
 #include "sph.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "examples/methods.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

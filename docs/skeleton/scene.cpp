@@ -1,7 +1,7 @@
 // scene — the starter program of docs/recipes.md "Add a scene" (step 8), around scene.hpp: a
-// string u_tt = c² u_xx fixed at both ends. Copy it to examples/NAME.cpp, change `program`
-// below, the include of "scene.hpp" and `scene::` to your names, and fill the TODOs; the
-// Makefile builds every examples/*.cpp.
+// string u_tt = c² u_xx fixed at both ends. Copy it to examples/studies/NAME.cpp, change `program`
+// below, the include of "examples/scenes/scene.hpp" and `scene::` to your names, and fill the TODOs; the
+// Makefile builds every examples/studies/*.cpp as examples/NAME.
 //
 // What to look at: TODO (what the run shows, and which flag to try).
 //
@@ -11,10 +11,10 @@
 #include <cstdio>
 #include <string>
 
-#include "common.hpp"
-#include "scene.hpp"
+#include "examples/support/common.hpp"
+#include "examples/scenes/scene.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 static const char* const program = "scene";  // the program's name in every message and file name
 

@@ -3,11 +3,11 @@
 // (a string fixed at both ends), written as the two fields sph::march takes, p = u_t, q = u:
 //   kick   p += a·c² D2 q   (D2 the second derivative with the ends closed),
 //   drift  q += a·p.
-// Copy it to examples/NAME.hpp, rename the namespace, and fill each TODO (the recipe's step is
+// Copy it to examples/scenes/NAME.hpp, rename the namespace, and fill each TODO (the recipe's step is
 // named at each; replace what lies between "TODO begin" and "TODO end"). As it is it compiles
 // and runs, and does nothing: u0, u_exact and D2 are zero.
 // (A first-order form, two fields v = u_t and ε = u_x with Eq. 10 twice, is the bar's shape:
-// examples/bar_scene.hpp.) The worked answer of a one-field scene is examples/advection.hpp.
+// examples/scenes/bar_scene.hpp.) The worked answer of a one-field scene is examples/scenes/advection.hpp.
 #pragma once
 #include <cmath>
 #include <cstddef>
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "methods.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
 
 namespace scene {

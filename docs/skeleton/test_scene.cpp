@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "examples/scene.hpp"
+#include "examples/scenes/scene.hpp"
 #include "sph.hpp"
 
 TEST_CASE("scene: the exact solution meets its initial and boundary conditions") {

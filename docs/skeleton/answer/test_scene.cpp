@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "examples/scene.hpp"
+#include "examples/scenes/scene.hpp"
 #include "sph.hpp"
 
 TEST_CASE("scene (answer): the exact solution satisfies the equation and starts at rest") {

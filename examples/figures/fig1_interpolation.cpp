@@ -20,9 +20,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "common.hpp"
+#include "examples/support/common.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 int main(int argc, char** argv) {
   return ex::run("fig1_interpolation", [&] {

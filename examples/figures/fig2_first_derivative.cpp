@@ -51,10 +51,10 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "common.hpp"
-#include "methods.hpp"
+#include "examples/support/common.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// bar_run.hpp — what a march of the bar of Fig. 4 (examples/bar.hpp) from rest returns (Result)
+// bar_run.hpp — what a march of the bar of Fig. 4 (examples/scenes/bar.hpp) from rest returns (Result)
 // and run() itself, declared: its body (the growth checks, the probe against the exact
 // solution, the snapshots and the energy ledger) is in bar.cpp, compiled once.
 #pragma once

@@ -9,7 +9,7 @@
 //   Eq. 15  fixed at x = L: v(L, t) = 0; free at x = 0 once the pulse is over: σ(0, t) = 0.
 //
 // The scene only: its parameters (Config), exact solutions (images, modal sum), the assembled
-// system (System) and run(); its stability is examples/spectrum.hpp. Nothing here writes a file.
+// system (System) and run(); its stability is examples/scenes/spectrum.hpp. Nothing here writes a file.
 // Boundaries: paper — the end particle carries the prescribed value (σ_1 = p(t), v_N = 0), the
 // rows near the ends are one-sided; ghost — mirror particles (sph::assemble): σ odd about p(t)
 // and v even at x = 0, v odd about 0 and σ even at x = L (the wave equation's reflection

@@ -1,4 +1,4 @@
-// bench — how fast the bar of Fig. 4 (examples/bar.hpp) marches, against the loop a skilled
+// bench — how fast the bar of Fig. 4 (examples/scenes/bar.hpp) marches, against the loop a skilled
 // person would write for speed, measured as ratios of timings taken in the same run (the
 // machine is shared: absolute times drift, ratios less). Every time is the median of --repeats
 // timings; within each repeat every size and variant is timed in turn, so that a slow spell of
@@ -51,11 +51,11 @@
 // 10⁷ (at 10⁷ the arrays no longer fit in any cache); and for the whole program, whether its time per particle-step at 10⁶ stays near that at
 // 10⁴ (work done once per run, such as a power iteration or building operators, shows up as a
 // ratio that grows when the steps shrink), and its bytes per particle. Every program links
-// examples/pages.cpp (large blocks on huge pages): without it, the first touch of the ~70 MB a
+// examples/support/huge_pages.cpp (large blocks on huge pages): without it, the first touch of the ~70 MB a
 // 10⁶-particle build writes can cost more than the build's arithmetic on a virtual machine
 // (4 kB page faults), and that shows up here as a whole-program ratio that grows with n.
 //
-// The work is estimated before any timing (examples/work.hpp: refused when it cannot fit in
+// The work is estimated before any timing (examples/support/work.hpp: refused when it cannot fit in
 // memory, announced above ~10 s); --progress counts the timings off as they finish. The tables
 // go to standard output, or to standard error with -o - (standard output is then the CSV alone).
 //
@@ -85,10 +85,10 @@
 #include <string>
 #include <vector>
 
-#include "bar.hpp"
-#include "common.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/support/common.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 
@@ -175,7 +175,7 @@ struct Fused {
   }
   // From rest, `steps` steps: the opening half kick, then a drift and a (double) kick a step.
   // From fast::narrow_from particles on with vectors of at most 256 bits, as the program's march
-  // (examples/fast.hpp says why): the two are compiled and chosen alike.
+  // (examples/support/fast.hpp says why): the two are compiled and chosen alike.
   void march(std::size_t steps) {
     if (FAST_HAS_NARROW && N >= fast::narrow_from) march_narrow(steps);
     else march_body(steps);

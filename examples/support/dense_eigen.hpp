@@ -1,5 +1,5 @@
 // eigen.hpp — every eigenvalue of a small dense real matrix, for the stability map
-// (examples/stability.cpp): the largest growth rate max Re λ of a scene's operator without
+// (examples/studies/stability.cpp): the largest growth rate max Re λ of a scene's operator without
 // running it, so that a slow growth is seen however long a run would take to show it.
 //
 // The textbook method, in three steps (Golub and Van Loan, Matrix Computations, §7.4–7.5):

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bar.hpp"
-#include "eigen.hpp"
+#include "examples/support/dense_eigen.hpp"
 #include "rod.hpp"
 #include "sph.hpp"
 

@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "methods.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
 
 namespace rod {

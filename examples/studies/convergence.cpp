@@ -67,12 +67,12 @@
 #include <functional>
 #include <stdexcept>
 
-#include "bar.hpp"
-#include "spectrum.hpp"
-#include "common.hpp"
-#include "rod.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/scenes/spectrum.hpp"
+#include "examples/support/common.hpp"
+#include "examples/scenes/rod.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// bar.cpp — the compiled part of the bar of Fig. 4 (examples/bar.hpp): System's members
+// bar.cpp — the compiled part of the bar of Fig. 4 (examples/scenes/bar.hpp): System's members
 // (declared in bar_scene.hpp) and run() (bar_run.hpp), compiled once and linked into every
 // program and the tests, so a program that marches the bar does not compile the march again.
 #include "bar.hpp"

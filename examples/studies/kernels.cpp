@@ -7,7 +7,7 @@
 //   (Eq. 10) at the two end particles and at all the others ("inside");
 //   Fig. 3: u = (x − 0.5)⁴ on [0, 1], N = 21: the same for u_xx by SPH (Eq. 11) and CSPM (Eq. 12,
 //   the paper's weight |∂w/∂x|);
-//   Fig. 4's bar (examples/bar.hpp: cspm, mirror ends, leapfrog, n = --n, h = --bar-h-ratio):
+//   Fig. 4's bar (examples/scenes/bar.hpp: cspm, mirror ends, leapfrog, n = --n, h = --bar-h-ratio):
 //   the stable c·Δt/Δx (bar::stable_cfl, power iteration) and the relative L1 error of the stress
 //   history at mid-bar over the paper's 150 µs at c·Δt/Δx = 0.3 (bar::run);
 //   the cost of a step: a fixed number of the bar's leapfrog steps (bar::System + sph::march) on a
@@ -42,11 +42,11 @@
 #include <string>
 #include <vector>
 
-#include "bar.hpp"
-#include "common.hpp"
-#include "spectrum.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/support/common.hpp"
+#include "examples/scenes/spectrum.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

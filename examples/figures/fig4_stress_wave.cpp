@@ -3,7 +3,7 @@
 // CSPM against the modal superposition the paper took from SAP2000 (rebuilt here in closed
 // form, 100 undamped fixed–free modes) and the exact solution by the method of images.
 // Equations: Eq. 13 (v̇ = σ_,x/ρ, σ̇ = E v_,x), Eq. 10 for both derivatives, Eq. 14–15 (data,
-// Δt = 0.3 Δx/c); the scene itself (exact solutions, the assembled system) is examples/bar.hpp.
+// Δt = 0.3 Δx/c); the scene itself (exact solutions, the assembled system) is examples/scenes/bar.hpp.
 //
 // What to look at: at mid-bar the pulse passes as −1 GPa at t = 0.5 L/c (9.3 µs), comes back
 // from the fixed end with the SAME sign at 1.5 L/c, returns from the free end as +1 GPa
@@ -40,10 +40,10 @@
 #include <cstdio>
 #include <string>
 
-#include "bar.hpp"
-#include "spectrum.hpp"
-#include "common.hpp"
-#include "work.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/scenes/spectrum.hpp"
+#include "examples/support/common.hpp"
+#include "examples/support/work.hpp"
 #include "sph.hpp"
 
 int main(int argc, char** argv) {

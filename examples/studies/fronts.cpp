@@ -1,5 +1,5 @@
 // fronts — the remedies for the ringing of Fig. 4's square pulse, measured side by side on the
-// bar (Eq. 13, examples/bar.hpp) at the paper's n = 501 and 150 µs: artificial viscosity
+// bar (Eq. 13, examples/scenes/bar.hpp) at the paper's n = 501 and 150 µs: artificial viscosity
 // (--viscosity α on cspm with mirrors and on sbp, α swept) and the Riemann flux between
 // neighbours (riemann.hpp) with each limiter, on the characteristic variables σ ∓ ρc v and, for
 // mc, on σ and v apart. Per run: the relative L1 error of σ at mid-bar against the method of
@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "bar.hpp"
-#include "common.hpp"
-#include "work.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/support/common.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

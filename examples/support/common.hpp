@@ -1,4 +1,4 @@
-// examples/common.hpp — what every example program shares, kept out of the core module:
+// examples/support/common.hpp — what every example program shares, kept out of the core module:
 // command-line flags with named errors and --help, and CSV output that never leaves a
 // half-written file and never harms what it replaces (class Output). The work estimate a
 // program checks before computing is in work.hpp. This header says what each piece does;
@@ -25,7 +25,7 @@
 #include <sys/stat.h>
 #include <vector>
 
-#include "methods.hpp"
+#include "examples/operators/methods.hpp"
 #include "sph.hpp"
 
 namespace ex {
@@ -312,7 +312,7 @@ std::string write_at_particles(Output& out, const std::vector<double>& x,
                                const std::vector<double>& exact,
                                const std::vector<Estimate>& estimates);
 
-// The independent rows of a sweep on every core: methods::parallel_for (examples/methods.hpp,
+// The independent rows of a sweep on every core: methods::parallel_for (examples/operators/methods.hpp,
 // where sbp's blocks use it too).
 using methods::parallel_for;
 using methods::worker_threads;

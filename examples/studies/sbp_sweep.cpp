@@ -1,5 +1,5 @@
-// sbp_sweep — the two summation-by-parts first derivatives of examples/methods.hpp, sbp (degree
-// one) and sbp2 (exact for quadratics), on the bar of Fig. 4 (Eq. 13, examples/bar.hpp, no mirrors:
+// sbp_sweep — the two summation-by-parts first derivatives of examples/operators/methods.hpp, sbp (degree
+// one) and sbp2 (exact for quadratics), on the bar of Fig. 4 (Eq. 13, examples/scenes/bar.hpp, no mirrors:
 // both close their own ends) for every kernel on the uniform layout, each jitter with seeds
 // 1..--seeds, and the graded layout. Why: summation by parts keeps the energy ½ Σ H_I (ρv² + σ²/E)
 // on ANY layout, so no eigenvalue leaves the imaginary axis; what a rough layout can still spoil
@@ -40,12 +40,12 @@
 
 #include <sys/resource.h>
 
-#include "bar.hpp"
-#include "common.hpp"
-#include "methods.hpp"
-#include "spectrum.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/support/common.hpp"
+#include "examples/operators/methods.hpp"
+#include "examples/scenes/spectrum.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 // with u_x from Eq. 10 (--method cspm), three-point differences (fd) or the summation-by-parts
 // operator (sbp), against the exact solution u(x, t) = g(t − x/a). The scene itself (exact
 // solution, the assembled system, the Runge–Kutta step, the stability limit) is
-// examples/advection.hpp; it was built by docs/recipes.md "Add a scene" as a model to copy.
+// examples/scenes/advection.hpp; it was built by docs/recipes.md "Add a scene" as a model to copy.
 //
 // What to look at: the pulse enters at x = 0, crosses the domain in L/a = 1 s and leaves through
 // x = L by t = L/a + T = 1.5 s. Inside, every method is second order (halve the spacing: the
@@ -28,10 +28,10 @@
 #include <cstdio>
 #include <string>
 
-#include "advection.hpp"
-#include "common.hpp"
+#include "examples/scenes/advection.hpp"
+#include "examples/support/common.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 int main(int argc, char** argv) {
   return ex::run("advection", [&] {

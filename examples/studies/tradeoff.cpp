@@ -1,5 +1,5 @@
 // tradeoff — a work–precision study of the two dynamic scenes of Sec. 5: the stress wave in a
-// bar (Fig. 4, examples/bar.hpp) and heat conduction in a rod (Fig. 5a, examples/rod.hpp).
+// bar (Fig. 4, examples/scenes/bar.hpp) and heat conduction in a rod (Fig. 5a, examples/scenes/rod.hpp).
 // It sweeps the layout of the particles, the number n, h/Δx and the method, and for every run
 // records the error against the exact solution, the wall time, the steps and the time per
 // particle-step; then it says, per layout, which method reaches each target error for the
@@ -54,7 +54,7 @@
 //
 // The whole grid is planned before the first run: its work (particle-steps summed over the
 // sweep, the steps counted from the windows and Δt, the CSV, the memory of the largest n) is
-// estimated and checked first (examples/work.hpp: refused when it cannot fit, announced above
+// estimated and checked first (examples/support/work.hpp: refused when it cannot fit, announced above
 // ~10 s), and --progress counts the runs off as they finish. The tables go to standard output,
 // or to standard error with -o - (standard output is then the CSV alone).
 //
@@ -74,13 +74,13 @@
 #include <string>
 #include <vector>
 
-#include "bar.hpp"
-#include "spectrum.hpp"
-#include "common.hpp"
-#include "methods.hpp"
-#include "rod.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/scenes/spectrum.hpp"
+#include "examples/support/common.hpp"
+#include "examples/operators/methods.hpp"
+#include "examples/scenes/rod.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // initially at T = 0. Fig. 5a (--case both-hot): both ends held at T = 1 (Eq. 16). Fig. 5b
 // (--case insulated): T(0) = 1, the end x = L insulated, T_,x = 0 (Eq. 17). T_,xx from Eq. 12;
 // the profiles at several times against the Fourier series of the exact solution. The scene
-// itself (exact solution, the assembled system) is examples/rod.hpp.
+// itself (exact solution, the assembled system) is examples/scenes/rod.hpp.
 //
 // What to look at: the heat enters from the hot end(s) as an erfc-shaped front; with both
 // ends hot the rod tends to T = 1 on the time scale L²/(π²κ) ≈ 1 ms; with one end insulated
@@ -13,7 +13,7 @@
 // radius of the assembled operator; --dt-factor above 1 and --integrator leapfrog (Richardson's
 // scheme, unstable for diffusion at any Δt) grow without bound and stop with exit status 3;
 // both are warned about on standard error before the run (examples/stability checks the limit).
-// The steps are counted before the run (examples/work.hpp): a count beyond ex::max_steps
+// The steps are counted before the run (examples/support/work.hpp): a count beyond ex::max_steps
 // (--times 1e6 with --dt-factor 1e-3, --dt-factor 1e-9) is refused with status 2, a run estimated
 // above 10 s is announced; --progress shows how far it has got. --times may repeat a time and
 // need not be sorted: each distinct time is written once, in increasing order.
@@ -39,11 +39,11 @@
 #include <string>
 #include <vector>
 
-#include "common.hpp"
-#include "rod.hpp"
-#include "spectrum.hpp"
+#include "examples/support/common.hpp"
+#include "examples/scenes/rod.hpp"
+#include "examples/scenes/spectrum.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 int main(int argc, char** argv) {
   return ex::run("fig5_heat", [&] {

@@ -1,4 +1,4 @@
-// fast.cpp — fast::Operator's construction and its two apply functions (examples/fast.hpp
+// fast.cpp — fast::Operator's construction and its two apply functions (examples/support/fast.hpp
 // explains both), compiled once: the loops' templates are instantiated here, not in every
 // program that marches the bar. Every program and the tests link it.
 #include "fast.hpp"

@@ -6,13 +6,13 @@
 //    every eigenvalue λ of the semi-discrete operator. fig4_stress_wave and fig5_heat take their
 //    limit from methods::spectral_radius of that operator (power iteration); this checks the
 //    prediction against bisection on the run itself.
-//      bar (Eq. 13 with Eq. 10, examples/bar.hpp): with mirror particles the eigenvalues are ±iω;
+//      bar (Eq. 13 with Eq. 10, examples/scenes/bar.hpp): with mirror particles the eigenvalues are ±iω;
 //        symplectic Euler and leapfrog are bounded while Δt·ω_max ≤ 2, so the predicted limit is
 //        c·Δt/Δx = bar::stable_cfl = 2c/(ω_max Δx). Forward Euler's region misses the imaginary
 //        axis: no Δt is stable (predicted 0). The paper's one-sided ends give eigenvalues with
 //        Re λ > 0 for h/Δx > 1 (bar::max_growth_rate, the last column, per transit L/c): a
 //        growth no Δt removes (predicted 0).
-//      rod (Eq. 16 with Eq. 12, |∂w/∂x| weight, examples/rod.hpp): eigenvalues real and ≤ 0 with
+//      rod (Eq. 16 with Eq. 12, |∂w/∂x| weight, examples/scenes/rod.hpp): eigenvalues real and ≤ 0 with
 //        mirror particles; forward Euler is stable while Δt·ρ(κ D2) ≤ 2, predicted κ·Δt/Δx² =
 //        2κ/(ρ Δx²) from rod::dt_stable (1/2 at h = Δx: the textbook three-point Laplacian).
 //    Measured: the largest Δt whose run from the scene's own initial state stays bounded —
@@ -86,13 +86,13 @@
 #include <thread>
 #include <vector>
 
-#include "bar.hpp"
-#include "spectrum.hpp"
-#include "common.hpp"
-#include "methods.hpp"
-#include "rod.hpp"
+#include "examples/scenes/bar.hpp"
+#include "examples/scenes/spectrum.hpp"
+#include "examples/support/common.hpp"
+#include "examples/operators/methods.hpp"
+#include "examples/scenes/rod.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// examples/work.hpp — how much a run will cost, said before it starts, and how far it has got
+// examples/support/work.hpp — how much a run will cost, said before it starts, and how far it has got
 // while it runs. A program computes its estimate from its flags and checks it before any
 // computing, so that a mistyped flag (--t-end 1 instead of 1e-3, --n 1e7) is refused or
 // announced in the first second instead of filling the disk or running all night:

@@ -61,9 +61,9 @@
 #include <functional>
 #include <stdexcept>
 
-#include "common.hpp"
+#include "examples/support/common.hpp"
 #include "sph.hpp"
-#include "work.hpp"
+#include "examples/support/work.hpp"
 
 namespace {
 

@@ -51,7 +51,7 @@
 #include <string>
 #include <vector>
 
-#include "fast.hpp"
+#include "examples/support/fast.hpp"
 #include "sph.hpp"
 
 namespace riemann {

@@ -287,7 +287,7 @@ inline std::string two_decimals(double v) {
 
 // The common construction of sbp (degree 1) and sbp2 (degree 2, exact for quadratics), steps 1–6
 // above; core: the block length of step 2 (a layout up to about twice that is solved in one
-// piece). In examples/methods.cpp, compiled once: every program and the tests link it.
+// piece). In examples/operators/methods.cpp, compiled once: every program and the tests link it.
 SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core = 4096);
 inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) { return sbp_build(P, mu, 1); }
 inline sph::Operator sbp_dx(const sph::Particles& P) { return sbp(P).D; }

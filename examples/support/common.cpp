@@ -1,4 +1,4 @@
-// examples/common.cpp — the bodies of examples/common.hpp's command line (Cli), safe output
+// examples/support/common.cpp — the bodies of examples/support/common.hpp's command line (Cli), safe output
 // (Output) and program frame (run), in the header's order; the header says what each does and
 // guarantees, this file how. Compiled once; every program and the tests link it.
 #include "common.hpp"

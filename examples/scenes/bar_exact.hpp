@@ -1,4 +1,4 @@
-// bar_exact.hpp — the exact solutions of the bar of Fig. 4 (examples/bar.hpp): the method of
+// bar_exact.hpp — the exact solutions of the bar of Fig. 4 (examples/scenes/bar.hpp): the method of
 // images (d'Alembert) and the modal sum, against which bar_run.hpp measures every run.
 #pragma once
 #include <cmath>

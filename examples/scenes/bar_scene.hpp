@@ -1,4 +1,4 @@
-// bar_scene.hpp — the bar of Fig. 4 (examples/bar.hpp): its parameters (Config), the applied
+// bar_scene.hpp — the bar of Fig. 4 (examples/scenes/bar.hpp): its parameters (Config), the applied
 // stress p(t), the two derivatives of Eq. 13 by method and ends, and the assembled system
 // (System) that bar_run.hpp marches.
 #pragma once
@@ -10,9 +10,9 @@
 #include <memory>
 #include <string>
 #include <vector>
-#include "fast.hpp"
-#include "methods.hpp"
-#include "riemann.hpp"
+#include "examples/support/fast.hpp"
+#include "examples/operators/methods.hpp"
+#include "examples/operators/riemann.hpp"
 #include "sph.hpp"
 
 namespace bar {
