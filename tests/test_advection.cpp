@@ -12,6 +12,7 @@
 #include "examples/scenes/advection.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
+#include "examples/operators/by_name.hpp"
 
 using namespace helpers;
 

@@ -12,8 +12,9 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/scenes/spectrum.hpp"
-#include "examples/operators/methods.hpp"
+#include "examples/studies/growth.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "examples/support/dense_eigen.hpp"
-#include "examples/scenes/spectrum.hpp"
+#include "examples/studies/growth.hpp"
 
 namespace {
 const double pi = 3.14159265358979323846;

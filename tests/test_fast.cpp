@@ -10,7 +10,8 @@
 
 #include "examples/scenes/bar.hpp"
 #include "examples/support/fast.hpp"
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
 
 namespace {

@@ -8,7 +8,8 @@
 #include <cmath>
 #include <string>
 
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

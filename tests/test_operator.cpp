@@ -6,7 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/spectral.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

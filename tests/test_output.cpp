@@ -24,8 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "examples/support/common.hpp"
-#include "examples/support/work.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/operators/layout.hpp"
 
 namespace fs = std::filesystem;
 

@@ -8,7 +8,8 @@
 #include <cmath>
 #include <string>
 
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/figures/at_particles.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "examples/scenes/rod.hpp"
-#include "examples/scenes/spectrum.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

@@ -43,7 +43,9 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/spectral.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
 
 namespace {

@@ -32,10 +32,10 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/spectral.hpp"
+#include "examples/operators/by_name.hpp"
 #include "examples/scenes/rod.hpp"
-#include "examples/scenes/spectrum.hpp"
-#include "examples/scenes/spectrum.hpp"
 #include "helpers.hpp"
 #include "sph.hpp"
 

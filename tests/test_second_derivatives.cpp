@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
 #include "helpers.hpp"
 

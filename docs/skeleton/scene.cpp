@@ -11,10 +11,12 @@
 #include <cstdio>
 #include <string>
 
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
 #include "examples/scenes/scene.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
+#include "examples/operators/by_name.hpp"
 
 static const char* const program = "scene";  // the program's name in every message and file name
 

@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/spectral.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
 
 namespace scene {

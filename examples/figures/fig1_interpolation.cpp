@@ -20,9 +20,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
+#include "examples/support/estimate.hpp"
 
 int main(int argc, char** argv) {
   return ex::run("fig1_interpolation", [&] {

@@ -51,10 +51,13 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "examples/support/common.hpp"
-#include "examples/operators/methods.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/figures/at_particles.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
 
 namespace {
 

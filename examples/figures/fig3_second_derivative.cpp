@@ -61,9 +61,12 @@
 #include <functional>
 #include <stdexcept>
 
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/figures/at_particles.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
+#include "examples/operators/layout.hpp"
 
 namespace {
 

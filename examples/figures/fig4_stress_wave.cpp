@@ -41,9 +41,9 @@
 #include <string>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/scenes/spectrum.hpp"
-#include "examples/support/common.hpp"
-#include "examples/support/work.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
 #include "sph.hpp"
 
 int main(int argc, char** argv) {
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
                "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
     cli.choice("--boundary", boundary, {"paper", "ghost"},
                "ends: one-sided sums (paper) or mirror particles (sbp and sbp2 close their ends themselves and ignore this)");
-    std::vector<std::string> method_names = methods::dx_names();
+    std::vector<std::string> method_names = bar::method_names();
     method_names.push_back("riemann");
     cli.choice("--method", method, method_names,
                "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, "
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
       // it holds, c·Δt ≤ H_I, in every reconstructed cell (on equal cells that is the bound under
       // which the limiters make no new extrema; the two end cells take their outflow implicitly
       // and have none). Measured: bounded up to about 1.1 on jitter 0.3, growth at 1.4.
-      const double smallest = *std::min_element(S.upwind->H.begin() + 1, S.upwind->H.end() - 1) / bar::spacing(cfg);
+      const double smallest = bar::riemann_smallest_cell(S);
       if (cfg.cfl > smallest * (1 + 1e-12))  // both in spacings
         std::fprintf(stderr, "fig4_stress_wave: warning: c*dt = %.3g of the smallest cell (%.3g dx): above 1 the "
                      "upwind step passes on more than a cell holds; expect new extrema or growth (--cfl %.3g or "
@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx, %s kernel, c*dt/dx = %g "
                  "(dt = %.4g ns), %s, %s ends, %s\n", cfg.probe, pulse.c_str(), cfg.n, cfg.layout.describe().c_str(),
                  cfg.h_ratio, cfg.kernel.name, cfg.cfl, R.dt * 1e9, integrator.c_str(),
-                 methods::own_ends(method) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : boundary.c_str(),
+                 bar::own_ends(cfg) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : boundary.c_str(),
                  (method + (method == "riemann" ? " (" + limiter + ")" : "") +
                   (method == "riemann" && cfg.primitive ? ", primitive variables" : "") +
                   (viscosity > 0 ? ", viscosity alpha = " + ex::fmt(viscosity, 6) : "")).c_str());

@@ -39,11 +39,12 @@
 #include <string>
 #include <vector>
 
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
 #include "examples/scenes/rod.hpp"
-#include "examples/scenes/spectrum.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
+#include "examples/operators/by_name.hpp"
 
 int main(int argc, char** argv) {
   return ex::run("fig5_heat", [&] {

@@ -8,8 +8,11 @@
 //           is a step, and every method converges in L1 at order ½ or below on it)
 //   Eq. 15  fixed at x = L: v(L, t) = 0; free at x = 0 once the pulse is over: σ(0, t) = 0.
 //
-// The scene only: its parameters (Config), exact solutions (images, modal sum), the assembled
-// system (System) and run(); its stability is examples/scenes/spectrum.hpp. Nothing here writes a file.
+// The scene in the paper's order: its parameters (Config) and the applied stress p(t), the exact
+// solutions (images, modal sum), the two derivatives, the assembled system (System), run(), and
+// the stable time step. Nothing here writes a file. The bodies are in bar.cpp; the branches the
+// paper's run does not take each live in a file named for them: bar_methods.cpp (fd, sbp, sbp2),
+// bar_riemann.cpp (the Riemann flux), bar_viscosity.cpp (artificial viscosity).
 // Boundaries: paper — the end particle carries the prescribed value (σ_1 = p(t), v_N = 0), the
 // rows near the ends are one-sided; ghost — mirror particles (sph::assemble): σ odd about p(t)
 // and v even at x = 0, v odd about 0 and σ even at x = L (the wave equation's reflection
@@ -17,11 +20,266 @@
 // (docs/stability.md): the paper's one-sided rows give eigenvalues with positive real part for
 // every h/Δx > 1, a growth no Δt removes; with mirrors on a uniform layout the rows obey
 // summation by parts, H_v D_σ = −(H_σ D_v)ᵀ (H the cells): the energy ½ Σ H (ρv² + σ²/E) is kept.
-//
-// In three parts, in the order of the scene: bar_scene.hpp (Config, p(t), the operators, System),
-// bar_exact.hpp (the method of images, the modal sum) and bar_run.hpp (Result, run). The bodies of
-// System and run (the march, its checks and the energy ledger) are in bar.cpp, compiled once.
 #pragma once
-#include "bar_exact.hpp"
-#include "bar_run.hpp"
-#include "bar_scene.hpp"
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "examples/operators/layout.hpp"
+#include "examples/support/fast.hpp"
+#include "sph.hpp"
+
+namespace riemann { class Acoustic; }  // --method riemann only: examples/operators/riemann.hpp
+
+namespace bar {
+
+using sph::Vec;
+const double pi = 3.14159265358979323846;
+
+// ---------------------------------------------------------------------------------------
+// The parameters (Eq. 14–15) and the applied stress p(t).
+enum class Pulse {
+  square,  // p0 on [0, T): the paper's
+  smooth   // p0 sin²(πt/T) on [0, T): the same length and peak, continuous with its first derivative
+};
+
+enum class Boundary {
+  paper,  // end particle carries the value; one-sided sums (unstable for h/Δx > 1)
+  ghost   // mirror particles: odd about a prescribed value, even for a zero slope (default)
+};
+
+struct Config {
+  // The scene, Eq. 14–15 (SI units).
+  double E = 227e9;           // Young's modulus [Pa]
+  double rho = 7800;          // density [kg/m³]
+  double L = 0.1;             // length of the bar [m]
+  double p0 = -1e9;           // stress applied at x = 0 during the pulse [Pa] (compression < 0)
+  double t_pulse = 5.561e-6;  // pulse duration [s] (0.3 L/c)
+  Pulse pulse = Pulse::square;  // its shape (square: the paper's)
+  // The discretisation.
+  std::size_t n = 501;        // particles on [0, L], both ends included (the paper's 501 nodes)
+  methods::Layout layout;     // where they sit (uniform)
+  double h_ratio = 1.2;       // smoothing length h/Δx, Δx the mean spacing
+  sph::Kernel kernel = sph::cubic;  // Eq. 4
+  std::string method = "cspm";      // σ_,x and v_,x: Eq. 10, or fd, sbp, sbp2 (bar_methods.cpp), riemann
+  std::string limiter = "mc";       // riemann: its slope limiter (riemann.hpp)
+  bool primitive = false;           // riemann: limit σ and v instead of σ ∓ ρc v (riemann.hpp)
+  double viscosity = 0;             // α of the artificial viscosity (bar_viscosity.cpp); 0: none
+  double cfl = 0.3;           // c·Δt/Δx (the paper's Δt = 0.3 Δx/c)
+  double t_end = 150e-6;      // end of the run [s] (≈ 8 transits L/c)
+  sph::Integrator integrator = sph::Integrator::leapfrog;  // bounded and 2nd order
+  Boundary boundary = Boundary::ghost;
+  // What to record.
+  double probe = 0.05;        // where the stress history is taken [m] (mid-bar)
+  int modes = 100;            // fixed–free modes in the modal reference (0: skip it)
+  Vec snapshots;              // times [s] at which the whole bar is kept (nearest step)
+  double blowup = 10;         // stop when |σ| > blowup·|p0| or σ is not finite
+};
+
+inline double wave_speed(const Config& cfg) { return std::sqrt(cfg.E / cfg.rho); }  // Eq. 14
+inline double spacing(const Config& cfg) { return cfg.L / double(cfg.n - 1); }        // mean Δx
+inline double time_step(const Config& cfg) { return cfg.cfl * spacing(cfg) / wave_speed(cfg); }
+// The applied stress history p(t) of Eq. 14: p0 on [0, t_pulse) (smooth: p0 sin²(πt/t_pulse)
+// there), zero before and after.
+inline double p(const Config& cfg, double t) {
+  if (!(t >= 0 && t < cfg.t_pulse)) return 0.0;
+  if (cfg.pulse == Pulse::square) return cfg.p0;
+  const double s = std::sin(pi * t / cfg.t_pulse);
+  return cfg.p0 * s * s;
+}
+inline const char* pulse_name(Pulse P) { return P == Pulse::square ? "square" : "smooth"; }
+inline bool is_riemann(const Config& cfg) { return cfg.method == "riemann"; }
+
+// ---------------------------------------------------------------------------------------
+// Exact solution by the method of images (d'Alembert): the incident wave p(t − x/c), its
+// reflection at the fixed end with the same sign (the stress doubles where they overlap),
+// at the free end with the opposite sign (compression returns as tension), and so on:
+//   σ(x, t) = Σ_{n≥0} (−1)^n [p(t − (2nL + x)/c) + p(t − (2(n+1)L − x)/c)].
+// The pulse lasts t_pulse, so only the images that arrived less than t_pulse ago are nonzero:
+// the sum starts at the first of them (a constant number of terms at any t, however late).
+inline long first_image(const Config& cfg, double x, double t) {
+  const double c = wave_speed(cfg), L = cfg.L;
+  return std::max(0L, long(std::floor((c * (t - cfg.t_pulse) - x - 2 * L) / (2 * L))));
+}
+inline double sigma_images(const Config& cfg, double x, double t) {
+  const double c = wave_speed(cfg), L = cfg.L;
+  double sum = 0;
+  for (long n = first_image(cfg, x, t); (2 * n * L + x) / c <= t; ++n)  // later images have not arrived yet
+    sum += (n % 2 ? -1 : 1) * (p(cfg, t - (2 * n * L + x) / c) + p(cfg, t - (2 * (n + 1) * L - x) / c));
+  return sum;
+}
+
+// A right-going wave carries v = −σ/(ρc), a left-going one v = +σ/(ρc):
+//   v(x, t) = (1/ρc) Σ_{n≥0} (−1)^n [−p(t − (2nL + x)/c) + p(t − (2(n+1)L − x)/c)].
+inline double v_images(const Config& cfg, double x, double t) {
+  const double c = wave_speed(cfg), L = cfg.L;
+  double sum = 0;
+  for (long n = first_image(cfg, x, t); (2 * n * L + x) / c <= t; ++n)
+    sum += (n % 2 ? -1 : 1) * (-p(cfg, t - (2 * n * L + x) / c) + p(cfg, t - (2 * (n + 1) * L - x) / c));
+  return sum / (cfg.rho * c);
+}
+
+// Modal superposition (the paper's SAP2000 check, undamped), in closed form. Fixed–free modes
+// φ_n = cos(k_n x), k_n = (2n − 1)π/(2L); Eq. 13 tested with φ_n gives q̈_n + ω_n² q_n = −2p(t)/(ρL),
+// ω_n = c k_n, and Duhamel's integral gives, with t1 = min(t, t_pulse),
+//   σ(x, t) = Σ_n (2/(L k_n)) sin(k_n x) ∫_0^t1 p(τ) ω_n sin ω_n(t − τ) dτ;
+// for the square pulse the integral is p0 [cos ω_n(t − t1) − cos ω_n t], for the smooth one
+// (p = p0 (1 − cos ντ)/2, ν = 2π/t_pulse) that minus (p0 ω_n/4) Σ_± ∫_0^t1 sin(ω_n t − (ω_n ± ν)τ) dτ.
+// It tends to the images as the modes grow, slowly (terms ~ 1/n: every mode vanishes at x = 0,
+// where σ = p(t)); the square pulse also rings near its fronts, the smooth one does not.
+struct Modal {
+  Vec a, omega;  // a_n = (2 p0/(L k_n)) sin(k_n x), ω_n = c k_n
+  double t_pulse;
+  Pulse pulse;
+  Modal(const Config& cfg, double x, int modes) : t_pulse(cfg.t_pulse), pulse(cfg.pulse) {
+    for (int n = 1; n <= modes; ++n) {
+      const double k = (2 * n - 1) * pi / (2 * cfg.L);
+      a.push_back(2 * cfg.p0 / (cfg.L * k) * std::sin(k * x));
+      omega.push_back(wave_speed(cfg) * k);
+    }
+  }
+  // ∫_0^t1 sin(A − bτ) dτ, with its series where b·t1 is too small to divide by
+  static double sin_integral(double A, double b, double t1) {
+    if (std::abs(b * t1) < 1e-4) return std::sin(A) * t1 - std::cos(A) * b * t1 * t1 / 2;
+    return (std::cos(A - b * t1) - std::cos(A)) / b;
+  }
+  double operator()(double t) const {
+    if (t <= 0) return 0;
+    const double t1 = std::min(t, t_pulse), nu = 2 * pi / t_pulse;
+    double sigma = 0;
+    for (std::size_t n = 0; n < a.size(); ++n) {
+      const double w = omega[n];
+      double I = std::cos(w * (t - t1)) - std::cos(w * t);  // ∫ ω sin ω(t − τ) dτ over [0, t1]
+      if (pulse == Pulse::smooth)
+        I = I / 2 - w / 4 * (sin_integral(w * t, w - nu, t1) + sin_integral(w * t, w + nu, t1));
+      sigma += a[n] * I;
+    }
+    return sigma;
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// The two derivatives of Eq. 13 on the scene's particles, the chosen method with the chosen
+// ends: D_σ for σ_,x (its datum p(t) at x = 0) and D_v for v_,x (its datum 0 at x = L). With
+// mirrors they differ in the folds: σ odd about p(t) | even, v even | odd about 0. The paper's
+// one-sided rows, and sbp and sbp2, which close their ends themselves (summation by parts on the
+// real particles with the end values imposed keeps the energy exactly; mirrors would not), give
+// one operator for both. norm, when given, receives the norm the scheme's energy is measured in:
+// the cells Δx_I, or sbp's H.
+enum class Field { sigma, v };
+inline bool own_ends(const Config& cfg) { return cfg.method == "sbp" || cfg.method == "sbp2"; }
+inline bool one_operator(const Config& cfg) { return cfg.boundary == Boundary::paper || own_ends(cfg); }
+sph::Operator derivative(const Config& cfg, const Vec& x, Field f, Vec* norm = nullptr);
+// fd, sbp and sbp2 (bar_methods.cpp); the method names the programs offer
+sph::Operator derivative_beyond(const Config& cfg, const Vec& x, Field f, Vec* norm);
+const std::vector<std::string>& method_names();  // cspm, fd, sbp, sbp2
+inline std::pair<sph::Operator, sph::Operator> derivatives(const Config& cfg, const Vec& x) {
+  sph::Operator D_sigma = derivative(cfg, x, Field::sigma);
+  return {D_sigma, one_operator(cfg) ? D_sigma : derivative(cfg, x, Field::v)};
+}
+
+// Artificial viscosity (--viscosity α; bar_viscosity.cpp): one approaching pair of particles.
+struct ViscousPair {
+  std::size_t I, J;
+  double k;  // ν · 2|∂w_IJ/∂x| / r_IJ, times Δx_J for I's rate and Δx_I for J's
+};
+
+// The assembled semi-discrete system of Eq. 13, built once (the particles do not move).
+// The speed layer enters here, and only here: each operator is kept as a fast::Operator
+// (examples/support/fast.hpp), which computes what sph::Operator::apply_add computes (to
+// round-off; tests/test_fast.cpp) but stores a uniform layout's equal interior rows once, so a
+// step at 10⁶ particles streams a few kB of coefficients instead of 50 MB. A reader can take
+// A_v.apply_add for D.apply_add: the method is the same.
+class System {
+ public:
+  Config cfg;
+  double c, dt;
+  Vec x;                         // particle positions [m]
+  fast::Operator A_v, A_sigma;   // D_σ/ρ and E·D_v: the whole per-step work (not for riemann)
+  double omega_bound = 0;        // Gershgorin: every frequency ω ≤ √(‖D_σ/ρ‖∞ ‖E D_v‖∞)
+  mutable double sigma_max = 0;  // max |σ| as the last drift left it (nan if any is not finite)
+  std::vector<ViscousPair> viscous;  // --viscosity > 0 only
+  Vec cells;                          // Δx_I (the viscosity's weights)
+  std::shared_ptr<riemann::Acoustic> upwind;  // --method riemann (bar_riemann.cpp)
+  // The energy ledger (run): the norm of the energy ½ Σ H (ρv² + σ²/E) (sbp's H, the cells
+  // otherwise), and how p enters each row of the kick: its coefficient of σ_1 (= p) plus its
+  // datum weight bL (mirrors), row by row from the first.
+  Vec norm, p_weight;
+
+  // Builds both operators (bar.cpp).
+  explicit System(const Config& cfg_);
+  System(const System&) = delete;  // fields() refers to *this
+  System& operator=(const System&) = delete;
+
+  void build_riemann();  // the faces instead of operators (bar_riemann.cpp)
+  void viscous_pairs();  // the approaching pairs' coefficients (--viscosity > 0)
+  // v += a ν v_,xx over the approaching pairs (from the v the kick starts with).
+  void viscous_kick(double a, Vec& v) const;
+  // Eq. 13 as sph::march takes it: p = v, q = σ; the kick v += a·σ_,x/ρ with σ(0) = p(t)
+  // entering the mirrors, the drift σ += a·E v_,x; the end particles carry the data (Eq. 14–15).
+  sph::TwoFields fields() const;
+};
+
+// ---------------------------------------------------------------------------------------
+// A march of the bar from rest, and what it returns.
+struct Snapshot { double t; Vec sigma, v; };  // the bar at the level nearest a requested time [s], [Pa], [m/s]
+struct Result {
+  Vec x;                         // where the values belong [m]: the particles (riemann: its cells' centres)
+  double dt = 0;                 // time step [s]
+  std::size_t steps = 0;         // steps taken
+  Vec t, sigma, sigma_exact, sigma_modal;  // at the probe, one entry per level n·dt (σ interpolated)
+  std::vector<Snapshot> snapshots;
+  double l1 = 0, l1_modal = 0;   // Σ|σ − σ_exact| / Σ|σ_exact| over the levels (modal: its own)
+  double max_probe = 0;          // largest |σ| at the probe [Pa] (exact: |p0|)
+  double max_bar = 0;            // largest |σ| anywhere on the bar [Pa] (exact: 2|p0|, fixed end)
+  // The energy ledger (leapfrog and riemann; docs/findings.md, finding 9), per unit area [J/m²]:
+  // energy at the start and the end, the work done on the bar through its ends, the energy the
+  // scheme removed (work − change), and the least removed in one step (< 0: the step made some).
+  bool ledger = false, energy_grew = false;  // energy_grew: stopped by the ledger's guard
+  double energy_start = 0, energy_end = 0, work = 0, dissipated = 0, least_step = INFINITY;
+  bool blew_up = false;          // the run stopped at the first sign of growth
+  std::size_t blowup_step = 0;   // the level at which |σ| > blowup·|p0| or not finite (forward
+  double blowup_time = 0;        // Euler: or the energy 1.5 times its value after the pulse) [s]
+};
+
+// Marches Eq. 13 from rest to cfg.t_end with a fixed Δt = cfl·Δx/c (`steps` steps: the caller
+// has checked floor(t_end/Δt) is representable); stops at the first sign of growth.
+// on_level(n), when given, is called at every level (a progress display).
+Result run(const System& S, std::size_t steps, const std::function<void(std::size_t)>& on_level = {});
+// floor(t_end/Δt) steps, for callers that have checked it is representable.
+inline std::size_t steps_to(const Config& cfg) { return std::size_t(std::floor(cfg.t_end / time_step(cfg) * (1 + 1e-12))); }
+inline Result run(const Config& cfg) { return run(System(cfg), steps_to(cfg)); }
+
+// riemann's own march (bar_riemann.cpp): its one-pass steps, level(n, t, v, σ, between) after
+// each (between: σ at the probe's two values, for a level inside one sweep of several steps),
+// took(max |σ|, the step's energy change, the work of p) before the level that follows a step.
+using Level = std::function<bool(std::size_t n, double t, const Vec& v, const Vec& sigma, const double* between)>;
+using Took = std::function<void(double sigma_max, double energy_change, double work)>;
+void march_riemann(const System& S, std::size_t steps, const std::vector<std::size_t>& snapshot_levels,
+                   std::size_t probe, Vec& v, Vec& sigma, const Level& level, const Took& took);
+Vec riemann_centres(const System& S);        // where riemann's values belong: its cells' centres
+double riemann_smallest_cell(const System& S);  // its smallest inner cell, in mean spacings
+
+// ---------------------------------------------------------------------------------------
+// The stable time step (docs/stability.md). An explicit update is stable while Δt·λ lies in the
+// integrator's region for every eigenvalue λ: on the imaginary axis up to |Δt·λ| ≤ 2 for
+// symplectic Euler and leapfrog (λ = ±iω); forward Euler's region misses the axis.
+// The linear right-hand side with zero boundary data on the state (v, σ) (2n unknowns), rows of
+// the prescribed values (σ_1, v_N) zero: its eigenvalues are ±iω for a bounded scheme.
+std::function<void(const Vec&, Vec&)> linear_rhs(const System& S);
+// The largest c·Δt/Δx at which symplectic Euler and leapfrog stay bounded, 2c/(ω_max Δx), ω_max
+// by power iteration (meaningful when the eigenvalues are imaginary); forward Euler has none: 0.
+// safe_cfl is the same from the Gershgorin bound: never above the true limit, and cheap.
+double stable_cfl(const System& S);
+inline double stable_cfl(const Config& cfg) { return stable_cfl(System(cfg)); }
+double safe_cfl(const System& S);
+// The largest n whose growth rate stability --map takes from every eigenvalue (growth.hpp).
+constexpr std::size_t max_exact_n = 600;
+// The likely reason a run grew, in words a user can act on.
+std::string blowup_cause(const Config& cfg);
+
+}  // namespace bar

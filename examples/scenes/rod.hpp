@@ -33,7 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "examples/operators/methods.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/spectral.hpp"
 #include "sph.hpp"
 
 namespace rod {
@@ -116,19 +117,20 @@ inline double T_exact(const Config& cfg, double x, double t) {
 }
 
 // ---------------------------------------------------------------------------------------
-// T_,xx on the scene's particles with its ends closed (Eq. 12, three-point differences, or the
-// summation-by-parts first derivative twice, sbp or sbp2, which close their ends: methods::sbp_dxx).
+// T_,xx on the scene's particles with its ends closed: Eq. 12 (cspm) here; three-point
+// differences (fd) and the summation-by-parts first derivative twice (sbp, sbp2, which close their
+// own ends) in rod_methods.cpp.
+sph::Operator second_derivative_beyond(const Config& cfg, const Vec& x);
+const std::vector<std::string>& method_names();  // cspm, fd, sbp, sbp2
 inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
+  if (cfg.method != "cspm") return second_derivative_beyond(cfg, x);
   const bool insulated = cfg.ends == Case::insulated;
   const double h = cfg.h_ratio * spacing(cfg);
-  if (methods::own_ends(cfg.method))
-    return methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), insulated, cfg.method == "sbp2" ? 2 : 1);
-  const sph::Builder D2 = methods::dxx_builder(cfg.method, cfg.weight);  // throws for an unknown name
-  // Mirrors: T odd about T_hot at x = 0; odd or even at x = L. Three-point differences have no
-  // one-sided slope closure, so their insulated end is the mirror with either boundary.
-  if (cfg.boundary == Boundary::ghost || cfg.method == "fd")
-    return methods::with_mirrors(cfg.method, D2, x, h, cfg.kernel, sph::Reflect::odd,
-                                 insulated ? sph::Reflect::even : sph::Reflect::odd);
+  const sph::Weight S = cfg.weight;
+  // Mirrors: T odd about T_hot at x = 0; odd at a hot x = L, even at an insulated one.
+  if (cfg.boundary == Boundary::ghost)
+    return sph::assemble([S](const sph::Particles& P) { return sph::cspm_dxx(P, S); }, x, h, cfg.kernel,
+                         sph::Reflect::odd, insulated ? sph::Reflect::even : sph::Reflect::odd);
   // The paper's ends: one-sided rows; the insulated end's slope 0 enters Eq. 12 as (∂T/∂x)_N
   // (Eq. 17, datum gR).
   return sph::cspm_dxx(sph::Particles(x, h, cfg.kernel), cfg.weight, sph::End::free,
@@ -236,6 +238,46 @@ inline Result run(const System& S, double dt_stable_, const std::function<void(s
     R.profiles.push_back(std::move(P));
   }
   return R;
+}
+
+// ---------------------------------------------------------------------------------------
+// The stable time step (docs/stability.md).
+
+// The linear right-hand side with zero boundary data: Ṫ = κ D2 T on the n particles, zero rows
+// for the prescribed values. Its eigenvalues λ are the decay rates; forward Euler is stable for
+// Δt·|λ| ≤ 2 when they are real and negative.
+inline std::function<void(const Vec&, Vec&)> linear_rhs(const System& S) {
+  return [&S](const Vec& in, Vec& out) {
+    thread_local Vec T;
+    T = in;
+    T[0] = 0;  // the prescribed values carry no unknown
+    if (S.cfg.ends == Case::both_hot) T.back() = 0;
+    S.K.apply(T, out, 0, 0);
+    out[0] = 0;
+    if (S.cfg.ends == Case::both_hot) out.back() = 0;
+  };
+}
+// The largest stable forward-Euler step 2/ρ(κ D2) [s], ρ by methods::spectral_radius; and a step
+// that is never above it, 2/(the Gershgorin bound of κ D2), for estimates made in advance.
+inline double dt_stable(const System& S) { return 2 / methods::spectral_radius(linear_rhs(S), S.cfg.n); }
+inline double dt_stable(const Config& cfg) { return dt_stable(System(cfg)); }
+inline double dt_safe(const System& S) { return 2 / methods::gershgorin_bound(S.K); }
+
+// The likely reason a run grew, in words a user can act on.
+inline std::string blowup_cause(const Config& cfg) {
+  if (cfg.integrator == sph::Integrator::leapfrog)
+    return "leapfrog (Richardson's two-step scheme) is unstable for diffusion at any dt; use --integrator euler";
+  if (cfg.dt_factor > 1)
+    return "dt above the stability limit 2/rho(kappa*D2) of forward Euler; lower --dt-factor below 1";
+  if (cfg.dt_factor > 0.99)
+    return "dt at the stability limit: rho(kappa*D2) comes from power iteration, which comes out slightly low "
+           "(docs/stability.md), so the limit is slightly over-estimated; lower --dt-factor to 0.99 or less";
+  return "growth below the forward-Euler limit: eigenvalues of kappa*D2 that are not real and negative";
+}
+
+inline Result run(const Config& cfg) {
+  const System S(cfg);
+  return run(S, dt_stable(S));
 }
 
 }  // namespace rod

@@ -29,9 +29,11 @@
 #include <string>
 
 #include "examples/scenes/advection.hpp"
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
+#include "examples/operators/by_name.hpp"
 
 int main(int argc, char** argv) {
   return ex::run("advection", [&] {

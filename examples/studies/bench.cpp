@@ -86,9 +86,10 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
+#include "examples/support/estimate.hpp"
 
 namespace {
 

@@ -68,11 +68,15 @@
 #include <stdexcept>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/scenes/spectrum.hpp"
-#include "examples/support/common.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/figures/at_particles.hpp"
+#include "examples/support/parallel.hpp"
 #include "examples/scenes/rod.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
+#include "examples/operators/by_name.hpp"
+#include "examples/operators/layout.hpp"
 
 namespace {
 

@@ -22,8 +22,11 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/support/common.hpp"
-#include "examples/support/work.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/parallel.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/operators/layout.hpp"
 
 namespace {
 

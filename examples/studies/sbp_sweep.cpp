@@ -41,11 +41,13 @@
 #include <sys/resource.h>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/support/common.hpp"
-#include "examples/operators/methods.hpp"
-#include "examples/scenes/spectrum.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/support/parallel.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/by_name.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
 
 namespace {
 
@@ -183,7 +185,7 @@ int main(int argc, char** argv) {
       getrusage(RUSAGE_SELF, &use);
       std::printf("%s, kernel %s, h = %g dx, %zu particles, jitter %g (seed 1): built in %.2f s (median of 3, on %zu threads); "
                   "peak memory %.0f B a particle (the process: the layout, the particles and the operator)\n",
-                  method.c_str(), K.name, ratio, N, jitters[0], seconds[1], ex::worker_threads(),
+                  method.c_str(), K.name, ratio, N, jitters[0], seconds[1], methods::worker_threads(),
                   double(use.ru_maxrss) * 1024 / double(N));
       return;
     }
@@ -226,7 +228,7 @@ int main(int argc, char** argv) {
     base.modes = 0;
     const double dt = bar::time_step(base), transit = base.L / bar::wave_speed(base);
     const std::size_t steps = ex::step_count(base.t_end, dt, "--n"), long_steps = ex::step_count(transits * transit, dt, "--n");
-    const double N = double(n), threads = double(ex::worker_threads());
+    const double N = double(n), threads = double(methods::worker_threads());
     double cost = 0, width = 1;
     for (const Row& r : rows) {
       const double w = double(ex::band_width(methods::Layout{}, base.n, r.h_ratio, *r.K));
@@ -241,7 +243,7 @@ int main(int argc, char** argv) {
     ex::Progress shown(double(rows.size()), progress);
 
     // 4. Every row; a refusal of the operator is a result, any other error names its row.
-    ex::parallel_for(rows.size(), [&](std::size_t i) {
+    methods::parallel_for(rows.size(), [&](std::size_t i) {
       Row& r = rows[i];
       bar::Config cfg = base;
       cfg.method = r.method;

@@ -87,12 +87,16 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/scenes/spectrum.hpp"
-#include "examples/support/common.hpp"
-#include "examples/operators/methods.hpp"
+#include "examples/studies/growth.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/support/parallel.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/spectral.hpp"
+#include "examples/operators/by_name.hpp"
 #include "examples/scenes/rod.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
 
 namespace {
 
@@ -477,11 +481,11 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
       cost += (o.exact ? 4 * N * N * N : 2 * N * steps) * count;
       width = std::max(width, double(ex::band_width(cfg.layout, cfg.n, h_ratio, cfg.kernel)));
     }
-    const double threads = double(ex::worker_threads());
+    const double threads = double(methods::worker_threads());
     const double memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + (o.exact ? 32 * N * N : 0));
     ex::Work(cost, double(rows.size()), 9, memory)  // memory: a row per thread
         .ns_each(10 / threads)
-        .noting("on " + std::to_string(ex::worker_threads()) + " threads" +
+        .noting("on " + std::to_string(methods::worker_threads()) + " threads" +
                 (o.exact ? std::string() : "; rows re-measured over 4 x --transits come on top"))
         .check("stability", o.output);
   }
@@ -505,7 +509,7 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
                                ", " + r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
     }
   };
-  ex::parallel_for(rows.size(), [&](std::size_t i) { rows[i].rate = growth(rows[i], o.transits); },
+  methods::parallel_for(rows.size(), [&](std::size_t i) { rows[i].rate = growth(rows[i], o.transits); },
                    [&](std::size_t k) { shown.tick(double(k)); });
   shown.tick(double(rows.size()));
 
@@ -524,7 +528,7 @@ void map(const MapOptions& o, ex::Output& out, bool progress) {
   std::vector<std::size_t> recheck;
   for (std::size_t i = 0; i < rows.size() && !o.exact; ++i)
     if (rows[i].rate > threshold && rows[i].rate * o.transits / 2 <= decisive) recheck.push_back(i);
-  ex::parallel_for(recheck.size(), [&](std::size_t k) {
+  methods::parallel_for(recheck.size(), [&](std::size_t k) {
     MapRow& r = rows[recheck[k]];
     r.rate4 = growth(r, confirm * o.transits);
   });

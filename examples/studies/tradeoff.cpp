@@ -75,12 +75,13 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
-#include "examples/scenes/spectrum.hpp"
-#include "examples/support/common.hpp"
-#include "examples/operators/methods.hpp"
+#include "examples/support/cli.hpp"
+#include "examples/support/output.hpp"
+#include "examples/support/estimate.hpp"
+#include "examples/operators/layout.hpp"
+#include "examples/operators/by_name.hpp"
 #include "examples/scenes/rod.hpp"
 #include "sph.hpp"
-#include "examples/support/work.hpp"
 
 namespace {
 

@@ -1,20 +1,12 @@
-// methods.hpp — derivative operators beyond the paper, built like the core's (sph.hpp) so
-// that a scene picks one by name and assembles it with the same mirror particles:
-//   fd   — the textbook baseline: three-point differences, the non-uniform formulas (exact
-//          for quadratics), one-sided at an end without mirrors;
-//   sbp  — a first derivative that satisfies summation by parts on any layout (below).
-// Each is an sph::Builder: a function of sph::Particles returning an sph::Operator.
+// sbp.hpp — two derivative operators beyond the paper that satisfy summation by parts on any
+// layout: sbp (exact for linears) and sbp2 (exact for quadratics), and either applied twice for a
+// second derivative. The construction (steps 1–6 below) is in sbp.cpp, compiled once.
 #pragma once
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
-#include <stdexcept>
-#include <exception>
-#include <functional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "sph.hpp"
@@ -23,116 +15,6 @@ namespace methods {
 
 using sph::Vec;
 
-// Row I of a three-point operator reads u_{I−1}, u_I, u_{I+1} (the end rows the three
-// nearest points): a window of width 3 whose first column is clamped into [0, N − 3].
-inline sph::Operator three_point(std::size_t N) {
-  if (N < 3) throw std::invalid_argument("three-point differences need n >= 3 particles, got " + std::to_string(N));
-  std::vector<std::size_t> first(N);
-  for (std::size_t I = 0; I < N; ++I) first[I] = I == 0 ? 0 : std::min(I - 1, N - 3);
-  return sph::Operator(first, 3);
-}
-
-// The derivatives at x0 of the quadratic through (x0, u0), (x0 + a, u1), (x0 + b, u2):
-//   u_x  = −(1/a + 1/b) u0 + b/(a(b − a)) u1 − a/(b(b − a)) u2,
-//   u_xx = 2 [u0/(ab) + u1/(a(a − b)) + u2/(b(b − a))].
-// Inside, a = −(x_I − x_{I−1}) and b = x_{I+1} − x_I give the central formulas
-// (uniform: (u_{I+1} − u_{I−1})/2Δx and (u_{I−1} − 2u_I + u_{I+1})/Δx²); at an end, the two
-// nearest points on its one side.
-inline sph::Operator fd(const sph::Particles& P, bool second) {
-  const std::size_t N = P.size();
-  sph::Operator D = three_point(N);
-  for (std::size_t I = 0; I < N; ++I) {
-    const std::size_t i0 = I, i1 = I == 0 ? 1 : I == N - 1 ? N - 2 : I - 1, i2 = I == 0 ? 2 : I == N - 1 ? N - 3 : I + 1;
-    const double a = P.x[i1] - P.x[i0], b = P.x[i2] - P.x[i0];
-    if (second) {
-      D.at(I, i0) = 2 / (a * b);
-      D.at(I, i1) = 2 / (a * (a - b));
-      D.at(I, i2) = 2 / (b * (b - a));
-    } else {
-      D.at(I, i0) = -(1 / a + 1 / b);
-      D.at(I, i1) = b / (a * (b - a));
-      D.at(I, i2) = -a / (b * (b - a));
-    }
-  }
-  return D;
-}
-inline sph::Operator fd_dx(const sph::Particles& P) { return fd(P, false); }
-inline sph::Operator fd_dxx(const sph::Particles& P) { return fd(P, true); }
-
-// A builder with mirror particles at both ends (sph::assemble: as many as the kernel's support
-// reaches), except fd, which reads its nearest neighbours only: one mirror a side whatever h is
-// (the same rows: the other mirrors carry no coefficient), so no h is refused for fd.
-inline sph::Operator with_mirrors(const std::string& method, const sph::Builder& D, const Vec& x, double h,
-                                  const sph::Kernel& K, sph::Reflect left, sph::Reflect right) {
-  if (method != "fd") return sph::assemble(D, x, h, K, left, right);
-  return sph::fold_ghosts(D(sph::Particles(sph::mirrored(x, 1, 1), h, K)), 1, 1, left, right);
-}
-
-// Where the particles sit (--graded, --jitter J --seed S): uniform unless told otherwise.
-// The two are not combined: the library jitters a uniform layout only.
-struct Layout {
-  bool graded = false;    // the paper's finer spacing near both ends (sph::graded_layout, β = 0.5)
-  double jitter = 0;      // each interior particle moved by up to ±jitter·Δx, in [0, 0.5)
-  unsigned seed = 1;      // the jitter's seed: the same seed gives the same layout
-  bool uniform() const { return !graded && jitter == 0; }
-  Vec on(double a, double b, std::size_t n) const {
-    if (graded && jitter > 0) throw std::invalid_argument("a layout is graded or jittered, not both");
-    return graded ? sph::graded_layout(a, b, n) : jitter > 0 ? sph::jittered_layout(a, b, n, jitter, seed)
-                                                            : sph::uniform_layout(a, b, n);
-  }
-  std::string describe() const {
-    if (graded) return "graded";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "jitter %g (seed %u)", jitter, seed);
-    if (jitter > 0) return buf;
-    return "uniform";
-  }
-};
-
-// Runs job(i) for i in [0, count) on every core (independent jobs: the blocks of sbp_build, the rows of a sweep); rethrows the
-// first error (in the order of the threads) after all threads have stopped. done(k), when
-// given, is called on the calling thread only (a progress display need not be thread-safe),
-// after each of its jobs, with k the jobs finished by all threads so far.
-inline std::size_t worker_threads() { return std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)); }
-inline void parallel_for(std::size_t count, const std::function<void(std::size_t)>& job,
-                         const std::function<void(std::size_t)>& done = {}) {
-  const std::size_t threads = worker_threads();
-  std::atomic<std::size_t> next{0}, finished{0};
-  std::atomic<bool> failed{false};
-  std::vector<std::exception_ptr> errors(threads);
-  auto work = [&](std::size_t t) {
-    for (std::size_t i; !failed && (i = next++) < count;) {
-      try {
-        job(i);
-      } catch (...) {
-        errors[t] = std::current_exception();
-        failed = true;
-      }
-      const std::size_t k = ++finished;
-      if (t == 0 && done) done(k);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& th : pool) th.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
-// ---------------------------------------------------------------------------------------
-// Stability (the scenes' and the studies' tool, beyond the paper): explicit updates are stable while Δt times the spectral radius ρ stays inside
-// the integrator's region. Two estimates of ρ for an operator's spectrum:
-// a rigorous upper bound (Gershgorin: every eigenvalue lies in a disc of radius Σ_J |c_IJ|),
-double gershgorin_bound(const sph::Operator& D);
-// and ρ itself by power iteration (a linear map A on n unknowns), with the growth over two
-// iterations so that a complex pair of dominant eigenvalues does not stall it. It approaches
-// ρ from below, slowly when the largest eigenvalues cluster: a Δt limit computed from it is a
-// slight over-estimate (docs/stability.md measures how much); keep a margin below it.
-double spectral_radius(const std::function<void(const Vec& in, Vec& out)>& A, std::size_t n,
-                       int iterations = 500);
-
-// ---------------------------------------------------------------------------------------
 // sbp — a first derivative that satisfies summation by parts (SBP) on ANY strictly increasing
 // layout, so that the bar's energy ½ Σ_I H_I (ρ v_I² + σ_I²/E) is conserved exactly by the
 // semi-discrete scheme whatever the spacing (CSPM's Eq. 10 has this property only on a uniform
@@ -349,37 +231,6 @@ inline sph::Operator sbp_dxx(const sph::Particles& P, bool insulated_right, int 
       for (std::size_t j = 0; j < 4; ++j) D2.at(g + k, g + j) -= damping / dx * t[k] * t[j] / S.H[g + k];
   }
   return D2;
-}
-
-// The first-derivative methods a scene offers by name (--method).
-inline const std::vector<std::string>& dx_names() {
-  static const std::vector<std::string> names = {"cspm", "fd", "sbp", "sbp2"};
-  return names;
-}
-// The methods that close their own ends (summation by parts on the real particles, the end
-// values imposed strongly): a scene builds them without mirrors and ignores --boundary.
-inline bool own_ends(const std::string& name) { return name == "sbp" || name == "sbp2"; }
-inline sph::Builder dx_builder(const std::string& name) {
-  if (name == "cspm") return sph::cspm_dx;  // Eq. 10
-  if (name == "fd") return fd_dx;
-  if (name == "sbp") return sbp_dx;  // summation by parts on any layout, no mirrors (see sbp)
-  if (name == "sbp2") return sbp2_dx;  // the same, exact for quadratics (see sbp2)
-  throw std::invalid_argument("unknown derivative method '" + name + "'");
-}
-
-// The second-derivative methods a scene offers by name (the rod's --method): Eq. 12 (cspm, with
-// its weight S), three-point differences (fd), and the summation-by-parts first derivative
-// applied twice (sbp, sbp2), which close their own ends and so are built by sbp_dxx from the
-// end conditions, not from a builder and mirrors.
-inline const std::vector<std::string>& dxx_names() {
-  static const std::vector<std::string> names = {"cspm", "fd", "sbp", "sbp2"};
-  return names;
-}
-inline sph::Builder dxx_builder(const std::string& name, sph::Weight S = sph::Weight::absgrad) {
-  if (name == "cspm") return [S](const sph::Particles& P) { return sph::cspm_dxx(P, S); };  // Eq. 12
-  if (name == "fd") return fd_dxx;
-  if (own_ends(name)) throw std::invalid_argument("'" + name + "' closes its own ends: build it with methods::sbp_dxx");
-  throw std::invalid_argument("unknown second-derivative method '" + name + "'");
 }
 
 }  // namespace methods

@@ -3,7 +3,7 @@
 // computing, so that a mistyped flag (--t-end 1 instead of 1e-3, --n 1e7) is refused or
 // announced in the first second instead of filling the disk or running all night:
 //
-//   ex::Output out(output);  // first: a path that cannot be written fails at once (common.hpp)
+//   ex::Output out(output);  // first: a path that cannot be written fails at once (output.hpp)
 //   const std::size_t steps = ex::step_count(t_end, dt, "--t-end / --cfl");  // refuses 0 and runaway counts
 //   const double rows = double(steps / every);
 //   // the cost (n × steps particle-steps, ~10 ns each), the CSV (rows of 4 numbers), the memory
@@ -30,6 +30,9 @@
 #include <sys/stat.h>
 #include <utility>
 #include <vector>
+
+#include "examples/operators/layout.hpp"
+#include "sph.hpp"
 
 namespace ex {
 
@@ -302,5 +305,28 @@ class Progress {
     if (last) ended_ = true;
   }
 };
+
+// For a work estimate made before any operator is built: the neighbours of the widest row
+// (sph::neighbour_operator's band width, which every operator on the layout shares) of n
+// particles placed by layout, h = h_ratio × the mean spacing, kernel K. Counted on the layout
+// itself, at up to 100001 particles: h scales with the spacing, so beyond that the count no
+// longer grows with n. Costs O(n log n) for n ≤ 100001, nothing above.
+// The same for particles already placed: counted on all of them.
+// The bytes of a banded operator of rows × width coefficients (8 B each, plus the row's first
+// index), as sph::Operator stores it.
+inline double operator_bytes(double rows, double width) { return rows * (width * 8 + 8); }
+inline std::size_t band_width(const sph::Particles& P) {
+  std::size_t width = 1;
+  for (std::size_t I = 0; I < P.size(); ++I) {
+    const auto [a, b] = P.near(P.x[I]);
+    width = std::max(width, b - a);
+  }
+  return width;
+}
+
+inline std::size_t band_width(const methods::Layout& layout, std::size_t n, double h_ratio, const sph::Kernel& K) {
+  const sph::Vec x = layout.on(0, 1, std::min<std::size_t>(n, 100001));
+  return band_width(sph::Particles(x, h_ratio * sph::mean_spacing(x), K));
+}
 
 }  // namespace ex

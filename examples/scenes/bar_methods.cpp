@@ -1,0 +1,29 @@
+// bar_methods.cpp — the bar's derivatives by the operators beyond the paper (bar.hpp): three-point
+// differences (fd) with one mirror a side, and the summation-by-parts operators sbp and sbp2,
+// which close their own ends (no mirrors) and bring their own norm H. The paper's run (cspm)
+// does not come here.
+#include "bar.hpp"
+
+#include "examples/operators/by_name.hpp"
+
+namespace bar {
+
+sph::Operator derivative_beyond(const Config& cfg, const Vec& x, Field f, Vec* norm) {
+  const double h = cfg.h_ratio * spacing(cfg);
+  const sph::Particles P(x, h, cfg.kernel);
+  if (own_ends(cfg)) {  // the operator and its norm H, from one construction
+    methods::SBP S = cfg.method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);
+    if (norm) *norm = std::move(S.H);
+    return std::move(S.D);
+  }
+  const sph::Builder D = methods::dx_builder(cfg.method);  // fd (throws for an unknown name)
+  if (norm) *norm = P.dx;  // the cells
+  if (one_operator(cfg)) return D(P);
+  using sph::Reflect;
+  return f == Field::sigma ? methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, Reflect::odd, Reflect::even)
+                           : methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, Reflect::even, Reflect::odd);
+}
+
+const std::vector<std::string>& method_names() { return methods::dx_names(); }
+
+}  // namespace bar

@@ -1,0 +1,24 @@
+// rod_methods.cpp — the rod's T_,xx by the operators beyond the paper (rod.hpp): three-point
+// differences (fd) and the summation-by-parts first derivative applied twice (sbp, sbp2), which
+// close their own ends. The paper's run (cspm) does not come here.
+#include "rod.hpp"
+
+#include "examples/operators/by_name.hpp"
+
+namespace rod {
+
+sph::Operator second_derivative_beyond(const Config& cfg, const Vec& x) {
+  const bool insulated = cfg.ends == Case::insulated;
+  const double h = cfg.h_ratio * spacing(cfg);
+  if (methods::own_ends(cfg.method))
+    return methods::sbp_dxx(sph::Particles(x, h, cfg.kernel), insulated, cfg.method == "sbp2" ? 2 : 1);
+  const sph::Builder D2 = methods::dxx_builder(cfg.method, cfg.weight);  // throws for an unknown name
+  // Three-point differences have no one-sided slope closure, so their insulated end is the
+  // mirror with either boundary.
+  return methods::with_mirrors(cfg.method, D2, x, h, cfg.kernel, sph::Reflect::odd,
+                               insulated ? sph::Reflect::even : sph::Reflect::odd);
+}
+
+const std::vector<std::string>& method_names() { return methods::dxx_names(); }
+
+}  // namespace rod
