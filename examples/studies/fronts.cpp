@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
+#include "examples/studies/layout_list.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
 #include "examples/support/parallel.hpp"

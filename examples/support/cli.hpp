@@ -105,14 +105,6 @@ struct EstimateFlags {
   }
 };
 
-// (tradeoff, fronts: --layouts)
-// A layout of --layouts by its name: uniform, graded, or jitterJ with 0 < J < 0.5.
-struct NamedLayout {
-  std::string name;
-  methods::Layout layout;
-};
-std::vector<NamedLayout> layouts(const Cli& cli, const std::string& list, unsigned seed);
-
 // Whether argv names the flag (as `--flag value` or `--flag=value`): a program whose flags
 // depend on each other (a mode, --quick) checks what was given.
 bool given(int argc, char** argv, const std::string& flag);
