@@ -80,6 +80,46 @@ const Field fields[] = {
     {"exp", "e^x", "e^x", [](double x) { return std::exp(x); }, [](double x) { return std::exp(x); }},
 };
 
+
+// The work, estimated before any operator is built: every operator has the band width W of the
+// widest row (neighbours ≈ 2·support·h/Δx + 1), 8 B a coefficient; MSPH holds four of them at
+// once (its two operators, returned as a pair), the most of any estimate. The kernel sums are
+// about 16 N (W + 20) for the four estimates and their applications, plus SBP's banded solve and
+// flux sums, 2 N b² with b = W/2 the neighbours on one side.
+void estimate(const sph::Particles& P, std::size_t K, const std::string& output) {
+  const double W = double(ex::band_width(P)), b = W / 2, rows = double(P.size()), Nv = double(P.size() + 2 * K);
+  const double sums = 16 * rows * (W + 20) + 2 * rows * b * b + (K > 0 ? 4 * Nv * (W + 20) : 0);
+  const double memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
+  ex::Work(sums, rows, K > 0 ? 8 : 7, memory)
+      .counted_in("kernel sums").ns_each(5).no_progress_flag()
+      .check("fig2_first_derivative", output);
+}
+
+// MSPH needs two neighbours at every particle (h/Δx > 1 on a uniform layout), SBP a connected
+// neighbour graph; below that a column is nan, and the run says so instead of failing the other
+// estimates.
+sph::Vec or_nan(const char* column, const sph::Vec& u, const std::function<sph::Operator()>& build) {
+  try {
+    return build().apply(u);
+  } catch (const std::invalid_argument& e) {
+    const std::string why = e.what(), flag = why.find("larger h") != std::string::npos ? " (h is set by --h-ratio)" : "";
+    std::fprintf(stderr, "fig2_first_derivative: note: column %s is nan: %s%s\n", column, why.c_str(), flag.c_str());
+    return sph::Vec(u.size(), NAN);
+  }
+}
+
+// sbp2 (exact for quadratics) needs three neighbours on each side: below that it is built at its
+// own h (methods::sbp2_h_ratio) into h2, and its row in the table says so.
+sph::Vec sbp2_or_wider(const sph::Particles& P, const sph::Vec& u, double& h2) {
+  h2 = P.h;
+  try {
+    return methods::sbp2_dx(P).apply(u);
+  } catch (const std::invalid_argument&) {
+    h2 = std::max(P.h, methods::sbp2_h_ratio(P.K) * sph::mean_spacing(P.x));
+    return or_nan("sbp2", u, [&] { return methods::sbp2_dx(sph::Particles(P.x, h2, P.K)); });
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,50 +163,18 @@ int main(int argc, char** argv) {
     const double h = h_ratio * sph::mean_spacing(x);
     const sph::Particles P(x, h, kernel);
 
-    // The work, estimated before any operator is built: every operator has the band width W of
-    // the widest row (neighbours ≈ 2·support·h/Δx + 1), 8 B a coefficient; MSPH holds four of them
-    // at once (its two operators, returned as a pair), the most of any estimate. The kernel sums
-    // are about 16 N (W + 20) for the four estimates and their applications, plus SBP's banded
-    // solve and flux sums, 2 N b² with b = W/2 the neighbours on one side.
     const std::size_t K = std::size_t(virtual_k);
-    {
-      const double W = double(ex::band_width(P)), b = W / 2, rows = double(N), Nv = double(N + 2 * K);
-      const double sums = 16 * rows * (W + 20) + 2 * rows * b * b + (K > 0 ? 4 * Nv * (W + 20) : 0);
-      const double memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
-      ex::Work(sums, rows, K > 0 ? 8 : 7, memory)
-          .counted_in("kernel sums").ns_each(5).no_progress_flag()
-          .check("fig2_first_derivative", output);
-    }
+    estimate(P, K, output);
     sph::Vec u(N);
     for (std::size_t I = 0; I < N; ++I) u[I] = f.u(x[I]);
 
     // 3. The estimates at the particles, each an operator applied to u.
     const sph::Vec d_sph = sph::sph_dx(P).apply(u);    // Eq. 6
     const sph::Vec d_cspm = sph::cspm_dx(P).apply(u);  // Eq. 10
-    // MSPH needs two neighbours at every particle (h/Δx > 1 on a uniform layout), SBP a
-    // connected neighbour graph; below that a column is nan, and the run says so instead of
-    // failing the other estimates.
-    const auto or_nan = [&](const char* column, const std::function<sph::Operator()>& build) {
-      try {
-        return build().apply(u);
-      } catch (const std::invalid_argument& e) {
-        const std::string why = e.what(), flag = why.find("larger h") != std::string::npos ? " (h is set by --h-ratio)" : "";
-        std::fprintf(stderr, "fig2_first_derivative: note: column %s is nan: %s%s\n", column, why.c_str(), flag.c_str());
-        return sph::Vec(N, NAN);
-      }
-    };
-    const sph::Vec d_msph = or_nan("msph", [&] { return sph::msph_dx_dxx(P).first; });  // reference [3]
-    const sph::Vec d_sbp = or_nan("sbp", [&] { return methods::sbp_dx(P); });            // methods.hpp
-    // sbp2 (exact for quadratics) needs three neighbours on each side: below that it is built at
-    // its own h (methods::sbp2_h_ratio), and its row in the table says so.
-    double h2 = h;
-    sph::Vec d_sbp2;
-    try {
-      d_sbp2 = methods::sbp2_dx(P).apply(u);
-    } catch (const std::invalid_argument&) {
-      h2 = std::max(h, methods::sbp2_h_ratio(kernel) * sph::mean_spacing(x));
-      d_sbp2 = or_nan("sbp2", [&] { return methods::sbp2_dx(sph::Particles(x, h2, kernel)); });
-    }
+    const sph::Vec d_msph = or_nan("msph", u, [&] { return sph::msph_dx_dxx(P).first; });  // reference [3]
+    const sph::Vec d_sbp = or_nan("sbp", u, [&] { return methods::sbp_dx(P); });            // operators/sbp.hpp
+    double h2;  // sbp2's h
+    const sph::Vec d_sbp2 = sbp2_or_wider(P, u, h2);
 
     // 4. The paper's virtual points: K more particles beyond each end, continuing the end
     //    spacing. Their u comes from the formula, which is possible only because u is known

@@ -88,6 +88,46 @@ const Field fields[] = {
     {"exp", "e^x", "e^x", [](double x) { return std::exp(x); }, [](double x) { return std::exp(x); }},
 };
 
+
+// The work, estimated before any operator is built: every operator has the band width W of the
+// widest row (neighbours ≈ 2·support·h/Δx + 1), 8 B a coefficient; MSPH holds four of them at
+// once (its two operators, returned as a pair), the most of any estimate. The kernel sums are
+// about 16 N (W + 20) for the three estimates and their applications.
+void estimate(const sph::Particles& P, std::size_t K, const std::string& output) {
+  const double W = double(ex::band_width(P)), rows = double(P.size()), Nv = double(P.size() + 2 * K);
+  const double sums = 16 * rows * (W + 20) + (K > 0 ? 6 * Nv * (W + 20) : 0);
+  const double memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
+  ex::Work(sums, rows, K > 0 ? 6 : 5, memory)
+      .counted_in("kernel sums").ns_each(5).no_progress_flag()
+      .check("fig3_second_derivative", output);
+}
+
+// MSPH needs two neighbours at every particle (h/Δx > 1 on a uniform layout); below that its
+// column is nan, and the run says so instead of failing the other estimates.
+sph::Vec msph_or_nan(const sph::Particles& P, const sph::Vec& u) {
+  try {
+    return sph::msph_dx_dxx(P).second.apply(u);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "fig3_second_derivative: note: column msph is nan: %s\n", e.what());
+    return sph::Vec(P.size(), NAN);
+  }
+}
+
+// The value CSPM gives at the two ends (the paper's zero with absgrad), and with virtual points.
+// The artifact is a zero where the exact value is not: measured against the exact ends.
+void ends(std::FILE* r, const sph::Vec& d_cspm, const sph::Vec& exact, std::size_t K, const sph::Vec& d_virtual) {
+  const double c0 = d_cspm.front(), c1 = d_cspm.back(), e0 = exact.front(), e1 = exact.back();
+  const double end_scale = std::max(std::abs(e0), std::abs(e1));
+  const bool zero = end_scale > 0 && std::max(std::abs(c0), std::abs(c1)) <= 1e-9 * end_scale;
+  std::fprintf(r, "CSPM at the ends: %.3g and %.3g (exact %.6g and %.6g)%s\n", c0, c1, e0, e1,
+               zero ? ": 0 to round-off, Eq. 12 with |dw/dx| cancels on a one-sided end; "
+                      "remedies: column msph, or --virtual K"
+                    : "");
+  if (K > 0)
+    std::fprintf(r, "CSPM with %zu virtual points per end, at the ends: %.6g and %.6g\n", K, d_virtual.front(),
+                 d_virtual.back());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,19 +173,8 @@ int main(int argc, char** argv) {
     const double h = h_ratio * sph::mean_spacing(x);
     const sph::Particles P(x, h, kernel);
 
-    // The work, estimated before any operator is built: every operator has the band width W of
-    // the widest row (neighbours ≈ 2·support·h/Δx + 1), 8 B a coefficient; MSPH holds four of them
-    // at once (its two operators, returned as a pair), the most of any estimate. The kernel sums
-    // are about 16 N (W + 20) for the three estimates and their applications.
     const std::size_t K = std::size_t(virtual_k);
-    {
-      const double W = double(ex::band_width(P)), rows = double(N), Nv = double(N + 2 * K);
-      const double sums = 16 * rows * (W + 20) + (K > 0 ? 6 * Nv * (W + 20) : 0);
-      const double memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
-      ex::Work(sums, rows, K > 0 ? 6 : 5, memory)
-          .counted_in("kernel sums").ns_each(5).no_progress_flag()
-          .check("fig3_second_derivative", output);
-    }
+    estimate(P, K, output);
     const sph::Weight S = weight == "kernel" ? sph::Weight::kernel : sph::Weight::absgrad;
     sph::Vec u(N);
     for (std::size_t I = 0; I < N; ++I) u[I] = f.u(x[I]);
@@ -153,15 +182,7 @@ int main(int argc, char** argv) {
     // 3. The three estimates at the particles, each the library's operator applied to u.
     const sph::Vec d_sph = sph::sph_dxx(P).apply(u);        // Eq. 11
     const sph::Vec d_cspm = sph::cspm_dxx(P, S).apply(u);   // Eq. 12 (with Eq. 10)
-    // MSPH needs two neighbours at every particle (h/Δx > 1 on a uniform layout); below that its
-    // column is nan, and the run says so instead of failing the other estimates.
-    sph::Vec d_msph;
-    try {
-      d_msph = sph::msph_dx_dxx(P).second.apply(u);  // reference [3]
-    } catch (const std::invalid_argument& e) {
-      d_msph.assign(N, NAN);
-      std::fprintf(stderr, "fig3_second_derivative: note: column msph is nan: %s\n", e.what());
-    }
+    const sph::Vec d_msph = msph_or_nan(P, u);              // reference [3]
 
     // 4. The paper's virtual points: K more particles beyond each end, continuing the end
     //    spacing. Their u comes from the formula, which is possible only because u is known
@@ -171,7 +192,7 @@ int main(int argc, char** argv) {
       d_virtual = ex::at_virtual(x, h, kernel, K, f.u, [S](const sph::Particles& Pv) { return sph::cspm_dxx(Pv, S); });
 
     // 5. Write one row per particle; print how far each estimate is from the exact u_xx, then
-    //    the value CSPM gives at the two ends (the paper's zero with absgrad).
+    //    what CSPM gives at the two ends.
     sph::Vec exact(N);
     for (std::size_t I = 0; I < N; ++I) exact[I] = f.u_xx(x[I]);
     std::vector<ex::Estimate> columns = {
@@ -182,17 +203,7 @@ int main(int argc, char** argv) {
                  f.u_text, f.name, N, h_ratio, kernel.name, layout.describe().c_str(), weight == "kernel" ? "w" : "|dw/dx|");
     std::fprintf(r, "; largest |error| against u_xx = %s\n", f.u_xx_text);
     const std::string path = ex::write_at_particles(out, x, exact, columns);
-    // The artifact is a zero where the exact value is not: measured against the exact ends.
-    const double c0 = d_cspm.front(), c1 = d_cspm.back(), e0 = exact.front(), e1 = exact.back();
-    const double end_scale = std::max(std::abs(e0), std::abs(e1));
-    const bool zero = end_scale > 0 && std::max(std::abs(c0), std::abs(c1)) <= 1e-9 * end_scale;
-    std::fprintf(r, "CSPM at the ends: %.3g and %.3g (exact %.6g and %.6g)%s\n", c0, c1, e0, e1,
-                 zero ? ": 0 to round-off, Eq. 12 with |dw/dx| cancels on a one-sided end; "
-                        "remedies: column msph, or --virtual K"
-                      : "");
-    if (K > 0)
-      std::fprintf(r, "CSPM with %zu virtual points per end, at the ends: %.6g and %.6g\n", K, d_virtual.front(),
-                   d_virtual.back());
+    ends(r, d_cspm, exact, K, d_virtual);
     if (path != "-") std::printf("wrote %s\n", path.c_str());
   });
 }

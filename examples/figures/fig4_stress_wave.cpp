@@ -3,7 +3,8 @@
 // CSPM against the modal superposition the paper took from SAP2000 (rebuilt here in closed
 // form, 100 undamped fixed–free modes) and the exact solution by the method of images.
 // Equations: Eq. 13 (v̇ = σ_,x/ρ, σ̇ = E v_,x), Eq. 10 for both derivatives, Eq. 14–15 (data,
-// Δt = 0.3 Δx/c); the scene itself (exact solutions, the assembled system) is examples/scenes/bar.hpp.
+// Δt = 0.3 Δx/c); the scene itself (exact solutions, the assembled system) is
+// examples/scenes/bar.hpp. The same run in one plain file: examples/figures/fig4_plain.cpp.
 //
 // What to look at: at mid-bar the pulse passes as −1 GPa at t = 0.5 L/c (9.3 µs), comes back
 // from the fixed end with the SAME sign at 1.5 L/c, returns from the free end as +1 GPa
@@ -12,16 +13,11 @@
 // has Gibbs wiggles at the fronts only. In --field, the stress doubles (−2 GPa) where the
 // incident and reflected waves overlap at the fixed end (t ≈ 21.3 µs) and cancels at the free
 // end while v doubles there (t ≈ 39.9 µs).
-// Try --boundary paper (the paper's one-sided ends): it grows without bound for h/dx > 1 and
-// the program stops with exit status 3; so does --integrator euler, for any Δt. Off the
-// lattice (--jitter J --seed S) Eq. 10 loses summation by parts and grows too (docs/findings.md,
-// finding 6); --method sbp, an operator that keeps it on any layout, stays bounded, and --method
-// fd is the three-point baseline. --method sbp2 keeps it too and is exact for quadratics (it needs
-// three neighbours on each side: --h-ratio 2.5). The paper's pulse is a step, on which every
-// method converges at order ½ or below; --pulse smooth (p0 sin²(πt/T), the same length and peak)
-// shows each method's order (docs/findings.md, finding 8). A --cfl above the predicted limit (Δt·ω_max ≤ 2; the cheap
-// Gershgorin bound first, power iteration only above it) and --integrator euler are warned
-// about on standard error before the run; a run estimated above ~10 s is announced.
+// Beyond the paper (docs/programs.md has every flag): --boundary paper (the paper's one-sided
+// ends) and --integrator euler grow and stop with exit status 3; off the lattice (--jitter J)
+// Eq. 10 loses summation by parts, --method sbp or sbp2 keep it (docs/findings.md, findings 6, 8);
+// --pulse smooth shows each method's order; --method riemann removes the ringing (finding 9).
+// A --cfl above the predicted limit is warned about before the run, a run above ~10 s announced.
 //
 // Build and run:   make && ./examples/fig4_stress_wave
 // Sample runs:     ./examples/fig4_stress_wave --every 10 --field out/fig4_field.csv
@@ -36,218 +32,248 @@
 //                  --field-every K, every K-th step instead: one block of n rows per snapshot)
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "examples/scenes/bar.hpp"
 #include "examples/support/cli.hpp"
-#include "examples/support/output.hpp"
 #include "examples/support/estimate.hpp"
+#include "examples/support/output.hpp"
 #include "sph.hpp"
+
+namespace {
+
+// The run as the flags ask for it: the scene's parameters (bar::Config, the paper's by default)
+// and what to write.
+struct Options {
+  bar::Config cfg;
+  long n = long(cfg.n), modes = cfg.modes, every = 1, field_every = 0;
+  std::string integrator = "leapfrog", boundary = "ghost", method = "cspm", pulse = "square";
+  std::string variables = "characteristic", field, output = "out/fig4_stress_wave.csv";
+  bool progress = false;
+  ex::EstimateFlags est;  // --kernel, --graded, --jitter, --seed
+};
+
+ex::Cli command_line(Options& o) {
+  bar::Config& cfg = o.cfg;
+  ex::Cli cli("fig4_stress_wave",
+              "Fig. 4: stress wave in an elastic bar (Eq. 13, Eq. 10), CSPM vs modal sum vs exact.\n"
+              "Usage: fig4_stress_wave [options]");
+  cli.integer("--n", o.n, 3, 1000000000000, "particles on [0, L], both ends included (refused when it would not fit in memory)");
+  cli.real("--h-ratio", cfg.h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
+  cli.real("--cfl", cfg.cfl, 0, 100, "c * dt / dx", true);
+  cli.real("--t-end", cfg.t_end, 0, 1, "end of the run [s]", true);
+  cli.real("--probe", cfg.probe, 0, cfg.L, "where the stress history is taken [m]");
+  cli.choice("--pulse", o.pulse, {"square", "smooth"},
+             "p(t) on 0 <= t < T: square = p0 (the paper's), smooth = p0 sin^2(pi t/T) (shows each method's order)");
+  cli.choice("--integrator", o.integrator, {"euler", "symplectic", "leapfrog"},
+             "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
+  cli.choice("--boundary", o.boundary, {"paper", "ghost"},
+             "ends: one-sided sums (paper) or mirror particles (sbp and sbp2 close their ends themselves and ignore this)");
+  std::vector<std::string> methods = bar::method_names();
+  methods.push_back("riemann");
+  cli.choice("--method", o.method, methods,
+             "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, "
+             "sbp2 = the same exact for quadratics (needs --h-ratio 2.5 or so), riemann = the exact acoustic Riemann "
+             "flux between neighbours on a limited reconstruction (its own one-pass MUSCL-Hancock step; no ringing)");
+  cli.choice("--limiter", cfg.limiter, {"minmod", "vanleer", "mc", "superbee", "none"},
+             "riemann: the slope limiter of its reconstruction (none: first order)");
+  cli.choice("--variables", o.variables, {"characteristic", "primitive"},
+             "riemann: limit sigma -+ rho c v (characteristic) or sigma and v apart (primitive: the wrong ones, to compare)");
+  cli.real("--viscosity", cfg.viscosity, 0, 100,
+           "alpha of an artificial viscosity nu = alpha h c / 6 on approaching pairs (0: none, the scheme bit for bit)");
+  o.est.add(cli);
+  cli.integer("--modes", o.modes, 0, 1000000, "fixed-free modes in the modal reference (0: none)");
+  cli.integer("--every", o.every, 1, 1000000000, "write every K-th step");
+  cli.text("--field", o.field, "FILE", "also write the whole bar at several times to FILE");
+  cli.integer("--field-every", o.field_every, 0, 1000000000,
+              "with --field: the whole bar every K-th step instead of at the default times (an animation)");
+  cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+  cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
+  return cli;
+}
+
+// The flags into the scene's Config; refuses the combinations that do not apply.
+void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
+  bar::Config& cfg = o.cfg;
+  cfg.n = std::size_t(o.n);
+  cfg.modes = int(o.modes);
+  cfg.pulse = o.pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
+  cfg.integrator = o.integrator == "euler"        ? sph::Integrator::euler
+                   : o.integrator == "symplectic" ? sph::Integrator::symplectic
+                                                  : sph::Integrator::leapfrog;
+  cfg.boundary = o.boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
+  cfg.method = o.method;
+  cfg.kernel = o.est.K();
+  cfg.layout = o.est.layout(cli);
+  cfg.primitive = o.variables == "primitive";
+  for (const char* flag : {"--limiter", "--variables"})
+    if (ex::given(argc, argv, flag) && o.method != "riemann")
+      cli.error(std::string(flag) + " is riemann's reconstruction: add --method riemann (or drop " + flag + ")");
+  if (o.method == "riemann")
+    for (const char* flag : {"--integrator", "--boundary"})
+      if (ex::given(argc, argv, flag))
+        cli.error(std::string(flag) + " does not apply to --method riemann (its own one-pass MUSCL-Hancock steps, "
+                  "its ends closed by their Riemann states): drop it");
+  if (o.method == "riemann") o.integrator = "muscl-hancock";
+  if (o.field_every > 0 && o.field.empty()) cli.error("--field-every needs --field FILE");
+  if (!o.field.empty() && o.field_every == 0)  // t = T/2 + k·L/(2c): the pulse whole, at mid-bar or overlapping an end
+    for (double t = cfg.t_pulse / 2; t <= cfg.t_end; t += cfg.L / bar::wave_speed(cfg) / 2) cfg.snapshots.push_back(t);
+}
+
+// The work, estimated before it starts (examples/support/estimate.hpp): refused when it cannot
+// fit, announced when long. With --field-every, the snapshots' times are set here.
+std::size_t estimate(Options& o, const ex::Cli& cli) {
+  bar::Config& cfg = o.cfg;
+  const std::size_t steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--t-end / --cfl");
+  if (o.field_every > 0) {
+    if (double(steps) / double(o.field_every) > 1e6)
+      cli.error("--field-every " + std::to_string(o.field_every) + " asks for more than 10^6 snapshots; take a larger K");
+    for (std::size_t k = 0; k <= steps; k += std::size_t(o.field_every))
+      cfg.snapshots.push_back(double(k) * bar::time_step(cfg));
+  }
+  const double N = double(cfg.n), levels = double(steps) + 1, snaps = double(cfg.snapshots.size());
+  // The march, plus the modal reference at every level: about 25 ns a mode (square pulse; the
+  // smooth one's closed form about 45), i.e. 3 or 5 of the estimate's 10-ns units.
+  // (riemann: one pass of two limited slopes and a face per particle, about 3 units a
+  // particle-step: make bench's riemann table)
+  const double cost = (cfg.method == "riemann" ? 3 : 1) * N * double(steps) +
+                      (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
+  // memory: positions, state, one operator being built; the history; the snapshots
+  const double memory = N * 120 + levels * 32 + snaps * N * 16;
+  // the history of 4 columns, and the field's snapshots of 6 on the field's own file system
+  ex::Work(cost, levels / double(o.every), 4, memory).also_writing(o.field, snaps * N, 6).check("fig4_stress_wave", o.output);
+  return steps;
+}
+
+// Warns when the requested step exceeds the predicted limit: Δt·ω_max ≤ 2 for symplectic Euler
+// and leapfrog. The Gershgorin bound on ω_max costs nothing and never over-estimates the limit;
+// only a --cfl above it pays for the power iteration that finds the limit itself. Forward Euler
+// has no stable step on a wave.
+void warn_about_step(const bar::System& S, const Options& o) {
+  const bar::Config& cfg = S.cfg;
+  if (bar::is_riemann(cfg)) {
+    // The one-pass step upwinds each characteristic variable: a cell may pass on at most what
+    // it holds, c·Δt ≤ H_I, in every reconstructed cell (on equal cells that is the bound under
+    // which the limiters make no new extrema; the two end cells take their outflow implicitly
+    // and have none). Measured: bounded up to about 1.1 on jitter 0.3, growth at 1.4.
+    const double smallest = bar::riemann_smallest_cell(S);
+    if (cfg.cfl > smallest * (1 + 1e-12))  // both in spacings
+      std::fprintf(stderr, "fig4_stress_wave: warning: c*dt = %.3g of the smallest cell (%.3g dx): above 1 the "
+                   "upwind step passes on more than a cell holds; expect new extrema or growth (--cfl %.3g or "
+                   "less keeps it)\n", cfg.cfl / smallest, smallest, smallest);
+  } else if (cfg.integrator == sph::Integrator::euler) {
+    std::fprintf(stderr, "fig4_stress_wave: warning: forward Euler grows on an undamped wave for every dt (its "
+                         "stability region misses the imaginary axis), so --cfl %g will too; use --integrator "
+                         "symplectic or leapfrog\n", cfg.cfl);
+  } else if (cfg.cfl > bar::safe_cfl(S)) {
+    if (const double limit = bar::stable_cfl(S); cfg.cfl > limit)
+      std::fprintf(stderr, "fig4_stress_wave: warning: --cfl %g exceeds the predicted stability limit c*dt/dx = %.6g "
+                           "of %s at h/dx = %g (dt*omega_max <= 2, omega_max the spectral radius of the assembled "
+                           "operator); expect growth\n", cfg.cfl, limit, o.integrator.c_str(), cfg.h_ratio);
+  }
+}
+
+// A run that grew: said, and the program stops with status 3 before any file is written.
+void stop_if_grown(const bar::Result& R, const bar::Config& cfg) {
+  if (!R.blew_up) return;
+  std::fprintf(stderr, "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): %s.\nLikely cause: %s\n",
+               R.blowup_step, R.blowup_time * 1e6,
+               R.energy_grew ? "the energy passed twice the work done on the bar (the energy ledger)"
+                             : ("|sigma| above " + ex::fmt(cfg.blowup * std::abs(cfg.p0) * 1e-9, 6) +
+                                " GPa, not finite, or (forward Euler) the energy 1.5 times its value after the pulse").c_str(),
+               bar::blowup_cause(cfg).c_str());
+  throw ex::Exit{3};
+}
+
+// The history at the probe, every K-th step (the last step always), and the field.
+void write(ex::Output& out, ex::Output* field, const bar::Result& R, const Options& o) {
+  const bar::Config& cfg = o.cfg;
+  out.line("t_us,sigma_" + o.method + "_GPa,sigma_modal_GPa,sigma_exact_GPa");
+  for (std::size_t k = 0; k < R.t.size(); ++k)
+    if (k % std::size_t(o.every) == 0 || k + 1 == R.t.size())
+      out.row({R.t[k] * 1e6, R.sigma[k] * 1e-9, cfg.modes > 0 ? R.sigma_modal[k] * 1e-9 : NAN, R.sigma_exact[k] * 1e-9});
+  if (!field) return;
+  field->line("t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact");
+  for (const bar::Snapshot& s : R.snapshots)
+    for (std::size_t I = 0; I < R.x.size(); ++I)
+      field->row({s.t * 1e6, R.x[I], s.sigma[I] * 1e-9, s.v[I], bar::sigma_images(cfg, R.x[I], s.t) * 1e-9,
+                  bar::v_images(cfg, R.x[I], s.t)});
+}
+
+// The error at the probe against the method of images, over every step, and the energy ledger.
+void summary(std::FILE* r, const bar::Result& R, const Options& o) {
+  const bar::Config& cfg = o.cfg;
+  const std::string& method = o.method;
+  std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx, %s kernel, c*dt/dx = %g "
+               "(dt = %.4g ns), %s, %s ends, %s\n", cfg.probe, o.pulse.c_str(), cfg.n, cfg.layout.describe().c_str(),
+               cfg.h_ratio, cfg.kernel.name, cfg.cfl, R.dt * 1e9, o.integrator.c_str(),
+               bar::own_ends(cfg) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : o.boundary.c_str(),
+               (method + (method == "riemann" ? " (" + cfg.limiter + ")" : "") +
+                (method == "riemann" && cfg.primitive ? ", primitive variables" : "") +
+                (cfg.viscosity > 0 ? ", viscosity alpha = " + ex::fmt(cfg.viscosity, 6) : "")).c_str());
+  std::fprintf(r, "  %zu steps to t = %.4g us (%.2f transits L/c)\n", R.steps, R.t.back() * 1e6,
+               R.t.back() / (cfg.L / bar::wave_speed(cfg)));
+  std::fprintf(r, "  relative L1 error at the probe against the method of images (all steps):\n");
+  std::fprintf(r, "    %-8s %.4f\n", method.c_str(), R.l1);
+  if (cfg.modes > 0) std::fprintf(r, "    modal    %.4f  (%d modes)\n", R.l1_modal, cfg.modes);
+  std::fprintf(r, "  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
+               "at the fixed end)\n", R.max_probe * 1e-9, std::abs(cfg.p0) * 1e-9, R.max_bar * 1e-9,
+               2 * std::abs(cfg.p0) * 1e-9);
+  // cspm off the lattice is not summation by parts: it may grow too slowly for the run to stop
+  // (finding 6: 3e-2 to 8e-2 per transit at jitter 0.1). Said, not silent.
+  if (method == "cspm" && !cfg.layout.uniform())
+    std::fprintf(r, "  note: cspm on this layout (%s) is not summation by parts: it may grow more slowly than this run "
+                 "shows; ./examples/stability --map --n %zu --h-ratios %g --jitter %g --seeds %u gives its growth rate "
+                 "(column %s), --method sbp does not grow\n",
+                 cfg.layout.describe().c_str(), std::min<std::size_t>(cfg.n, bar::max_exact_n), cfg.h_ratio,
+                 cfg.layout.jitter, cfg.layout.seed, cfg.layout.graded ? "graded" : ("j=" + ex::fmt(cfg.layout.jitter, 6)).c_str());
+  if (R.ledger) {  // the energy per unit area of the bar's section [J/m^2] (bar::run, finding 9)
+    const double scale = std::max({std::abs(R.work), R.energy_start, R.energy_end});
+    std::fprintf(r, "  energy [J/m^2]: %.6g at the start, %.6g at the end; work through the ends %.6g; dissipated "
+                 "(work - change) %.6g = %.3g of the work%s\n", R.energy_start, R.energy_end, R.work, R.dissipated,
+                 scale > 0 ? R.dissipated / scale : 0.0,
+                 R.least_step < INFINITY ? (", least in one step " + ex::fmt(R.least_step / scale, 3) + " of it").c_str() : "");
+  } else {
+    std::fprintf(r, "  energy ledger: leapfrog and riemann only (%s keeps no modified energy)\n", o.integrator.c_str());
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   return ex::run("fig4_stress_wave", [&] {
-    // 1. Parameters (the defaults are the paper's; E, ρ, L and the pulse are in bar::Config).
-    bar::Config cfg;
-    long n = long(cfg.n);                   // particles on [0, L], both ends included
-    double h_ratio = cfg.h_ratio;           // smoothing length h/Δx [-]
-    double cfl = cfg.cfl;                   // c·Δt/Δx [-]
-    double t_end = cfg.t_end;               // end of the run [s] (150 µs ≈ 8 transits L/c)
-    double probe = cfg.probe;               // where the history is taken [m]
-    long modes = cfg.modes;                 // fixed–free modes in the modal reference
-    long every = 1;                         // write every K-th step
-    std::string integrator = "leapfrog", boundary = "ghost", method = "cspm", pulse = "square", limiter = cfg.limiter;
-    double viscosity = 0;
-    std::string field, output = "out/fig4_stress_wave.csv";
-    ex::Cli cli("fig4_stress_wave",
-                "Fig. 4: stress wave in an elastic bar (Eq. 13, Eq. 10), CSPM vs modal sum vs exact.\n"
-                "Usage: fig4_stress_wave [options]");
-    cli.integer("--n", n, 3, 1000000000000, "particles on [0, L], both ends included (refused when it would not fit in memory)");
-    cli.real("--h-ratio", h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
-    cli.real("--cfl", cfl, 0, 100, "c * dt / dx", true);
-    cli.real("--t-end", t_end, 0, 1, "end of the run [s]", true);
-    cli.real("--probe", probe, 0, cfg.L, "where the stress history is taken [m]");
-    cli.choice("--pulse", pulse, {"square", "smooth"},
-               "p(t) on 0 <= t < T: square = p0 (the paper's), smooth = p0 sin^2(pi t/T) (shows each method's order)");
-    cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog"},
-               "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
-    cli.choice("--boundary", boundary, {"paper", "ghost"},
-               "ends: one-sided sums (paper) or mirror particles (sbp and sbp2 close their ends themselves and ignore this)");
-    std::vector<std::string> method_names = bar::method_names();
-    method_names.push_back("riemann");
-    cli.choice("--method", method, method_names,
-               "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, "
-               "sbp2 = the same exact for quadratics (needs --h-ratio 2.5 or so), riemann = the exact acoustic Riemann "
-               "flux between neighbours on a limited reconstruction (its own one-pass MUSCL-Hancock step; no ringing)");
-    cli.choice("--limiter", limiter, {"minmod", "vanleer", "mc", "superbee", "none"},
-               "riemann: the slope limiter of its reconstruction (none: first order)");
-    std::string variables = "characteristic";
-    cli.choice("--variables", variables, {"characteristic", "primitive"},
-               "riemann: limit sigma -+ rho c v (characteristic) or sigma and v apart (primitive: the wrong ones, to compare)");
-    cli.real("--viscosity", viscosity, 0, 100,
-             "alpha of an artificial viscosity nu = alpha h c / 6 on approaching pairs (0: none, the scheme bit for bit)");
-    ex::EstimateFlags est;
-    est.add(cli);
-    cli.integer("--modes", modes, 0, 1000000, "fixed-free modes in the modal reference (0: none)");
-    cli.integer("--every", every, 1, 1000000000, "write every K-th step");
-    cli.text("--field", field, "FILE", "also write the whole bar at several times to FILE");
-    long field_every = 0;
-    cli.integer("--field-every", field_every, 0, 1000000000,
-                "with --field: the whole bar every K-th step instead of at the default times (an animation)");
-    bool progress = false;
-    cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
-    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
+    // 1. Parameters: the paper's (bar::Config) unless a flag says otherwise.
+    Options o;
+    ex::Cli cli = command_line(o);
     cli.parse(argc, argv);
-
-    cfg.n = std::size_t(n);
-    cfg.h_ratio = h_ratio;
-    cfg.cfl = cfl;
-    cfg.t_end = t_end;
-    cfg.probe = probe;
-    cfg.modes = int(modes);
-    cfg.pulse = pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
-    cfg.integrator = integrator == "euler"        ? sph::Integrator::euler
-                     : integrator == "symplectic" ? sph::Integrator::symplectic
-                                                  : sph::Integrator::leapfrog;
-    cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
-    cfg.method = method;
-    cfg.kernel = est.K();
-    cfg.layout = est.layout(cli);
-    cfg.limiter = limiter;
-    cfg.viscosity = viscosity;
-    cfg.primitive = variables == "primitive";
-    for (const char* flag : {"--limiter", "--variables"})
-      if (ex::given(argc, argv, flag) && method != "riemann")
-        cli.error(std::string(flag) + " is riemann's reconstruction: add --method riemann (or drop " + flag + ")");
-    if (method == "riemann")
-      for (const char* flag : {"--integrator", "--boundary"})
-        if (ex::given(argc, argv, flag))
-          cli.error(std::string(flag) + " does not apply to --method riemann (its own one-pass MUSCL-Hancock steps, "
-                    "its ends closed by their Riemann states): drop it");
-    if (method == "riemann") integrator = "muscl-hancock";
-    const double c = bar::wave_speed(cfg), transit = cfg.L / c;
-    if (field_every > 0 && field.empty()) cli.error("--field-every needs --field FILE");
-    if (!field.empty() && field_every == 0)  // t = T/2 + k·L/(2c): the pulse whole, at mid-bar or overlapping an end
-      for (double t = cfg.t_pulse / 2; t <= cfg.t_end; t += transit / 2) cfg.snapshots.push_back(t);
+    configure(o, cli, argc, argv);
 
     // 2. The outputs, opened now so that a path that cannot be written fails before the work
     //    (two spellings of one file are refused by ex::Output), and the work, estimated first.
-    ex::Output out(output);
-    std::unique_ptr<ex::Output> f;  // the field file, committed only once the history is in place
-    if (!field.empty()) f = std::make_unique<ex::Output>(field, "--field");
-    // Standard output stays pure CSV: the summary goes to standard error when either output is
-    // standard output, by file identity (ex::Output decides: "-", or a path that names it).
-    std::FILE* r = (out.is_stdout() || (f && f->is_stdout())) ? stderr : stdout;
-    const std::size_t steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--t-end / --cfl");
-    if (field_every > 0) {
-      if (double(steps) / double(field_every) > 1e6) cli.error("--field-every " + std::to_string(field_every) +
-                                                            " asks for more than 10^6 snapshots; take a larger K");
-      for (std::size_t k = 0; k <= steps; k += std::size_t(field_every)) cfg.snapshots.push_back(double(k) * bar::time_step(cfg));
-    }
-    const double N = double(cfg.n), levels = double(steps) + 1, snaps = double(cfg.snapshots.size());
-    // The march, plus the modal reference at every level: about 25 ns a mode (square pulse; the
-    // smooth one's closed form about 45), i.e. 3 or 5 of the estimate's 10-ns units.
-    // (riemann: one pass of two limited slopes and a face per particle, about 3 units a
-    // particle-step: make bench's riemann table)
-    const double cost = (cfg.method == "riemann" ? 3 : 1) * N * double(steps) +
-                        (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
-    // memory: positions, state, one operator being built; the history; the snapshots
-    const double memory = N * 120 + levels * 32 + snaps * N * 16;
-    // the history of 4 columns, and the field's snapshots of 6 on the field's own file system
-    ex::Work(cost, levels / double(every), 4, memory)
-        .also_writing(field, snaps * N, 6)
-        .check("fig4_stress_wave", output);
+    //    Standard output stays pure CSV: the summary goes to standard error when either output
+    //    is standard output, by file identity (ex::Output decides: "-", or a path that names it).
+    ex::Output out(o.output);
+    std::unique_ptr<ex::Output> field;  // committed only once the history is in place
+    if (!o.field.empty()) field = std::make_unique<ex::Output>(o.field, "--field");
+    std::FILE* r = (out.is_stdout() || (field && field->is_stdout())) ? stderr : stdout;
+    const std::size_t steps = estimate(o, cli);
 
-    // 3. The system, built once. Warn when the requested step exceeds the predicted limit:
-    //    Δt·ω_max ≤ 2 for symplectic Euler and leapfrog. The Gershgorin bound on ω_max costs
-    //    nothing and never over-estimates the limit; only a --cfl above it pays for the power
-    //    iteration that finds the limit itself. Forward Euler has no stable step on a wave.
-    const bar::System S(cfg);
-    if (bar::is_riemann(cfg)) {
-      // The one-pass step upwinds each characteristic variable: a cell may pass on at most what
-      // it holds, c·Δt ≤ H_I, in every reconstructed cell (on equal cells that is the bound under
-      // which the limiters make no new extrema; the two end cells take their outflow implicitly
-      // and have none). Measured: bounded up to about 1.1 on jitter 0.3, growth at 1.4.
-      const double smallest = bar::riemann_smallest_cell(S);
-      if (cfg.cfl > smallest * (1 + 1e-12))  // both in spacings
-        std::fprintf(stderr, "fig4_stress_wave: warning: c*dt = %.3g of the smallest cell (%.3g dx): above 1 the "
-                     "upwind step passes on more than a cell holds; expect new extrema or growth (--cfl %.3g or "
-                     "less keeps it)\n", cfg.cfl / smallest, smallest, smallest);
-    } else if (cfg.integrator == sph::Integrator::euler) {
-      std::fprintf(stderr, "fig4_stress_wave: warning: forward Euler grows on an undamped wave for every dt (its "
-                           "stability region misses the imaginary axis), so --cfl %g will too; use --integrator "
-                           "symplectic or leapfrog\n", cfg.cfl);
-    } else if (cfg.cfl > bar::safe_cfl(S)) {
-      if (const double limit = bar::stable_cfl(S); cfg.cfl > limit)
-        std::fprintf(stderr, "fig4_stress_wave: warning: --cfl %g exceeds the predicted stability limit c*dt/dx = %.6g "
-                             "of %s at h/dx = %g (dt*omega_max <= 2, omega_max the spectral radius of the assembled "
-                             "operator); expect growth\n", cfg.cfl, limit, integrator.c_str(), cfg.h_ratio);
-    }
+    // 3. The system of Eq. 13, built once, and its time step checked against the limit.
+    const bar::System S(o.cfg);
+    warn_about_step(S, o);
 
-    // 4. March Eq. 13. A run that grew stops here, before any file is written.
-    ex::Progress shown(double(steps), progress);
+    // 4. March Eq. 13 (bar::run: leapfrog by default, the probe, the ledger, the guards).
+    ex::Progress shown(double(steps), o.progress);
     const bar::Result R = bar::run(S, steps, [&](std::size_t k) { shown.tick(double(k)); });
-    if (R.blew_up) {
-      std::fprintf(stderr,
-                   "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): %s.\nLikely cause: %s\n",
-                   R.blowup_step, R.blowup_time * 1e6,
-                   R.energy_grew ? "the energy passed twice the work done on the bar (the energy ledger)"
-                                 : ("|sigma| above " + ex::fmt(cfg.blowup * std::abs(cfg.p0) * 1e-9, 6) +
-                                    " GPa, not finite, or (forward Euler) the energy 1.5 times its value after the pulse").c_str(),
-                   bar::blowup_cause(cfg).c_str());
-      throw ex::Exit{3};
-    }
+    stop_if_grown(R, o.cfg);
 
-    // 5. The history at the probe, every K-th step (the last step always), and the field.
-    out.line("t_us,sigma_" + method + "_GPa,sigma_modal_GPa,sigma_exact_GPa");
-    for (std::size_t k = 0; k < R.t.size(); ++k)
-      if (k % std::size_t(every) == 0 || k + 1 == R.t.size())
-        out.row({R.t[k] * 1e6, R.sigma[k] * 1e-9, cfg.modes > 0 ? R.sigma_modal[k] * 1e-9 : NAN,
-                 R.sigma_exact[k] * 1e-9});
-    if (f) {
-      f->line("t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact");
-      for (const bar::Snapshot& s : R.snapshots)
-        for (std::size_t I = 0; I < R.x.size(); ++I)
-          f->row({s.t * 1e6, R.x[I], s.sigma[I] * 1e-9, s.v[I], bar::sigma_images(cfg, R.x[I], s.t) * 1e-9,
-                  bar::v_images(cfg, R.x[I], s.t)});
-    }
+    // 5. Write the history (and the field), 6. the summary.
+    write(out, field.get(), R, o);
     const std::string path = out.commit();
-    const std::string field_path = f ? f->commit() : "";
-
-    // 6. Summary: the error at the probe against the method of images, over every step.
-    std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx, %s kernel, c*dt/dx = %g "
-                 "(dt = %.4g ns), %s, %s ends, %s\n", cfg.probe, pulse.c_str(), cfg.n, cfg.layout.describe().c_str(),
-                 cfg.h_ratio, cfg.kernel.name, cfg.cfl, R.dt * 1e9, integrator.c_str(),
-                 bar::own_ends(cfg) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : boundary.c_str(),
-                 (method + (method == "riemann" ? " (" + limiter + ")" : "") +
-                  (method == "riemann" && cfg.primitive ? ", primitive variables" : "") +
-                  (viscosity > 0 ? ", viscosity alpha = " + ex::fmt(viscosity, 6) : "")).c_str());
-    std::fprintf(r, "  %zu steps to t = %.4g us (%.2f transits L/c)\n", R.steps, R.t.back() * 1e6,
-                 R.t.back() / transit);
-    std::fprintf(r, "  relative L1 error at the probe against the method of images (all steps):\n");
-    std::fprintf(r, "    %-8s %.4f\n", method.c_str(), R.l1);
-    if (cfg.modes > 0) std::fprintf(r, "    modal    %.4f  (%d modes)\n", R.l1_modal, cfg.modes);
-    std::fprintf(r, "  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
-                 "at the fixed end)\n", R.max_probe * 1e-9, std::abs(cfg.p0) * 1e-9, R.max_bar * 1e-9,
-                 2 * std::abs(cfg.p0) * 1e-9);
-    // cspm off the lattice is not summation by parts: it may grow too slowly for the run to stop
-    // (finding 6: 3e-2 to 8e-2 per transit at jitter 0.1). Said, not silent.
-    if (method == "cspm" && !cfg.layout.uniform())
-      std::fprintf(r, "  note: cspm on this layout (%s) is not summation by parts: it may grow more slowly than this run "
-                   "shows; ./examples/stability --map --n %zu --h-ratios %g --jitter %g --seeds %u gives its growth rate "
-                   "(column %s), --method sbp does not grow\n",
-                   cfg.layout.describe().c_str(), std::min<std::size_t>(cfg.n, bar::max_exact_n), cfg.h_ratio,
-                   cfg.layout.jitter, cfg.layout.seed, cfg.layout.graded ? "graded" : ("j=" + ex::fmt(cfg.layout.jitter, 6)).c_str());
-    if (R.ledger) {  // the energy per unit area of the bar's section [J/m^2] (bar::run, finding 9)
-      const double scale = std::max({std::abs(R.work), R.energy_start, R.energy_end});
-      std::fprintf(r, "  energy [J/m^2]: %.6g at the start, %.6g at the end; work through the ends %.6g; dissipated "
-                   "(work - change) %.6g = %.3g of the work%s\n", R.energy_start, R.energy_end, R.work, R.dissipated,
-                   scale > 0 ? R.dissipated / scale : 0.0,
-                   R.least_step < INFINITY ? (", least in one step " + ex::fmt(R.least_step / scale, 3) + " of it").c_str() : "");
-    } else {
-      std::fprintf(r, "  energy ledger: leapfrog and riemann only (%s keeps no modified energy)\n", integrator.c_str());
-    }
+    const std::string field_path = field ? field->commit() : "";
+    summary(r, R, o);
     if (path != "-") std::fprintf(r, "wrote %s\n", path.c_str());
     if (!field_path.empty() && field_path != "-") std::fprintf(r, "wrote %s\n", field_path.c_str());
   });

@@ -44,186 +44,228 @@
 #include "examples/support/estimate.hpp"
 #include "examples/scenes/rod.hpp"
 #include "sph.hpp"
-#include "examples/operators/by_name.hpp"
+
+namespace {
+
+// The run as the flags ask for it: the scene's parameters (rod::Config, the paper's by default),
+// the cases of Fig. 5 to run, and what to write.
+struct Options {
+  rod::Config cfg;
+  std::string which = "both";  // both-hot | insulated | both
+  long n = long(cfg.n);
+  std::string integrator = "euler", boundary = "ghost", weight = "absgrad", method = "cspm";
+  std::string output = "out/fig5_heat.csv";
+  bool progress = false;
+  ex::EstimateFlags est;  // --kernel, --graded, --jitter, --seed
+  std::vector<std::pair<std::string, rod::Case>> cases;
+  sph::Vec times;  // the distinct output times, sorted
+};
+
+ex::Cli command_line(Options& o) {
+  rod::Config& cfg = o.cfg;
+  ex::Cli cli("fig5_heat",
+              "Fig. 5: heat conduction in a rod (Eq. 16, 17, Eq. 12) against the Fourier series.\n"
+              "Usage: fig5_heat [options]");
+  cli.choice("--case", o.which, {"both-hot", "insulated", "both"},
+             "Fig. 5a (T = 1 at both ends), Fig. 5b (T(0) = 1, T_x(L) = 0), or both");
+  cli.integer("--n", o.n, 3, 1000000, "particles on [0, L], both ends included");
+  cli.real("--h-ratio", cfg.h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
+  cli.reals("--times", cfg.times, 0, 1e6, "output times [s], in any order; duplicates are written once", true);
+  cli.real("--dt-factor", cfg.dt_factor, 0, 100, "dt as a fraction of the largest stable Euler step 2/rho(kappa D2)", true);
+  cli.choice("--integrator", o.integrator, {"euler", "symplectic", "leapfrog", "heun"},
+             "forward Euler; symplectic = forward Euler for one field; leapfrog = Richardson's two-step scheme; "
+             "heun = Euler then the mean of the two rates (second order in time, the same stable dt, two rates a step)");
+  cli.choice("--boundary", o.boundary, {"paper", "ghost"},
+             "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp and sbp2 close their ends themselves)");
+  cli.choice("--weight", o.weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
+  cli.choice("--method", o.method, rod::method_names(),
+             "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp (sbp2) = the summation-by-parts "
+             "first derivative applied twice (sbp2: the one exact for quadratics, damped; needs --h-ratio 2.5 or so)");
+  o.est.add(cli);
+  cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+  cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
+  return cli;
+}
+
+// The flags into the scene's Config, and the cases and distinct output times to run.
+void configure(Options& o, const ex::Cli& cli) {
+  rod::Config& cfg = o.cfg;
+  cfg.n = std::size_t(o.n);
+  cfg.integrator = o.integrator == "heun"         ? sph::Integrator::heun
+                   : o.integrator == "leapfrog"   ? sph::Integrator::leapfrog
+                   : o.integrator == "symplectic" ? sph::Integrator::symplectic
+                                                  : sph::Integrator::euler;
+  cfg.boundary = o.boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
+  cfg.weight = o.weight == "kernel" ? sph::Weight::kernel : sph::Weight::absgrad;
+  cfg.method = o.method;
+  cfg.kernel = o.est.K();
+  cfg.layout = o.est.layout(cli);
+  if (o.which != "insulated") o.cases.push_back({"both-hot", rod::Case::both_hot});
+  if (o.which != "both-hot") o.cases.push_back({"insulated", rod::Case::insulated});
+  o.times = cfg.times;
+  std::sort(o.times.begin(), o.times.end());
+  o.times.erase(std::unique(o.times.begin(), o.times.end()), o.times.end());
+}
+
+// The steps rod::run takes through the output times at a step dt (the last step before each
+// shortened to land on it); refuses a runaway count.
+double steps_through(const sph::Vec& times, double dt) {
+  double steps = 0, t = 0;
+  for (double t_out : times) {
+    steps += std::max(1.0, std::ceil((t_out - t) / dt * (1 - 1e-9)));
+    t = t_out;
+  }
+  if (times.back() >= dt) ex::step_count(times.back(), dt, "--times / --dt-factor");
+  return steps;
+}
+
+// The work, estimated before any step: the steps at dt = --dt-factor × 2/(the Gershgorin bound
+// of κ D2), a lower bound of the stable step 2/ρ(κ D2) that costs nothing, so the count is an
+// upper bound. Only a count beyond ex::max_steps pays for ρ itself (into dt_stable), so that a
+// refusal is exact.
+void estimate(const Options& o, const std::vector<std::unique_ptr<rod::System>>& systems, std::vector<double>& dt_stable) {
+  const rod::Config& cfg = o.cfg;
+  const std::size_t cases = o.cases.size();
+  std::vector<double> steps(cases, 0);
+  double all_steps = 0;
+  for (std::size_t k = 0; k < cases; ++k) {
+    try {
+      steps[k] = steps_through(o.times, cfg.dt_factor * rod::dt_safe(*systems[k]));
+    } catch (const std::runtime_error&) {
+      steps[k] = INFINITY;
+    }
+    all_steps += steps[k];
+  }
+  const bool bounded = all_steps <= ex::max_steps;
+  if (!bounded) {  // the bound is too many: count the real steps (or refuse)
+    all_steps = 0;
+    for (std::size_t k = 0; k < cases; ++k) {
+      dt_stable[k] = rod::dt_stable(*systems[k]);
+      all_steps += steps[k] = steps_through(o.times, cfg.dt_factor * dt_stable[k]);
+    }
+    if (all_steps > ex::max_steps)
+      throw std::runtime_error("--times / --dt-factor: " + ex::human_count(all_steps) + " steps over the " +
+                               std::to_string(cases) + " cases, more than the " + ex::human_count(ex::max_steps) +
+                               " a run may take");
+  }
+  double cost = 0, rows = 0, memory = 0;
+  for (std::size_t k = 0; k < cases; ++k) {
+    const double N = double(cfg.n), W = double(systems[k]->K.width), T = double(o.times.size());
+    const double rates = cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
+    cost += N * (rates * steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
+    rows += N * T;
+    memory += ex::operator_bytes(N, W) + N * T * 24;  // κ D2, the profiles (T, T_exact)
+  }
+  memory += 3 * ex::operator_bytes(double(cfg.n), double(systems[0]->K.width)) + 200 * double(cfg.n);
+  ex::Work(cost, rows, 5, memory)
+      .noting(bounded ? "at most: steps counted with a lower bound of the stable dt" : "")
+      .check("fig5_heat", o.output);
+}
+
+// The step of each case, --dt-factor × 2/ρ(κ D2) (ρ by power iteration on the assembled operator,
+// into dt_stable), and the total of steps (for the progress). A warning comes first when the step
+// exceeds the predicted limit (--dt-factor > 1) or the integrator is Richardson's leapfrog, which
+// has no stable step.
+double time_steps(const Options& o, const std::vector<std::unique_ptr<rod::System>>& systems, std::vector<double>& dt_stable) {
+  const rod::Config& cfg = o.cfg;
+  if (cfg.integrator == sph::Integrator::leapfrog)
+    std::fprintf(stderr, "fig5_heat: warning: leapfrog (Richardson's two-step scheme) grows on diffusion for every "
+                         "dt, so --dt-factor %g will too; use --integrator euler or heun\n", cfg.dt_factor);
+  double total = 0;
+  for (std::size_t k = 0; k < o.cases.size(); ++k) {
+    const std::string& name = o.cases[k].first;
+    if (dt_stable[k] == 0) dt_stable[k] = rod::dt_stable(*systems[k]);
+    // A first output time shorter than one step is one shortened step from the initial state:
+    // a first-order answer, said so (a coarse run, n = 11, has steps longer than 0.1 ms).
+    if (o.times.front() < cfg.dt_factor * dt_stable[k])
+      std::fprintf(stderr, "fig5_heat: note: case %s: the first output time %g s is shorter than one time step dt = "
+                   "%.4g s: its profile is a single shortened forward step from the initial state\n",
+                   name.c_str(), o.times.front(), cfg.dt_factor * dt_stable[k]);
+    total += steps_through(o.times, cfg.dt_factor * dt_stable[k]);
+    if (cfg.dt_factor > 1) {
+      std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g asks for dt = %.6g s, above the predicted "
+                           "stability limit of forward Euler 2/rho(kappa D2) = %.6g s; expect growth\n",
+                   name.c_str(), cfg.dt_factor, cfg.dt_factor * dt_stable[k], dt_stable[k]);
+    } else if (cfg.dt_factor > 0.99 && cfg.integrator != sph::Integrator::leapfrog) {
+      std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g is at the predicted limit, which power "
+                           "iteration over-estimates slightly (docs/stability.md): the highest modes may grow slowly; use 0.99 or less\n",
+                   name.c_str(), cfg.dt_factor);
+    }
+  }
+  return total;
+}
+
+// March Eq. 16 for each case; a run that grew stops the program (status 3) before any file is written.
+std::vector<rod::Result> march(Options& o, const std::vector<std::unique_ptr<rod::System>>& systems,
+                               const std::vector<double>& dt_stable, double total) {
+  std::vector<rod::Result> results;
+  ex::Progress shown(total, o.progress);
+  double done = 0;
+  for (std::size_t k = 0; k < o.cases.size(); ++k) {
+    results.push_back(rod::run(*systems[k], dt_stable[k], [&](std::size_t steps) { shown.tick(done + double(steps)); }));
+    const rod::Result& R = results.back();
+    done += double(R.steps);
+    if (R.blew_up) {
+      o.cfg.ends = o.cases[k].second;
+      std::fprintf(stderr,
+                   "fig5_heat: case %s grew without bound at step %zu (t = %.4g s, dt = %.4g s): |T| above %g or not "
+                   "finite.\nLikely cause: %s\n",
+                   o.cases[k].first.c_str(), R.blowup_step, R.blowup_time, R.dt, o.cfg.blowup * o.cfg.T_hot,
+                   rod::blowup_cause(o.cfg).c_str());
+      throw ex::Exit{3};
+    }
+  }
+  shown.tick(total);
+  return results;
+}
+
+// The largest error against the exact solution at each output time.
+void summary(std::FILE* r, const std::vector<rod::Result>& results, const Options& o) {
+  const rod::Config& cfg = o.cfg;
+  std::fprintf(r, "Fig. 5: %zu particles (%s), h = %g dx, %s kernel, %s weight, %s ends, %s, %s\n", cfg.n,
+               cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name, o.weight.c_str(),
+               rod::own_ends(cfg) ? "summation-by-parts" : o.boundary.c_str(), o.integrator.c_str(), o.method.c_str());
+  for (std::size_t k = 0; k < o.cases.size(); ++k) {
+    const rod::Result& R = results[k];
+    std::fprintf(r, "  %s: dt = %.4g s = %g x the stable step 2/rho(kappa D2) = %.4g s; %zu steps\n",
+                 o.cases[k].first.c_str(), R.dt, cfg.dt_factor, R.dt_stable, R.steps);
+    std::fprintf(r, "    %12s %16s\n", "t [s]", "max |T - T_exact|");
+    for (const rod::Profile& P : R.profiles) std::fprintf(r, "    %12g %16.4e\n", P.t, P.max_error);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   return ex::run("fig5_heat", [&] {
-    // 1. Parameters (κ, L and the end temperature are the paper's, in rod::Config).
-    rod::Config cfg;
-    std::string which = "both";               // both-hot | insulated | both
-    long n = long(cfg.n);                     // particles on [0, L], both ends included
-    double h_ratio = cfg.h_ratio;             // smoothing length h/Δx [-]
-    std::vector<double> times = cfg.times;    // output times [s]; L²/κ = 0.01 s
-    double dt_factor = cfg.dt_factor;         // Δt / (2/ρ(κ D2)) [-]
-    std::string integrator = "euler", boundary = "ghost", weight = "absgrad", method = "cspm";
-    std::string output = "out/fig5_heat.csv";
-    ex::Cli cli("fig5_heat",
-                "Fig. 5: heat conduction in a rod (Eq. 16, 17, Eq. 12) against the Fourier series.\n"
-                "Usage: fig5_heat [options]");
-    cli.choice("--case", which, {"both-hot", "insulated", "both"},
-               "Fig. 5a (T = 1 at both ends), Fig. 5b (T(0) = 1, T_x(L) = 0), or both");
-    cli.integer("--n", n, 3, 1000000, "particles on [0, L], both ends included");
-    cli.real("--h-ratio", h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
-    cli.reals("--times", times, 0, 1e6, "output times [s], in any order; duplicates are written once", true);
-    cli.real("--dt-factor", dt_factor, 0, 100, "dt as a fraction of the largest stable Euler step 2/rho(kappa D2)", true);
-    cli.choice("--integrator", integrator, {"euler", "symplectic", "leapfrog", "heun"},
-               "forward Euler; symplectic = forward Euler for one field; leapfrog = Richardson's two-step scheme; "
-               "heun = Euler then the mean of the two rates (second order in time, the same stable dt, two rates a step)");
-    cli.choice("--boundary", boundary, {"paper", "ghost"},
-               "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp and sbp2 close their ends themselves)");
-    cli.choice("--weight", weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
-    cli.choice("--method", method, methods::dxx_names(),
-               "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp (sbp2) = the summation-by-parts "
-               "first derivative applied twice (sbp2: the one exact for quadratics, damped; needs --h-ratio 2.5 or so)");
-    ex::EstimateFlags est;
-    est.add(cli);
-    bool progress = false;
-    cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
-    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
+    // 1. Parameters: the paper's (rod::Config) unless a flag says otherwise.
+    Options o;
+    ex::Cli cli = command_line(o);
     cli.parse(argc, argv);
+    configure(o, cli);
+    ex::Output out(o.output);  // opened now: a path that cannot be written fails before the work
 
-    cfg.n = std::size_t(n);
-    cfg.h_ratio = h_ratio;
-    cfg.times = times;
-    cfg.dt_factor = dt_factor;
-    cfg.integrator = integrator == "heun"       ? sph::Integrator::heun
-                     : integrator == "leapfrog" ? sph::Integrator::leapfrog
-                     : integrator == "symplectic" ? sph::Integrator::symplectic
-                                                  : sph::Integrator::euler;
-    cfg.boundary = boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
-    cfg.weight = weight == "kernel" ? sph::Weight::kernel : sph::Weight::absgrad;
-    cfg.method = method;
-    cfg.kernel = est.K();
-    cfg.layout = est.layout(cli);
-    std::vector<std::pair<std::string, rod::Case>> cases;
-    if (which != "insulated") cases.push_back({"both-hot", rod::Case::both_hot});
-    if (which != "both-hot") cases.push_back({"insulated", rod::Case::insulated});
-    ex::Output out(output);  // opened now: a path that cannot be written fails before the work
-
-    // 2. The systems (Eq. 12 assembled once per case), and the work, estimated before any
-    //    step: the steps through the output times (distinct, sorted; the last step before each
-    //    shortened to land on it) at dt = --dt-factor × 2/(the Gershgorin bound of κ D2), a
-    //    lower bound of the stable step 2/ρ(κ D2) that costs nothing, so the count is an upper
-    //    bound. Only a count beyond ex::max_steps pays for ρ itself, so that a refusal is exact.
-    sph::Vec distinct = cfg.times;
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    const auto steps_through = [&](double dt) {  // what rod::run takes; refuses a runaway count
-      double steps = 0, t = 0;
-      for (double t_out : distinct) {
-        steps += std::max(1.0, std::ceil((t_out - t) / dt * (1 - 1e-9)));
-        t = t_out;
-      }
-      if (distinct.back() >= dt) ex::step_count(distinct.back(), dt, "--times / --dt-factor");
-      return steps;
-    };
+    // 2. The systems (Eq. 12 assembled once per case), and the work, estimated before any step.
     std::vector<std::unique_ptr<rod::System>> systems;
-    std::vector<double> dt_stable(cases.size(), 0), steps(cases.size(), 0);  // 2/ρ(κ D2) once computed
-    double all_steps = 0;
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-      cfg.ends = cases[k].second;
-      systems.push_back(std::make_unique<rod::System>(cfg));
-      try {
-        steps[k] = steps_through(cfg.dt_factor * rod::dt_safe(*systems.back()));
-      } catch (const std::runtime_error&) {
-        steps[k] = INFINITY;
-      }
-      all_steps += steps[k];
+    for (const auto& c : o.cases) {
+      o.cfg.ends = c.second;
+      systems.push_back(std::make_unique<rod::System>(o.cfg));
     }
-    const bool bounded = all_steps <= ex::max_steps;
-    if (!bounded) {  // the bound is too many: count the real steps (or refuse)
-      all_steps = 0;
-      for (std::size_t k = 0; k < cases.size(); ++k) {
-        dt_stable[k] = rod::dt_stable(*systems[k]);
-        all_steps += steps[k] = steps_through(cfg.dt_factor * dt_stable[k]);
-      }
-      if (all_steps > ex::max_steps)
-        throw std::runtime_error("--times / --dt-factor: " + ex::human_count(all_steps) + " steps over the " +
-                                 std::to_string(cases.size()) + " cases, more than the " +
-                                 ex::human_count(ex::max_steps) + " a run may take");
-    }
-    double cost = 0, rows = 0, memory = 0;
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-      const double N = double(cfg.n), W = double(systems[k]->K.width), T = double(distinct.size());
-      const double rates = cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
-      cost += N * (rates * steps[k] + 500) + N * T * 100;  // the march, ρ (500 iterations), T_exact
-      rows += N * T;
-      memory += ex::operator_bytes(N, W) + N * T * 24;  // κ D2, the profiles (T, T_exact)
-    }
-    memory += 3 * ex::operator_bytes(double(cfg.n), double(systems[0]->K.width)) + 200 * double(cfg.n);
-    ex::Work(cost, rows, 5, memory)
-        .noting(bounded ? "at most: steps counted with a lower bound of the stable dt" : "")
-        .check("fig5_heat", output);
+    std::vector<double> dt_stable(o.cases.size(), 0);  // 2/ρ(κ D2), once computed
+    estimate(o, systems, dt_stable);
 
-    // 3. The step of each case, --dt-factor × 2/ρ(κ D2) (ρ by power iteration on the assembled
-    //    operator). A warning comes first when the step exceeds the predicted limit 2/ρ(κ D2)
-    //    (--dt-factor > 1) or the integrator is Richardson's leapfrog, which has no stable step.
-    if (cfg.integrator == sph::Integrator::leapfrog)
-      std::fprintf(stderr, "fig5_heat: warning: leapfrog (Richardson's two-step scheme) grows on diffusion for every "
-                           "dt, so --dt-factor %g will too; use --integrator euler or heun\n", cfg.dt_factor);
-    double total = 0;
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-      const std::string& name = cases[k].first;
-      if (dt_stable[k] == 0) dt_stable[k] = rod::dt_stable(*systems[k]);
-      // A first output time shorter than one step is one shortened step from the initial state:
-      // a first-order answer, said so (a coarse run, n = 11, has steps longer than 0.1 ms).
-      if (distinct.front() < cfg.dt_factor * dt_stable[k])
-        std::fprintf(stderr, "fig5_heat: note: case %s: the first output time %g s is shorter than one time step dt = "
-                     "%.4g s: its profile is a single shortened forward step from the initial state\n",
-                     name.c_str(), distinct.front(), cfg.dt_factor * dt_stable[k]);
-      total += steps_through(cfg.dt_factor * dt_stable[k]);
-      if (cfg.dt_factor > 1) {
-        std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g asks for dt = %.6g s, above the predicted "
-                             "stability limit of forward Euler 2/rho(kappa D2) = %.6g s; expect growth\n",
-                     name.c_str(), cfg.dt_factor, cfg.dt_factor * dt_stable[k], dt_stable[k]);
-      } else if (cfg.dt_factor > 0.99 && cfg.integrator != sph::Integrator::leapfrog) {
-        std::fprintf(stderr, "fig5_heat: warning: case %s: --dt-factor %g is at the predicted limit, which power "
-                             "iteration over-estimates slightly (docs/stability.md): the highest modes may grow slowly; use 0.99 or less\n",
-                     name.c_str(), cfg.dt_factor);
-      }
-    }
+    // 3. The time step of each case, 4. the march.
+    const double total = time_steps(o, systems, dt_stable);
+    const std::vector<rod::Result> results = march(o, systems, dt_stable, total);
 
-    // 4. March Eq. 16 for each case; a run that grew stops the program before any file is written.
-    std::vector<rod::Result> results;
-    ex::Progress shown(total, progress);
-    double done = 0;
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-      results.push_back(rod::run(*systems[k], dt_stable[k], [&](std::size_t steps) { shown.tick(done + double(steps)); }));
-      const rod::Result& R = results.back();
-      done += double(R.steps);
-      if (R.blew_up) {
-        cfg.ends = cases[k].second;
-        std::fprintf(stderr,
-                     "fig5_heat: case %s grew without bound at step %zu (t = %.4g s, dt = %.4g s): |T| above %g or not "
-                     "finite.\nLikely cause: %s\n",
-                     cases[k].first.c_str(), R.blowup_step, R.blowup_time, R.dt, cfg.blowup * cfg.T_hot,
-                     rod::blowup_cause(cfg).c_str());
-        throw ex::Exit{3};
-      }
-    }
-    shown.tick(total);
-
-    // 5. The profiles, one row per case, time and particle.
+    // 5. The profiles, one row per case, time and particle; 6. the summary.
     out.line("case,t,x,T,T_exact");
-    for (std::size_t k = 0; k < cases.size(); ++k)
+    for (std::size_t k = 0; k < o.cases.size(); ++k)
       for (const rod::Profile& P : results[k].profiles)
         for (std::size_t I = 0; I < P.T.size(); ++I)
-          out.row({P.t, results[k].x[I], P.T[I], P.T_exact[I]}, cases[k].first);
+          out.row({P.t, results[k].x[I], P.T[I], P.T_exact[I]}, o.cases[k].first);
     const std::string path = out.commit();
-
-    // 6. Summary: the largest error against the exact solution at each output time.
-    std::FILE* r = out.report();
-    std::fprintf(r, "Fig. 5: %zu particles (%s), h = %g dx, %s kernel, %s weight, %s ends, %s, %s\n", cfg.n,
-                 cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name, weight.c_str(),
-                 methods::own_ends(method) ? "summation-by-parts" : boundary.c_str(),
-                 integrator.c_str(), method.c_str());
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-      const rod::Result& R = results[k];
-      std::fprintf(r, "  %s: dt = %.4g s = %g x the stable step 2/rho(kappa D2) = %.4g s; %zu steps\n",
-                   cases[k].first.c_str(), R.dt, cfg.dt_factor, R.dt_stable, R.steps);
-      std::fprintf(r, "    %12s %16s\n", "t [s]", "max |T - T_exact|");
-      for (const rod::Profile& P : R.profiles) std::fprintf(r, "    %12g %16.4e\n", P.t, P.max_error);
-    }
+    summary(out.report(), results, o);
     if (path != "-") std::printf("wrote %s\n", path.c_str());
   });
 }

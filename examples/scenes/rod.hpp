@@ -121,6 +121,7 @@ inline double T_exact(const Config& cfg, double x, double t) {
 // differences (fd) and the summation-by-parts first derivative twice (sbp, sbp2, which close their
 // own ends) in rod_methods.cpp.
 sph::Operator second_derivative_beyond(const Config& cfg, const Vec& x);
+inline bool own_ends(const Config& cfg) { return cfg.method == "sbp" || cfg.method == "sbp2"; }
 const std::vector<std::string>& method_names();  // cspm, fd, sbp, sbp2
 inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
   if (cfg.method != "cspm") return second_derivative_beyond(cfg, x);
