@@ -133,7 +133,7 @@ sanitize: | doctest
 	printf '%s\n' $(PROGRAM_SRC:.cpp=) | xargs -P "$$(nproc 2>/dev/null || echo 2)" -I{} sh -c \
 	  '$(CXX) $(WARN) $(SAN) -I. {}.cpp build-san/sph.o $(SAN_SHARED) -o build-san/examples/$$(basename {})'
 	$(CXX) $(WARN) $(SAN) -I. $(TEST_SRC) build-san/sph.o $(SAN_SHARED) -o build-san/run_tests
-	$(SAN_ENV) ./build-san/run_tests
+	$(SAN_ENV) EXAMPLES=build-san/examples ./build-san/run_tests
 	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
 
 clean:

@@ -1,0 +1,148 @@
+// The plain programs (examples/figures/fig4_plain.cpp, fig5_plain.cpp: the paper's Figs. 4 and 5
+// on sph.hpp alone) against the full ones at their defaults: the same CSV to round-off and the
+// same summary numbers, so that the short file a student reads cannot drift from what the full
+// program computes. The programs are run as built (./examples/, or $EXAMPLES: make sanitize).
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::string program(const std::string& name) {
+  const char* dir = std::getenv("EXAMPLES");
+  return std::string(dir ? dir : "./examples") + "/" + name;
+}
+
+struct Ran {
+  int status;
+  std::string out;  // standard output
+};
+Ran run(const std::string& command) {
+  std::FILE* p = popen(command.c_str(), "r");
+  REQUIRE_MESSAGE(p, "cannot run " << command);
+  std::string out;
+  char buf[4096];
+  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, got);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::vector<std::vector<std::string>> csv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> row;
+    std::stringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The line of a summary that contains `needle`.
+std::string line_with(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  REQUIRE_MESSAGE(at != std::string::npos, "no line with '" << needle << "' in:\n" << text);
+  const auto start = text.rfind('\n', at) == std::string::npos ? 0 : text.rfind('\n', at) + 1;
+  return text.substr(start, text.find('\n', at) - start);
+}
+// The numbers of a line, in order.
+std::vector<double> numbers(const std::string& line) {
+  std::vector<double> v;
+  for (const char* c = line.c_str(); *c;) {
+    char* end;
+    const double x = std::strtod(c, &end);
+    if (end != c && (std::isdigit(static_cast<unsigned char>(*c)) || *c == '.')) {
+      v.push_back(x);
+      c = end;
+    } else {
+      ++c;
+    }
+  }
+  return v;
+}
+
+std::string temporary_folder() {
+  char name[] = "/tmp/test_plain.XXXXXX";
+  REQUIRE(mkdtemp(name) != nullptr);
+  return name;
+}
+
+// Every numeric cell of a against b: the same shape and header, the text columns equal, the
+// numbers within tol; returns the largest difference.
+double largest_difference(const std::vector<std::vector<std::string>>& a, const std::vector<std::vector<std::string>>& b) {
+  REQUIRE(a.size() == b.size());
+  REQUIRE(a.size() > 2);
+  CHECK(a[0] == b[0]);
+  double most = 0;
+  for (std::size_t r = 1; r < a.size(); ++r) {
+    REQUIRE(a[r].size() == b[r].size());
+    for (std::size_t k = 0; k < a[r].size(); ++k) {
+      char* end;
+      const double x = std::strtod(a[r][k].c_str(), &end);
+      if (*end) {
+        CHECK(a[r][k] == b[r][k]);  // a text column (the case)
+        continue;
+      }
+      most = std::max(most, std::abs(x - std::strtod(b[r][k].c_str(), nullptr)));
+    }
+  }
+  return most;
+}
+
+}  // namespace
+
+TEST_CASE("fig4_plain computes what fig4_stress_wave computes at the paper's parameters") {
+  const std::string d = temporary_folder();
+  const Ran plain = run(program("fig4_plain") + " " + d + "/plain.csv");
+  const Ran full = run(program("fig4_stress_wave") + " -o " + d + "/full.csv");
+  REQUIRE(plain.status == 0);
+  REQUIRE(full.status == 0);
+  // The history in GPa against a pulse of 1 GPa: round-off only (measured 7e-14).
+  const double most = largest_difference(csv(d + "/plain.csv"), csv(d + "/full.csv"));
+  INFO("largest difference of the histories: " << most << " GPa");
+  CHECK(most <= 1e-10);
+  for (const char* needle : {"steps to t =", "    cspm ", "    modal ", "largest |sigma| at the probe:"})
+    CHECK(numbers(line_with(plain.out, needle)) == numbers(line_with(full.out, needle)));
+  std::system(("rm -rf " + d).c_str());
+}
+
+TEST_CASE("fig5_plain computes what fig5_heat computes at the paper's parameters") {
+  const std::string d = temporary_folder();
+  const Ran plain = run(program("fig5_plain") + " " + d + "/plain.csv");
+  const Ran full = run(program("fig5_heat") + " -o " + d + "/full.csv");
+  REQUIRE(plain.status == 0);
+  REQUIRE(full.status == 0);
+  // The profiles and the exact solution, of a temperature of 1: round-off and the last terms of
+  // the exact series (measured 1e-14).
+  const double most = largest_difference(csv(d + "/plain.csv"), csv(d + "/full.csv"));
+  INFO("largest difference of the profiles: " << most);
+  CHECK(most <= 1e-12);
+  for (const char* needle : {"  both-hot: dt =", "  insulated: dt ="})
+    CHECK(numbers(line_with(plain.out, needle)) == numbers(line_with(full.out, needle)));
+  // The largest errors at each output time (printed to 5 digits, so compared as numbers: the
+  // last is 1.7e-11, where the exact series' last terms show).
+  const auto errors = [](const std::string& text) {
+    std::vector<double> e;
+    std::stringstream s(text);
+    for (std::string line; std::getline(s, line);)
+      if (line.size() > 4 && line.rfind("    ", 0) == 0 && line.find("t [s]") == std::string::npos) {
+        const std::vector<double> v = numbers(line);
+        if (v.size() == 2) e.push_back(v[1]);
+      }
+    return e;
+  };
+  const std::vector<double> a = errors(plain.out), b = errors(full.out);
+  REQUIRE(a.size() == 14);
+  REQUIRE(b.size() == 14);
+  for (std::size_t k = 0; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= 1e-12);
+  std::system(("rm -rf " + d).c_str());
+}
