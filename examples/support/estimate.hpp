@@ -1,4 +1,4 @@
-// examples/support/work.hpp — how much a run will cost, said before it starts, and how far it has got
+// estimate.hpp — how much a run will cost, said before it starts, and how far it has got
 // while it runs. A program computes its estimate from its flags and checks it before any
 // computing, so that a mistyped flag (--t-end 1 instead of 1e-3, --n 1e7) is refused or
 // announced in the first second instead of filling the disk or running all night:
@@ -240,15 +240,14 @@ struct Work {
 // A progress line on stderr for a long loop: tick(done) with done out of total (any unit:
 // steps, rows). Shown when enabled (a --progress flag) or when the stream is a terminal; on a
 // terminal without the flag only once the run has taken a second, so short runs stay quiet.
-// At most about two updates a second, "\r  37% done, 12 s elapsed, 20 s left" on a terminal
-// (one line per update otherwise, for a log), ended with a newline at 100% or when destroyed.
-// Cheap in the innermost loop: tick() compares a counter and reads the clock only every
-// stride calls, the stride adapting to keep clock reads near 20 a second.
+// At most two updates a second, "\r  37% done, 12 s elapsed, 20 s left" on a terminal (a line
+// per update otherwise, for a log), ended with a newline at 100% or when destroyed. Cheap in the
+// innermost loop: tick() reads the clock on its first call and every 64th after.
 class Progress {
  public:
   Progress(double total, bool enabled, std::FILE* to = stderr)
       : total_(total), to_(to), tty_(::isatty(::fileno(to)) == 1), on_(enabled || tty_),
-        quiet_for_(enabled ? 0.0 : 1.0), start_(clock::now()), last_read_(start_) {}
+        quiet_for_(enabled ? 0.0 : 1.0), start_(clock::now()) {}
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
   ~Progress() {
@@ -257,37 +256,13 @@ class Progress {
       std::fflush(to_);
     }
   }
-
-  void tick(double done) {
-    if (!on_ || ended_ || (++calls_ < next_ && done < total_)) return;
-    calls_ = 0;
-    const auto now = clock::now();
-    const double since = seconds(now - last_read_);
-    last_read_ = now;
-    if (since < 0.025 && stride_ < (1ul << 30)) stride_ *= 2;  // aim at a clock read every 25-100 ms
-    else if (since > 0.1 && stride_ > 1) stride_ /= 2;
-    next_ = stride_;
-    const double elapsed = seconds(now - start_);
-    const bool last = done >= total_;
-    if (last ? !shown_ && elapsed < quiet_for_ : elapsed < quiet_for_ || elapsed - printed_at_ < 0.5) return;
-    show(done, elapsed, last);
-  }
   bool enabled() const { return on_; }
 
- private:
-  using clock = std::chrono::steady_clock;
-  double total_;
-  std::FILE* to_;
-  bool tty_, on_;
-  double quiet_for_;
-  clock::time_point start_, last_read_;
-  unsigned long calls_ = 0, next_ = 1, stride_ = 1;
-  double printed_at_ = -1;
-  bool shown_ = false, ended_ = false;
-  std::size_t width_ = 0;
-
-  static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
-  void show(double done, double elapsed, bool last) {
+  void tick(double done) {
+    const bool last = done >= total_;
+    if (!on_ || ended_ || (++calls_ % 64 != 1 && !last)) return;
+    const double elapsed = std::chrono::duration<double>(clock::now() - start_).count();
+    if (last ? !shown_ && elapsed < quiet_for_ : elapsed < quiet_for_ || elapsed - printed_at_ < 0.5) return;
     const double f = total_ > 0 ? std::min(1.0, done / total_) : 1;
     std::string s = "  " + std::to_string(int(std::floor(f * 100))) + "% done, " + human_seconds(elapsed) + " elapsed";
     if (!last && f > 0) s += ", " + human_seconds(elapsed * (1 - f) / f) + " left";
@@ -302,8 +277,20 @@ class Progress {
     std::fflush(to_);
     shown_ = true;
     printed_at_ = elapsed;
-    if (last) ended_ = true;
+    ended_ = last;
   }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  double total_;
+  std::FILE* to_;
+  bool tty_, on_;
+  double quiet_for_;
+  clock::time_point start_;
+  unsigned long calls_ = 0;
+  double printed_at_ = -1;
+  bool shown_ = false, ended_ = false;
+  std::size_t width_ = 0;
 };
 
 // For a work estimate made before any operator is built: the neighbours of the widest row

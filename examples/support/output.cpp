@@ -2,6 +2,7 @@
 #include "output.hpp"
 
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
@@ -12,6 +13,82 @@
 #include <algorithm>
 
 namespace ex {
+
+namespace {
+
+// What a signal handler must remove, in memory it may touch: one slot per live Output.
+constexpr std::size_t max_slots = 32, path_max = 4096, max_levels = 128;
+struct Slot {
+  volatile std::sig_atomic_t used;
+  char tmp[path_max];           // the temporary ("" when none)
+  char dirs[path_max];          // the deepest directory path this Output may have created
+  std::size_t cut[max_levels];  // lengths of the prefixes of dirs it created
+  volatile std::sig_atomic_t ncut;
+};
+Slot* slots() {
+  static Slot s[max_slots];
+  return s;
+}
+std::vector<Output*>& live() {  // the Outputs not yet destroyed (enlist refuses two of one file)
+  static std::vector<Output*> v;
+  return v;
+}
+constexpr int signals[] = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGALRM,
+                           SIGUSR1, SIGUSR2, SIGSEGV, SIGABRT, SIGFPE,  SIGBUS,  SIGILL,  SIGSYS};
+constexpr std::size_t nsignals = sizeof signals / sizeof signals[0];
+struct sigaction* previous() {  // the actions the handler replaced, put back before it re-raises
+  static struct sigaction p[nsignals];
+  return p;
+}
+
+bool same_file(int fd, const struct stat& st) {
+  struct stat fs;
+  return ::fstat(fd, &fs) == 0 && fs.st_dev == st.st_dev && fs.st_ino == st.st_ino;
+}
+
+std::size_t take_slot() {
+  for (std::size_t k = 0; k < max_slots; ++k) {
+    Slot& s = slots()[k];
+    if (s.used) continue;
+    s.tmp[0] = 0;
+    s.dirs[0] = 0;
+    s.ncut = 0;
+    s.used = 1;
+    return k;
+  }
+  throw std::runtime_error("more than " + std::to_string(max_slots) + " output files open at once");
+}
+
+void on_signal(int sig) {
+  const int saved = errno;
+  Output::remove_all_temporaries();
+  for (std::size_t i = 0; i < nsignals; ++i)
+    if (signals[i] == sig) ::sigaction(sig, &previous()[i], nullptr);
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, sig);
+  ::sigprocmask(SIG_UNBLOCK, &set, nullptr);
+  ::raise(sig);  // dies of it now (or the previous handler runs)
+  errno = saved;
+}
+
+void install_handlers() {
+  static bool installed = false;
+  if (installed) return;
+  installed = true;
+  for (std::size_t i = 0; i < nsignals; ++i) {
+    struct sigaction old {};
+    if (::sigaction(signals[i], nullptr, &old) != 0) continue;
+    previous()[i] = old;
+    if (!(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) continue;  // nohup: stays ignored
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigfillset(&sa.sa_mask);  // one cleanup at a time
+    ::sigaction(signals[i], &sa, nullptr);
+  }
+}
+
+}  // namespace
 
 Output::Output(const std::string& path, const std::string& flag) : path_(path), flag_(flag) {
   try {
@@ -74,20 +151,8 @@ bool Output::same_target(const Output& o) const {
          key_.name == o.key_.name;
 }
 
-Output::Slot* Output::slots() {
-  static Slot s[max_slots];
-  return s;
-}
 
-std::vector<Output*>& Output::live() {
-  static std::vector<Output*> v;
-  return v;
-}
 
-struct sigaction* Output::previous() {
-  static struct sigaction p[nsignals];
-  return p;
-}
 
 void Output::fail(int err) const {
   if (mode_ == Mode::standard_output)
@@ -185,10 +250,6 @@ void Output::use_standard(Mode m) {
   enlist();
 }
 
-bool Output::same_file(int fd, const struct stat& st) {
-  struct stat fs;
-  return ::fstat(fd, &fs) == 0 && fs.st_dev == st.st_dev && fs.st_ino == st.st_ino;
-}
 
 std::string Output::follow(std::string p) const {
   for (int hops = 0;; ++hops) {
@@ -227,18 +288,6 @@ void Output::enlist() {
   registered_ = true;
 }
 
-std::size_t Output::take_slot() {
-  for (std::size_t k = 0; k < max_slots; ++k) {
-    Slot& s = slots()[k];
-    if (s.used) continue;
-    s.tmp[0] = 0;
-    s.dirs[0] = 0;
-    s.ncut = 0;
-    s.used = 1;
-    return k;
-  }
-  throw std::runtime_error("more than " + std::to_string(max_slots) + " output files open at once");
-}
 
 void Output::make_directories(const std::string& dir) {
   Slot& s = slots()[slot_];
@@ -314,22 +363,11 @@ void Output::abandon() {
   registered_ = false;
 }
 
-void Output::install_handlers() {
-  static bool installed = false;
-  if (installed) return;
-  installed = true;
-  for (std::size_t i = 0; i < nsignals; ++i) {
-    struct sigaction old {};
-    if (::sigaction(signals[i], nullptr, &old) != 0) continue;
-    previous()[i] = old;
-    if (!(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) continue;  // nohup: stays ignored
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigfillset(&sa.sa_mask);  // one cleanup at a time
-    ::sigaction(signals[i], &sa, nullptr);
-  }
-}
 
+// Every temporary goes before any directory (one output's new directory may hold another's
+// temporary), and the directories are tried twice (two outputs' new directories may nest: d1/d2
+// and d1/d3, where d1 empties only once the other's d1/d3 is gone). Truncating a path at its cuts
+// is what rmdir's each prefix; on the second pass the path is its shortest prefix already.
 void Output::remove_all_temporaries() {
   for (std::size_t k = 0; k < max_slots; ++k) {
     Slot& s = slots()[k];
@@ -350,17 +388,5 @@ void Output::remove_all_temporaries() {
   for (std::size_t k = 0; k < max_slots; ++k) slots()[k].ncut = 0;
 }
 
-void Output::on_signal(int sig) {
-  const int saved = errno;
-  remove_all_temporaries();
-  for (std::size_t i = 0; i < nsignals; ++i)
-    if (signals[i] == sig) ::sigaction(sig, &previous()[i], nullptr);
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, sig);
-  ::sigprocmask(SIG_UNBLOCK, &set, nullptr);
-  ::raise(sig);  // dies of it now (or the previous handler runs)
-  errno = saved;
-}
 
 }  // namespace ex

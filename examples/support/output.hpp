@@ -1,7 +1,6 @@
 // output.hpp — CSV output that never leaves a half-written file and never harms what it
 // replaces (class Output). This header says what it guarantees; output.cpp, compiled once, how.
 #pragma once
-#include <csignal>
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -10,8 +9,8 @@
 
 namespace ex {
 
-// A number as the CSVs write it: 17 significant digits, which read back to the same double.
-inline std::string fmt(double v, int digits = 17) {  // 17 digits: reads back to the same double
+// A number as the CSVs write it: 17 significant digits read back to the same double.
+inline std::string fmt(double v, int digits = 17) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
@@ -97,68 +96,37 @@ class Output {
 
  private:
   enum class Mode { temporary, direct, standard_output, standard_error };
-  struct Key {
+  struct Key {  // the file's identity (same_target): its inode, or for a new file its directory's and name
     bool has_ino = false, has_dir = false;
     dev_t dev = 0, dir_dev = 0;
     ino_t ino = 0, dir_ino = 0;
     std::string name;
   };
-  // What a signal handler must remove, in memory it may touch: one slot per live Output.
-  static constexpr std::size_t max_slots = 32, path_max = 4096, max_levels = 128;
-  struct Slot {
-    volatile std::sig_atomic_t used;
-    char tmp[path_max];                 // the temporary ("" when none)
-    char dirs[path_max];                // the deepest directory path this Output may have created
-    std::size_t cut[max_levels];        // lengths of the prefixes of dirs it created
-    volatile std::sig_atomic_t ncut;
-  };
-  static Slot* slots();
-  static std::vector<Output*>& live();
-  static constexpr int signals[] = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGALRM,
-                                    SIGUSR1, SIGUSR2, SIGSEGV, SIGABRT, SIGFPE,  SIGBUS,  SIGILL,  SIGSYS};
-  static constexpr std::size_t nsignals = sizeof signals / sizeof signals[0];
-  static struct sigaction* previous();
-
-  std::string path_, flag_, target_, tmp_;
+  std::string path_, flag_, target_, tmp_;  // as given, the flag that named it, resolved, the temporary
   std::FILE* file_ = nullptr;
   Mode mode_ = Mode::temporary;
-  bool committed_ = false, registered_ = false, chr_ = false;
+  bool committed_ = false, registered_ = false, chr_ = false;  // chr_: a character device
   Key key_;
-  std::size_t slot_ = max_slots;
+  std::size_t slot_ = std::size_t(-1);  // its entry in the signal handler's table (output.cpp)
   std::vector<std::string> created_;
 
+  // How (output.cpp): open() decides by what the path names; every failure throws.
+  void open();
+  void use_standard(Mode m);
+  std::string follow(std::string p) const;
+  void enlist();
+  void make_directories(const std::string& dir);
+  void create_temporary(bool exists, mode_t bits);
+  void abandon();  // everything undone that commit() did not keep; safe to call twice
   std::string quoted() const { return (flag_.empty() ? "" : flag_ + " ") + "'" + path_ + "'"; }
   [[noreturn]] void fail(int err) const;
   [[noreturn]] void fail(const std::string& why) const;
   [[noreturn]] void is_directory() const;
 
-  void open();
-  void use_standard(Mode m);
-  static bool same_file(int fd, const struct stat& st);
-  // Follows symbolic links at the last component to a name that is not one: the real path of
-  // what a link points to, or, for a dangling link, the name it would create.
-  std::string follow(std::string p) const;
-  // Refuses a second Output of the same file; then this one is live.
-  void enlist();
-  static std::size_t take_slot();
-  // mkdir -p of dir, recording (before each mkdir, for a signal) what it creates.
-  void make_directories(const std::string& dir);
-  void create_temporary(bool exists, mode_t bits);
-  // Everything undone that commit() did not keep; safe to call twice.
-  void abandon();
-
-  static void install_handlers();
  public:
   // What the signal handler does, callable for a test: unlink every live temporary, then rmdir
-  // the directories created for them, deepest first. Async-signal-safe. Every temporary goes
-  // before any directory (one output's new directory may hold another's temporary), and the
-  // directories are tried twice (two outputs' new directories may nest: d1/d2 and d1/d3, where
-  // d1 empties only once the other's d1/d3 is gone). Truncating a path at its cuts is what
-  // rmdir's each prefix; on the second pass the path is its shortest prefix already.
+  // the directories created for them, deepest first. Async-signal-safe.
   static void remove_all_temporaries();
-
- private:
-  static void on_signal(int sig);
 };
 
 
