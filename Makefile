@@ -31,7 +31,7 @@ CXXFLAGS ?= -O3 $(NATIVE)
 #   the programs' own files at -O1 (PROGRAM_OPT): they read options, call the library and write
 #   files, and their loops run in sph.o and the shared objects; a third less to compile, the same
 #   run times. Not bench (it times loops of its own: its baselines) nor stability (its eigenvalue
-#   solver, eigen.hpp, runs in its object: a third slower at -O1).
+#   solver, dense_eigen.hpp, runs in its object: a third slower at -O1).
 # Every result is the same bits at any level (no -ffast-math: no reordering at any level).
 ifeq ($(origin CXXFLAGS),file)
 TEST_OPT    ?= -O0

@@ -1,5 +1,5 @@
 // test_first_derivatives.cpp — first derivatives at the particles: Eq. 6 (SPH), Eq. 10 (CSPM) and
-// the three-point differences of examples/operators/methods.hpp (methods::fd_dx), by hand on small
+// the three-point differences of examples/operators/fd.hpp (methods::fd_dx), by hand on small
 // layouts; Eq. 10's exact reproduction of a linear field for every kernel on every layout; how
 // Eq. 6 fails at the ends and inside, by the amounts the truncated kernel predicts; observed
 // orders of Eq. 10 inside and at the ends.
@@ -157,7 +157,7 @@ TEST_CASE("Eq. 10 on u = 100 cos x over [0, pi]: order 2 inside and order 1 at t
   }
 }
 
-// ---- three-point differences (examples/operators/methods.hpp) ----------------------------------------
+// ---- three-point differences (examples/operators/fd.hpp) ----------------------------------------
 
 TEST_CASE("methods::fd_dx by hand on x = {0, 1, 3, 4}: exact for quadratics, one-sided at the ends") {
   // Inside, a = −(x_I − x_{I−1}), b = x_{I+1} − x_I: I = 1: a = −1, b = 2: coefficients

@@ -1,4 +1,4 @@
-// The examples' infrastructure (examples/support/common.hpp, examples/support/work.hpp): an Output never harms
+// The examples' infrastructure (examples/support/cli.hpp, output.hpp, estimate.hpp): an Output never harms
 // what it replaces (regular files replaced atomically, devices and fifos written through,
 // symbolic links kept, the same file twice refused, directories it created removed when it
 // fails), every write is checked, flags parse as documented, and the work estimate refuses

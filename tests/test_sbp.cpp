@@ -1,5 +1,5 @@
 // test_sbp.cpp — methods::sbp, the first derivative that satisfies summation by parts on any
-// layout (examples/operators/methods.hpp), and the bar closed with it.
+// layout (examples/operators/sbp.hpp), and the bar closed with it.
 //
 // What is checked, and where the expected values come from:
 //   1. the SBP identities of the construction, to round-off, on uniform, graded and jittered
@@ -24,7 +24,7 @@
 //      n = 501 stays bounded and its relative L1 at mid-bar over 150 µs is ≤ 0.35; H is within
 //      10 % of the cells there, where the row sums alone (Weights{0, 0, 0}) leave light particles.
 //
-// Measured with this construction (examples/operators/methods.hpp, sbp, default Weights), for the report:
+// Measured with this construction (examples/operators/sbp.hpp, sbp, default Weights), for the report:
 //   the bar of Fig. 4 at n = 501 over 3 kernels, h/Δx = 1 … 3, jitter 0 … 0.49, 24 seeds (2427
 //   layouts): relative L1 at mid-bar ≤ 0.323, smallest H_I/Δx_I 0.93, stable c·Δt/Δx ≥ 0.495.
 //   The row sums alone gave H_I/Δx_I down to 0.28 (jitter 0.49), and L1 0.39 (cubic, h/Δx = 1.2,
@@ -330,7 +330,7 @@ TEST_CASE("sbp in the bar of Fig. 4, n = 501: bounded, relative L1 at mid-bar <=
 }
 
 TEST_CASE("sbp: the numbers the documents quote: a uniform interior's third moments, and how light the first construction left H") {
-  // docs/findings.md §6 and methods.hpp: the weighed cubic condition leaves the third moment
+  // docs/findings.md §6 and sbp.hpp: the weighed cubic condition leaves the third moment
   // m3 = Σ_J D_IJ (x_J − x_I)³ of a uniform interior row at 0.16, 0.046 and 0.011 Δx² (h/Δx = 1.2,
   // 1.5, 2): small (the central difference's is 1) but not 0, so that interior is second order,
   // not fourth. Each quoted number must round to what the construction gives.

@@ -1,5 +1,5 @@
 // test_sbp2.cpp — methods::sbp2, the summation-by-parts first derivative exact for quadratics on
-// any layout (examples/operators/methods.hpp), and the scenes closed with it.
+// any layout (examples/operators/sbp.hpp), and the scenes closed with it.
 //
 // What is checked, and where the expected values come from:
 //   1. exactness: D·1 = 0, D x = 1, D x² = 2x at every particle, ends included, on uniform, graded
@@ -207,7 +207,7 @@ double third_moment(const sph::Operator& D, const Vec& x, std::size_t I) {
 
 TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, where the uncapped operator reaches 3 dx^2 and more") {
   // Weights2::cap = 1.5: the rows a support or more from both ends are reweighed, with up to three
-  // more solves (methods.hpp, step 2b); here the largest is 1.50, 1.54 and 1.57 Δx² at the three
+  // more solves (sbp.hpp, step 2b); here the largest is 1.50, 1.54 and 1.57 Δx² at the three
   // jitters (the check allows 6 %). The control, the same
   // construction without the cap (cap = 0), has rows above 3 Δx² at jitter 0.45 and 0.49 (2.0 at
   // 0.3): the long tail that set the largest error (docs/findings.md, finding 8). The end rows are

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     cfg.layout = est.layout(cli);
 
     // 2. The output, opened before any computing (a path that cannot be written fails now), and
-    //    the work estimated: one pass over the band of neighbours a step (work.hpp's Work: the
+    //    the work estimated: one pass over the band of neighbours a step (estimate.hpp's Work: the
     //    particle-steps at ~10 ns each give the time it announces, then the CSV's rows and
     //    columns, the memory held; check() refuses what cannot fit and announces a long run).
     ex::Output out(output);

@@ -7,7 +7,7 @@
 // named at each; replace what lies between "TODO begin" and "TODO end"). As it is it compiles
 // and runs, and does nothing: u0, u_exact and D2 are zero.
 // (A first-order form, two fields v = u_t and ε = u_x with Eq. 10 twice, is the bar's shape:
-// examples/scenes/bar_scene.hpp.) The worked answer of a one-field scene is examples/scenes/advection.hpp.
+// examples/scenes/bar.hpp.) The worked answer of a one-field scene is examples/scenes/advection.hpp.
 #pragma once
 #include <cmath>
 #include <cstddef>

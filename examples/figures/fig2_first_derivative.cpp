@@ -1,7 +1,7 @@
 // fig2_first_derivative — Fig. 2 of the paper: the first derivative of u = 100 sin x on
 // [0, π] from its values at N particles (both ends included), output at the particles:
 // SPH (Eq. 6) against CSPM (Eq. 10), with MSPH (reference [3]), the summation-by-parts
-// operator of methods.hpp (sbp) and the exact derivative.
+// operator of examples/operators/sbp.hpp (sbp) and the exact derivative.
 //
 //   Eq. 6:  (∂u/∂x)_I ≈ −Σ_J u_J (∂w_IJ/∂x) Δx_J
 //   Eq. 10: (∂u/∂x)_I = Σ_J (u_J − u_I) ∂w_IJ/∂x Δx_J / Σ_J (x_J − x_I) ∂w_IJ/∂x Δx_J
@@ -16,7 +16,7 @@
 // but O(h) at an end, where every neighbour lies on one side. For the paper's 100 sin x,
 // u_xx = −100 sin x vanishes at both ends and hides this first-order term: --function 100cos
 // (u_xx = −100 at x = 0) shows it. MSPH removes it (exact for quadratics, ends included).
-// sbp is the first derivative of methods.hpp that obeys summation by parts on any layout (what
+// sbp is the first derivative of operators/sbp.hpp that obeys summation by parts on any layout (what
 // keeps the bar of Fig. 4 stable without mirrors); it is exact for linears too, ends included,
 // and its column shows what that property costs or gains against cspm on the same layout.
 // sbp2 obeys it too and is exact for quadratics at every particle, ends included, on any layout
@@ -188,8 +188,8 @@ int main(int argc, char** argv) {
     std::vector<ex::Estimate> columns = {{"sph", "SPH (Eq. 6)", &d_sph},
                                          {"cspm", "CSPM (Eq. 10)", &d_cspm},
                                          {"msph", "MSPH", &d_msph},
-                                         {"sbp", "SBP (methods.hpp)", &d_sbp},
-                                         {"sbp2", h2 == h ? "SBP2 (methods.hpp)" : "SBP2, h = " + ex::fmt(h2 / sph::mean_spacing(x), 3) + " dx", &d_sbp2}};
+                                         {"sbp", "SBP", &d_sbp},
+                                         {"sbp2", h2 == h ? "SBP2" : "SBP2, h = " + ex::fmt(h2 / sph::mean_spacing(x), 3) + " dx", &d_sbp2}};
     if (K > 0) columns.push_back({"cspm_virtual", "CSPM, virtual K=" + std::to_string(K), &d_virtual});
     std::fprintf(out.report(), "Fig. 2: du/dx of u = %s (--function %s), N = %zu, h = %g dx, kernel %s, %s layout", f.u_text,
                  f.name, N, h_ratio, kernel.name, layout.describe().c_str());

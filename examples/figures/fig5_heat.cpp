@@ -13,7 +13,7 @@
 // radius of the assembled operator; --dt-factor above 1 and --integrator leapfrog (Richardson's
 // scheme, unstable for diffusion at any Δt) grow without bound and stop with exit status 3;
 // both are warned about on standard error before the run (examples/stability checks the limit).
-// The steps are counted before the run (examples/support/work.hpp): a count beyond ex::max_steps
+// The steps are counted before the run (examples/support/estimate.hpp): a count beyond ex::max_steps
 // (--times 1e6 with --dt-factor 1e-3, --dt-factor 1e-9) is refused with status 2, a run estimated
 // above 10 s is announced; --progress shows how far it has got. --times may repeat a time and
 // need not be sorted: each distinct time is written once, in increasing order.

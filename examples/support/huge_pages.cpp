@@ -1,4 +1,4 @@
-// pages.cpp — large blocks on huge pages where the system offers them. Linked into every program
+// huge_pages.cpp — large blocks on huge pages where the system offers them. Linked into every program
 // (Makefile), not into the test suite or the sanitizer build; the core (sph.hpp) does not need it.
 //
 // Why: the first touch of a fresh page is a page fault that zero-fills it, and on a virtual
