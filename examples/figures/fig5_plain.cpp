@@ -33,6 +33,47 @@ double T_exact(bool insulated, double x, double t) {
   return T_hot * (1 - sum);
 }
 
+// 3. κ T_,xx by Eq. 12 (the weight |∂w/∂x|) on the particles and their mirrors: T odd about
+//    T_hot at a hot end, even at the insulated one (docs/paper.md, "Conventions"). Ṫ = κ T_,xx
+//    (Eq. 16) is K applied to T with the ends' data, zero where T is prescribed.
+struct Rod {
+  bool insulated;
+  sph::Operator K;
+  void rate(const sph::Vec& T, sph::Vec& T_dot, double gL, double gR) const {
+    K.apply(T, T_dot, gL, gR);
+    T_dot[0] = 0;
+    if (!insulated) T_dot[n - 1] = 0;
+  }
+};
+Rod rod(const sph::Vec& x, double h, bool insulated) {
+  const sph::Builder eq12 = [](const sph::Particles& P) { return sph::cspm_dxx(P, sph::Weight::absgrad); };
+  return {insulated, sph::assemble(eq12, x, h, sph::cubic, sph::Reflect::odd, insulated ? sph::Reflect::even : sph::Reflect::odd)};
+}
+
+// 4. The stable step of forward Euler: Δt ≤ 2/ρ, ρ the spectral radius of κ T_,xx with zero
+//    data, by power iteration (|λ|² from two products a step, averaged over the second half).
+double stable_step(const Rod& R) {
+  sph::Vec y(n), z(n), u(n);
+  for (std::size_t I = 0; I < n; ++I) u[I] = std::sin(1.0 + 12.9898 * double(I));
+  const auto zero_data = [&](sph::Vec w, sph::Vec& out) {  // the prescribed values carry no unknown
+    w[0] = 0;
+    if (!R.insulated) w[n - 1] = 0;
+    R.rate(w, out, 0, 0);
+  };
+  double log_growth = 0;
+  for (int k = 0; k < 500; ++k) {
+    double nu = 0, nz = 0;
+    for (double v : u) nu += v * v;
+    zero_data(u, y);
+    zero_data(y, z);
+    for (double v : z) nz += v * v;
+    if (k >= 250) log_growth += 0.5 * std::log(nz / nu);
+    const double scale = 1 / std::sqrt(nz);
+    for (std::size_t I = 0; I < n; ++I) u[I] = z[I] * scale;
+  }
+  return 2 / std::exp(log_growth / (2 * 250));
+}
+
 int main(int argc, char** argv) {
   const std::string path = argc > 1 ? argv[1] : "out/fig5_plain.csv";
   if (argc > 2 || path.empty() || path[0] == '-') {
@@ -45,40 +86,9 @@ int main(int argc, char** argv) {
   std::string csv = "case,t,x,T,T_exact\n", summary;
   for (const bool insulated : {false, true}) {
     const char* name = insulated ? "insulated" : "both-hot";
-    // 3. κ T_,xx by Eq. 12 (the weight |∂w/∂x|) on the particles and their mirrors: T odd about
-    //    T_hot at a hot end, even at the insulated one (docs/paper.md, "Conventions").
-    const sph::Builder eq12 = [](const sph::Particles& P) { return sph::cspm_dxx(P, sph::Weight::absgrad); };
-    const sph::Operator K = sph::assemble(eq12, x, h, sph::cubic, sph::Reflect::odd,
-                                          insulated ? sph::Reflect::even : sph::Reflect::odd);
+    const Rod R = rod(x, h, insulated);
     const double gR = insulated ? 0 : T_hot;  // the right end's datum: the slope 0, or T_hot
-    // Ṫ = κ T_,xx (Eq. 16), zero where T is prescribed.
-    const auto rate = [&](const sph::Vec& T, sph::Vec& T_dot, double gL, double g_right) {
-      K.apply(T, T_dot, gL, g_right);
-      T_dot[0] = 0;
-      if (!insulated) T_dot[n - 1] = 0;
-    };
-
-    // 4. The stable step of forward Euler: Δt ≤ 2/ρ, ρ the spectral radius of κ T_,xx with zero
-    //    data, by power iteration (|λ|² from two products a step, averaged over the second half).
-    sph::Vec y(n), z(n), u(n);
-    for (std::size_t I = 0; I < n; ++I) u[I] = std::sin(1.0 + 12.9898 * double(I));
-    double log_growth = 0;
-    const auto zero_data = [&](sph::Vec w, sph::Vec& out) {  // the rows of prescribed values carry no unknown
-      w[0] = 0;
-      if (!insulated) w[n - 1] = 0;
-      rate(w, out, 0, 0);
-    };
-    for (int k = 0; k < 500; ++k) {
-      double nu = 0, nz = 0;
-      for (double v : u) nu += v * v;
-      zero_data(u, y);
-      zero_data(y, z);
-      for (double v : z) nz += v * v;
-      if (k >= 250) log_growth += 0.5 * std::log(nz / nu);
-      const double scale = 1 / std::sqrt(nz);
-      for (std::size_t I = 0; I < n; ++I) u[I] = z[I] * scale;
-    }
-    const double dt_stable = 2 / std::exp(log_growth / (2 * 250)), dt = dt_factor * dt_stable;
+    const double dt_stable = stable_step(R), dt = dt_factor * dt_stable;
 
     // 5. March Eq. 16 by forward Euler, T += Δt Ṫ, from T = 0 (the hot ends at T_hot); the last
     //    step before each output time is shortened to land on it.
@@ -96,7 +106,7 @@ int main(int argc, char** argv) {
       while (t < t_out) {
         const bool last = t_out - t <= dt * (1 + 1e-9);
         const double step = last ? t_out - t : dt;
-        rate(T, T_dot, T_hot, gR);
+        R.rate(T, T_dot, T_hot, gR);
         for (std::size_t I = 0; I < n; ++I) T[I] += step * T_dot[I];
         t = last ? t_out : t + step;
         ++steps;
