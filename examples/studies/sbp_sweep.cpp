@@ -129,199 +129,244 @@ struct Worst {
   bool measured() const { return rows > refused; }
 };
 
+struct Options {
+  std::string method = "both", kernel = "all";
+  long n = 501;                 // particles on [0, L], both ends included (the paper's 501)
+  std::vector<double> jitters = {0, 0.1, 0.2, 0.3, 0.45, 0.49};  // [mean spacings]; 0: uniform
+  long seeds = 24;              // seeds 1..seeds of each jitter > 0
+  double h_ratio = 0;           // h/Δx; 0: sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio
+  bool no_graded = false, quick = false, progress = false;
+  double time_build = 0;        // > 0: only time the operator's build at this many particles
+  std::string output = "out/sbp_sweep.csv";
+  std::vector<double> levels;   // the jitters, each once, in the order given
+};
 
+// Refusals of flag combinations and of values the flags' ranges let through.
+void refuse(const ex::Cli& cli, const Options& o) {
+  if (o.time_build > 0) {
+    if (o.method == "both" || o.kernel == "all") cli.error("--time-build times one --method (sbp or sbp2) with one --kernel");
+    if (o.time_build < 11) cli.error("--time-build expects 0 or at least 11 particles, got '" + ex::fmt(o.time_build, 6) + "'");
+    return;
+  }
+  for (double j : o.jitters)
+    if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
+  if (o.h_ratio != 0 && o.h_ratio < 0.5)
+    cli.error("--h-ratio expects 0 (each method's own) or a number in [0.5, 10], got '" + ex::fmt(o.h_ratio, 6) + "'");
+}
+Options parse(int argc, char** argv) {
+  Options o;
+  std::vector<std::string> kernels;
+  for (const sph::Kernel* K : sph::kernels()) kernels.push_back(K->name);
+  kernels.push_back("all");
+  ex::Cli cli("sbp_sweep",
+              "The summation-by-parts derivatives sbp and sbp2 on the bar of Fig. 4 over many layouts: the norm\n"
+              "H/dx, exactness for quadratics, the stable c*dt/dx, the mid-bar L1 error (square and smooth\n"
+              "pulse) and boundedness over 20 transits (out/sbp_sweep.csv).\n"
+              "Usage: sbp_sweep [options]");
+  cli.choice("--method", o.method, {"sbp", "sbp2", "both"}, "the operator: degree one, exact for quadratics, or both");
+  cli.choice("--kernel", o.kernel, kernels, "smoothing kernel, or every kernel of sph::kernels()");
+  cli.integer("--n", o.n, 11, 100001, "particles on [0, L], both ends included");
+  cli.reals("--jitter", o.jitters, 0, 0.5,
+            "jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, once");
+  cli.integer("--seeds", o.seeds, 1, 10000, "seeds 1..N of each jitter > 0");
+  cli.flag("--no-graded", o.no_graded, "leave out the graded layout (finer near both ends; once per method and kernel)");
+  cli.real("--h-ratio", o.h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");
+  cli.flag("--quick", o.quick, "a small sweep of a few seconds: n = 101, seeds 2, jitter 0,0.3,0.45 (flags given win)");
+  cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+  cli.real("--time-build", o.time_build, 0, 1e7,
+           "N > 0: only time the build of the method (not both) at N particles on the first jitter, seed 1, "
+           "the kernel's own h, three times (the median, and the process's peak memory a particle)");
+  cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
+  cli.parse(argc, argv);
+  refuse(cli, o);
+  if (o.quick && o.time_build == 0) {
+    if (!ex::given(argc, argv, "--n")) o.n = 101;
+    if (!ex::given(argc, argv, "--seeds")) o.seeds = 2;
+    if (!ex::given(argc, argv, "--jitter")) o.jitters = {0, 0.3, 0.45};
+  }
+  for (double j : o.jitters)
+    if (std::find(o.levels.begin(), o.levels.end(), j) == o.levels.end()) o.levels.push_back(j);
+  return o;
+}
+
+// --time-build: what a long bar costs to set up (docs/speed.md: make bench runs it).
+void time_the_build(const Options& o) {
+  const sph::Kernel& K = sph::kernel_named(o.kernel);
+  const std::size_t N = std::size_t(o.time_build);
+  const sph::Vec x = o.jitters[0] > 0 ? sph::jittered_layout(0, 1, N, o.jitters[0], 1) : sph::uniform_layout(0, 1, N);
+  const double ratio = o.h_ratio > 0 ? o.h_ratio : o.method == "sbp2" ? methods::sbp2_h_ratio(K) : 1.2;
+  const sph::Particles P(x, ratio * sph::mean_spacing(x), K);
+  std::vector<double> seconds;
+  for (int k = 0; k < 3; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const methods::SBP S = o.method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  rusage use{};
+  getrusage(RUSAGE_SELF, &use);
+  std::printf("%s, kernel %s, h = %g dx, %zu particles, jitter %g (seed 1): built in %.2f s (median of 3, on %zu threads); "
+              "peak memory %.0f B a particle (the process: the layout, the particles and the operator)\n",
+              o.method.c_str(), K.name, ratio, N, o.jitters[0], seconds[1], methods::worker_threads(),
+              double(use.ru_maxrss) * 1024 / double(N));
+}
+
+// The rows: per method and kernel the uniform layout once, each jitter with each seed, graded.
+std::vector<Row> sweep_rows(const Options& o) {
+  std::vector<Row> rows;
+  for (const std::string m : {"sbp", "sbp2"})
+    for (const sph::Kernel* K : sph::kernels()) {
+      if ((o.method != "both" && o.method != m) || (o.kernel != "all" && o.kernel != K->name)) continue;
+      Row r(m, K, o.h_ratio > 0 ? o.h_ratio : m == "sbp2" ? methods::sbp2_h_ratio(*K) : 1.2, methods::Layout{});
+      for (double j : o.levels)
+        for (long s = 1; s <= (j > 0 ? o.seeds : 1); ++s) {
+          r.layout.jitter = j;
+          r.layout.seed = unsigned(s);
+          rows.push_back(r);
+        }
+      r.layout = methods::Layout{};
+      r.layout.graded = true;
+      if (!o.no_graded) rows.push_back(r);
+    }
+  return rows;
+}
+
+// The work, before any row runs: per row the three runs (n × steps each, 150 µs twice and
+// 20 transits once) and stable_cfl's power iteration (500 × 2n × the band width, counted on
+// the uniform layout: a jittered one is a little wider). The rows run on every core.
+void check_work(const std::vector<Row>& rows, std::size_t n, std::size_t steps, std::size_t long_steps,
+                const std::string& output) {
+  const double N = double(n), threads = double(methods::worker_threads());
+  double cost = 0, width = 1;
+  for (const Row& r : rows) {
+    const double w = double(ex::band_width(methods::Layout{}, n, r.h_ratio, *r.K));
+    cost += N * double(2 * steps + long_steps) + 500 * 2 * N * w;
+    width = std::max(width, w);
+  }
+  // memory: a row per thread
+  const double memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + 24 * double(long_steps));
+  ex::Work(cost, double(rows.size()), 15, memory)
+      .ns_each(10 / threads).noting("on " + ex::human_count(threads) + " threads")
+      .check("sbp_sweep", output);
+}
+
+// Every row, on every core; a refusal of the operator is a result, any other error names its row.
+void measure_rows(std::vector<Row>& rows, const bar::Config& base, std::size_t steps, std::size_t long_steps,
+                  bool progress) {
+  ex::Progress shown(double(rows.size()), progress);
+  methods::parallel_for(rows.size(), [&](std::size_t i) {
+    Row& r = rows[i];
+    bar::Config cfg = base;
+    cfg.method = r.method;
+    cfg.kernel = *r.K;
+    cfg.h_ratio = r.h_ratio;
+    cfg.layout = r.layout;
+    try {
+      try {
+        measure_operator(r, cfg);
+      } catch (const std::invalid_argument& e) {
+        r = Row(r.method, r.K, r.h_ratio, r.layout);
+        r.refused = true;
+        r.why = e.what();
+        return;
+      }
+      measure_bar(r, cfg, steps, long_steps);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string(e.what()) + " [" + r.method + ", kernel " + r.K->name + ", " +
+                               r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
+    }
+  }, [&](std::size_t k) { shown.tick(double(k)); });
+  shown.tick(double(rows.size()));
+}
+
+// The CSV, one row per method, kernel and layout; returns the path written.
+std::string write_csv(ex::Output& out, const std::vector<Row>& rows, long n) {
+  out.line("method,kernel,layout,jitter,seed,h_ratio,n,h_min,h_max,quad_residual,stable_cfl,l1_square,l1_smooth,"
+           "bounded_20,refused");
+  for (const Row& r : rows)
+    out.row({r.h_min, r.h_max, r.quad, r.cfl, r.l1_square, r.l1_smooth, r.refused ? NAN : double(r.bounded),
+             double(r.refused)},
+            r.method + "," + r.K->name + "," + r.kind() + "," + ex::fmt(r.layout.jitter) + "," +
+                (r.layout.jitter > 0 ? std::to_string(r.layout.seed) : "") + "," + ex::fmt(r.h_ratio) + "," +
+                std::to_string(n));
+  return out.commit();
+}
+
+// A measured number, or "-" when every row was refused.
+std::string num(const char* format, double v, bool measured) {
+  char buf[32] = "-";
+  if (measured) std::snprintf(buf, sizeof buf, format, v);
+  return std::string(buf);
+}
+// One method's lines of the summary: per kernel the worst over the seeds of each layout (each
+// jitter, then graded), then the worst over them all.
+void print_method(std::FILE* f, const std::string& m, const std::vector<Row>& rows, const Options& o, double cfl_run,
+                  int name_width) {
+  Worst all;
+  for (const sph::Kernel* K : sph::kernels())
+    for (std::size_t level = 0; level <= o.levels.size(); ++level) {  // each jitter, then graded
+      const bool graded = level == o.levels.size();
+      const double j = graded ? 0 : o.levels[level];
+      Worst w;
+      for (const Row& r : rows)
+        if (r.method == m && r.K == K && r.layout.graded == graded && r.layout.jitter == j) {
+          w.add(r, cfl_run);
+          all.add(r, cfl_run);
+        }
+      if (w.rows == 0) continue;
+      const bool on = w.measured();
+      std::fprintf(f, "  %-6s %-*s %5.3g %-9s %5zu %7s %7s %8s %7s %9s %9s %5zu %7zu\n", m.c_str(), name_width, K->name,
+                   w.h_ratio, graded ? "graded" : j == 0 ? "uniform" : ("j=" + ex::fmt(j, 4)).c_str(), w.rows,
+                   num("%.3f", w.h_min, on).c_str(), num("%.3f", w.h_max, on).c_str(), num("%.1e", w.quad, on).c_str(),
+                   num("%.4f", w.cfl, on).c_str(), num("%.4f", w.l1_square, on).c_str(),
+                   num("%.4f", w.l1_smooth, on).c_str(), w.unbounded, w.refused);
+    }
+  if (all.rows == 0) return;
+  const bool on = all.measured();
+  std::fprintf(f, "  %s, all %zu layouts: H/dx >= %s, stable c*dt/dx >= %s, L1 <= %s (square), %s (smooth); %zu unbounded\n"
+               "    over %g transits, %zu grew at c*dt/dx = %g (%zu with a stable c*dt/dx below it), %zu refused\n",
+               m.c_str(), all.rows, num("%.3f", all.h_min, on).c_str(), num("%.4f", all.cfl, on).c_str(),
+               num("%.4f", all.l1_square, on).c_str(), num("%.4f", all.l1_smooth, on).c_str(), all.unbounded,
+               transits, all.grew, cfl_run, all.slow, all.refused);
+  if (all.refused > 0) std::fprintf(f, "    refused, e.g.: %s\n", all.why.c_str());
+}
+
+// The summary: its legend and header, then each method's lines.
+void print_summary(std::FILE* f, const std::vector<Row>& rows, const Options& o, const bar::Config& base) {
+  std::fprintf(f, "Summation by parts on the bar of Fig. 4, n = %ld, leapfrog, no mirrors: worst over seeds 1..%ld of each\n"
+               "jitter. H/dx: H_I/dx_I; quad: max |sum_J D_IJ (x_J - x_I)^2| / sum_J |...|; cfl: stable c*dt/dx;\n"
+               "L1: at mid-bar over %g us at c*dt/dx = %g (inf: grew); unbnd: grew within %g transits (square pulse)\n",
+               o.n, o.seeds, base.t_end * 1e6, base.cfl, transits);
+  int name_width = 12;  // the kernels' column: as wide as the longest name (a kernel added by the recipe too)
+  for (const sph::Kernel* K : sph::kernels()) name_width = std::max(name_width, int(std::strlen(K->name)));
+  std::fprintf(f, "  %-6s %-*s %5s %-9s %5s %7s %7s %8s %7s %9s %9s %5s %7s\n", "method", name_width, "kernel", "h/dx",
+               "layout", "rows", "H/dx>=", "H/dx<=", "quad<=", "cfl>=", "L1 sq<=", "L1 sm<=", "unbnd", "refused");
+  for (const std::string m : {"sbp", "sbp2"}) print_method(f, m, rows, o, base.cfl, name_width);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   return ex::run("sbp_sweep", [&] {
-    // 1. Parameters.
-    std::string method = "both", kernel = "all";
-    long n = 501;                 // particles on [0, L], both ends included (the paper's 501)
-    std::vector<double> jitters = {0, 0.1, 0.2, 0.3, 0.45, 0.49};  // [mean spacings]; 0: uniform
-    long seeds = 24;              // seeds 1..seeds of each jitter > 0
-    double h_ratio = 0;           // h/Δx; 0: sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio
-    bool no_graded = false, quick = false, progress = false;
-    double time_build = 0;        // > 0: only time the operator's build at this many particles
-    std::string output = "out/sbp_sweep.csv";
-    std::vector<std::string> kernels;
-    for (const sph::Kernel* K : sph::kernels()) kernels.push_back(K->name);
-    kernels.push_back("all");
-    ex::Cli cli("sbp_sweep",
-                "The summation-by-parts derivatives sbp and sbp2 on the bar of Fig. 4 over many layouts: the norm\n"
-                "H/dx, exactness for quadratics, the stable c*dt/dx, the mid-bar L1 error (square and smooth\n"
-                "pulse) and boundedness over 20 transits (out/sbp_sweep.csv).\n"
-                "Usage: sbp_sweep [options]");
-    cli.choice("--method", method, {"sbp", "sbp2", "both"}, "the operator: degree one, exact for quadratics, or both");
-    cli.choice("--kernel", kernel, kernels, "smoothing kernel, or every kernel of sph::kernels()");
-    cli.integer("--n", n, 11, 100001, "particles on [0, L], both ends included");
-    cli.reals("--jitter", jitters, 0, 0.5,
-              "jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, once");
-    cli.integer("--seeds", seeds, 1, 10000, "seeds 1..N of each jitter > 0");
-    cli.flag("--no-graded", no_graded, "leave out the graded layout (finer near both ends; once per method and kernel)");
-    cli.real("--h-ratio", h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");
-    cli.flag("--quick", quick, "a small sweep of a few seconds: n = 101, seeds 2, jitter 0,0.3,0.45 (flags given win)");
-    cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
-    cli.real("--time-build", time_build, 0, 1e7,
-             "N > 0: only time the build of the method (not both) at N particles on the first jitter, seed 1, "
-             "the kernel's own h, three times (the median, and the process's peak memory a particle)");
-    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
-    cli.parse(argc, argv);
-    if (time_build > 0) {  // what a long bar costs to set up (docs/speed.md: make bench runs it)
-      if (method == "both" || kernel == "all") cli.error("--time-build times one --method (sbp or sbp2) with one --kernel");
-      if (time_build < 11) cli.error("--time-build expects 0 or at least 11 particles, got '" + ex::fmt(time_build, 6) + "'");
-      const sph::Kernel& K = sph::kernel_named(kernel);
-      const std::size_t N = std::size_t(time_build);
-      const sph::Vec x = jitters[0] > 0 ? sph::jittered_layout(0, 1, N, jitters[0], 1) : sph::uniform_layout(0, 1, N);
-      const double ratio = h_ratio > 0 ? h_ratio : method == "sbp2" ? methods::sbp2_h_ratio(K) : 1.2;
-      const sph::Particles P(x, ratio * sph::mean_spacing(x), K);
-      std::vector<double> seconds;
-      for (int k = 0; k < 3; ++k) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const methods::SBP S = method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);
-        seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      }
-      std::sort(seconds.begin(), seconds.end());
-      rusage use{};
-      getrusage(RUSAGE_SELF, &use);
-      std::printf("%s, kernel %s, h = %g dx, %zu particles, jitter %g (seed 1): built in %.2f s (median of 3, on %zu threads); "
-                  "peak memory %.0f B a particle (the process: the layout, the particles and the operator)\n",
-                  method.c_str(), K.name, ratio, N, jitters[0], seconds[1], methods::worker_threads(),
-                  double(use.ru_maxrss) * 1024 / double(N));
-      return;
-    }
-    for (double j : jitters)
-      if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
-    if (h_ratio != 0 && h_ratio < 0.5)
-      cli.error("--h-ratio expects 0 (each method's own) or a number in [0.5, 10], got '" + ex::fmt(h_ratio, 6) + "'");
-    if (quick) {
-      if (!ex::given(argc, argv, "--n")) n = 101;
-      if (!ex::given(argc, argv, "--seeds")) seeds = 2;
-      if (!ex::given(argc, argv, "--jitter")) jitters = {0, 0.3, 0.45};
-    }
-    std::vector<double> levels;  // the jitters, each once, in the order given
-    for (double j : jitters)
-      if (std::find(levels.begin(), levels.end(), j) == levels.end()) levels.push_back(j);
-    ex::Output out(output);  // opened now: a path that cannot be written fails before the work
-
-    // 2. The rows: per method and kernel the uniform layout once, each jitter with each seed, graded.
-    std::vector<Row> rows;
-    for (const std::string m : {"sbp", "sbp2"})
-      for (const sph::Kernel* K : sph::kernels()) {
-        if ((method != "both" && method != m) || (kernel != "all" && kernel != K->name)) continue;
-        Row r(m, K, h_ratio > 0 ? h_ratio : m == "sbp2" ? methods::sbp2_h_ratio(*K) : 1.2, methods::Layout{});
-        for (double j : levels)
-          for (long s = 1; s <= (j > 0 ? seeds : 1); ++s) {
-            r.layout.jitter = j;
-            r.layout.seed = unsigned(s);
-            rows.push_back(r);
-          }
-        r.layout = methods::Layout{};
-        r.layout.graded = true;
-        if (!no_graded) rows.push_back(r);
-      }
-
-    // 3. The work, before any row runs: per row the three runs (n × steps each, 150 µs twice and
-    //    20 transits once) and stable_cfl's power iteration (500 × 2n × the band width, counted on
-    //    the uniform layout: a jittered one is a little wider). The rows run on every core.
+    // 1. Parameters; --time-build times one build and stops there.
+    const Options o = parse(argc, argv);
+    if (o.time_build > 0) { time_the_build(o); return; }
+    // 2. Outputs: opened now, so that a path that cannot be written fails before the work.
+    ex::Output out(o.output);
+    // 3. The rows, per method, kernel and layout; every row's bar: the paper's 150 µs (steps)
+    //    and 20 transits (long_steps) at the same Δt; the work, estimated before any row runs.
+    std::vector<Row> rows = sweep_rows(o);
     bar::Config base;
-    base.n = std::size_t(n);
+    base.n = std::size_t(o.n);
     base.modes = 0;
     const double dt = bar::time_step(base), transit = base.L / bar::wave_speed(base);
     const std::size_t steps = ex::step_count(base.t_end, dt, "--n"), long_steps = ex::step_count(transits * transit, dt, "--n");
-    const double N = double(n), threads = double(methods::worker_threads());
-    double cost = 0, width = 1;
-    for (const Row& r : rows) {
-      const double w = double(ex::band_width(methods::Layout{}, base.n, r.h_ratio, *r.K));
-      cost += N * double(2 * steps + long_steps) + 500 * 2 * N * w;
-      width = std::max(width, w);
-    }
-    // memory: a row per thread
-    const double memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + 24 * double(long_steps));
-    ex::Work(cost, double(rows.size()), 15, memory)
-        .ns_each(10 / threads).noting("on " + ex::human_count(threads) + " threads")
-        .check("sbp_sweep", output);
-    ex::Progress shown(double(rows.size()), progress);
-
-    // 4. Every row; a refusal of the operator is a result, any other error names its row.
-    methods::parallel_for(rows.size(), [&](std::size_t i) {
-      Row& r = rows[i];
-      bar::Config cfg = base;
-      cfg.method = r.method;
-      cfg.kernel = *r.K;
-      cfg.h_ratio = r.h_ratio;
-      cfg.layout = r.layout;
-      try {
-        try {
-          measure_operator(r, cfg);
-        } catch (const std::invalid_argument& e) {
-          r = Row(r.method, r.K, r.h_ratio, r.layout);
-          r.refused = true;
-          r.why = e.what();
-          return;
-        }
-        measure_bar(r, cfg, steps, long_steps);
-      } catch (const std::exception& e) {
-        throw std::runtime_error(std::string(e.what()) + " [" + r.method + ", kernel " + r.K->name + ", " +
-                                 r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
-      }
-    }, [&](std::size_t k) { shown.tick(double(k)); });
-    shown.tick(double(rows.size()));
-
-    // 5. The CSV, one row per method, kernel and layout.
-    out.line("method,kernel,layout,jitter,seed,h_ratio,n,h_min,h_max,quad_residual,stable_cfl,l1_square,l1_smooth,"
-             "bounded_20,refused");
-    for (const Row& r : rows)
-      out.row({r.h_min, r.h_max, r.quad, r.cfl, r.l1_square, r.l1_smooth, r.refused ? NAN : double(r.bounded),
-               double(r.refused)},
-              r.method + "," + r.K->name + "," + r.kind() + "," + ex::fmt(r.layout.jitter) + "," +
-                  (r.layout.jitter > 0 ? std::to_string(r.layout.seed) : "") + "," + ex::fmt(r.h_ratio) + "," +
-                  std::to_string(n));
-    const std::string path = out.commit();
-
+    check_work(rows, base.n, steps, long_steps, o.output);
+    // 4. Run every row.
+    measure_rows(rows, base, steps, long_steps, o.progress);
+    // 5. Write the CSV.
+    const std::string path = write_csv(out, rows, o.n);
     // 6. Summary: per method and kernel the worst over the seeds of each layout, then per method.
-    std::FILE* f = out.report();
-    std::fprintf(f, "Summation by parts on the bar of Fig. 4, n = %ld, leapfrog, no mirrors: worst over seeds 1..%ld of each\n"
-                 "jitter. H/dx: H_I/dx_I; quad: max |sum_J D_IJ (x_J - x_I)^2| / sum_J |...|; cfl: stable c*dt/dx;\n"
-                 "L1: at mid-bar over %g us at c*dt/dx = %g (inf: grew); unbnd: grew within %g transits (square pulse)\n",
-                 n, seeds, base.t_end * 1e6, base.cfl, transits);
-    int name_width = 12;  // the kernels' column: as wide as the longest name (a kernel added by the recipe too)
-    for (const sph::Kernel* K : sph::kernels()) name_width = std::max(name_width, int(std::strlen(K->name)));
-    std::fprintf(f, "  %-6s %-*s %5s %-9s %5s %7s %7s %8s %7s %9s %9s %5s %7s\n", "method", name_width, "kernel", "h/dx",
-                 "layout", "rows", "H/dx>=", "H/dx<=", "quad<=", "cfl>=", "L1 sq<=", "L1 sm<=", "unbnd", "refused");
-    const auto num = [](const char* format, double v, bool measured) {  // "-" when every row was refused
-      char buf[32] = "-";
-      if (measured) std::snprintf(buf, sizeof buf, format, v);
-      return std::string(buf);
-    };
-    for (const std::string m : {"sbp", "sbp2"}) {
-      Worst all;
-      for (const sph::Kernel* K : sph::kernels())
-        for (std::size_t level = 0; level <= levels.size(); ++level) {  // each jitter, then graded
-          const bool graded = level == levels.size();
-          const double j = graded ? 0 : levels[level];
-          Worst w;
-          for (const Row& r : rows)
-            if (r.method == m && r.K == K && r.layout.graded == graded && r.layout.jitter == j) {
-              w.add(r, base.cfl);
-              all.add(r, base.cfl);
-            }
-          if (w.rows == 0) continue;
-          const bool on = w.measured();
-          std::fprintf(f, "  %-6s %-*s %5.3g %-9s %5zu %7s %7s %8s %7s %9s %9s %5zu %7zu\n", m.c_str(), name_width, K->name,
-                       w.h_ratio, graded ? "graded" : j == 0 ? "uniform" : ("j=" + ex::fmt(j, 4)).c_str(), w.rows,
-                       num("%.3f", w.h_min, on).c_str(), num("%.3f", w.h_max, on).c_str(), num("%.1e", w.quad, on).c_str(),
-                       num("%.4f", w.cfl, on).c_str(), num("%.4f", w.l1_square, on).c_str(),
-                       num("%.4f", w.l1_smooth, on).c_str(), w.unbounded, w.refused);
-        }
-      if (all.rows == 0) continue;
-      const bool on = all.measured();
-      std::fprintf(f, "  %s, all %zu layouts: H/dx >= %s, stable c*dt/dx >= %s, L1 <= %s (square), %s (smooth); %zu unbounded\n"
-                   "    over %g transits, %zu grew at c*dt/dx = %g (%zu with a stable c*dt/dx below it), %zu refused\n",
-                   m.c_str(), all.rows, num("%.3f", all.h_min, on).c_str(), num("%.4f", all.cfl, on).c_str(),
-                   num("%.4f", all.l1_square, on).c_str(), num("%.4f", all.l1_smooth, on).c_str(), all.unbounded,
-                   transits, all.grew, base.cfl, all.slow, all.refused);
-      if (all.refused > 0) std::fprintf(f, "    refused, e.g.: %s\n", all.why.c_str());
-    }
+    print_summary(out.report(), rows, o, base);
     if (path != "-") std::printf("wrote %s\n", path.c_str());
   });
 }
