@@ -63,9 +63,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
-#include <stdexcept>
+#include <numeric>
 
 #include "examples/scenes/bar.hpp"
 #include "examples/support/cli.hpp"
@@ -210,9 +209,8 @@ Errors bar_errors(std::size_t n, const std::string& method, bar::Pulse pulse, co
   return {{"probe", R.l1}, {"near_ends", near / norm}, {"interior", inner / norm}};
 }
 
-// Fig. 5: the rod at n particles, largest error at t = 2 ms near the ends and inside.
-// On a jittered layout, the worst over the seeds (as Figs. 2–3).
-Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const char* method) {
+// Fig. 5's rod at n particles, with the studies' kernel, layout and march.
+rod::Config rod_config(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const std::string& method) {
   rod::Config cfg;
   cfg.n = n;
   cfg.ends = ends;
@@ -222,7 +220,14 @@ Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const S
   cfg.kernel = setup.kernel;
   cfg.layout = setup.layout;
   cfg.integrator = setup.rod_integrator;
-  if (cfg.method == std::string("sbp2")) cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
+  if (cfg.method == "sbp2") cfg.h_ratio = methods::sbp2_h_ratio(cfg.kernel);
+  return cfg;
+}
+
+// Fig. 5: the rod at n particles, largest error at t = 2 ms near the ends and inside.
+// On a jittered layout, the worst over the seeds (as Figs. 2–3).
+Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const Setup& setup, const char* method) {
+  const rod::Config cfg = rod_config(n, ends, boundary, setup, method);
   // The draws on every core (methods::parallel_for), each its own run; their largest errors are
   // then taken in order, so the result does not depend on which thread ran which draw.
   const std::size_t draws = std::size_t(cfg.layout.jitter > 0 ? setup.seeds : 1);
@@ -250,224 +255,259 @@ Errors rod_errors(std::size_t n, rod::Case ends, rod::Boundary boundary, const S
   return {{"near_ends", worst_near}, {"interior", worst_inner}};
 }
 
+struct Options {
+  double h_ratio = 1.5;   // h / Δx, the same at every level
+  long n0 = 11;           // particles at the coarsest level (N − 1 doubles per level)
+  long levels = 6;        // number of refinement levels
+  long scene_levels = 5;  // at most this many (and --levels) for the scenes of Figs. 4–5 (their cost grows fast; 0: skip them)
+  std::vector<std::string> figures;  // the studies to run (--figures)
+  Setup setup;            // --kernel, --graded, --jitter/--seed (cubic, uniform), --seeds, --rod-integrator
+  bool progress = false;
+  std::string output = "out/convergence.csv";
+};
+
+// --figures: a comma-separated list of the studies' names.
+std::vector<std::string> figures_named(const ex::Cli& cli, const std::string& list) {
+  std::vector<std::string> figures;
+  if (!ex::Cli::list_items(list, figures) || figures.empty())
+    cli.error("--figures expects a comma-separated list without empty items, got '" + list + "'");
+  for (const std::string& f : figures)
+    if (f != "fig2" && f != "fig3" && f != "fig4" && f != "fig4s" && f != "fig5a" && f != "fig5b")
+      cli.error("--figures: '" + f + "' is not a study: fig2, fig3, fig4, fig4s, fig5a or fig5b");
+  return figures;
+}
+Options parse(int argc, char** argv) {
+  Options o;
+  ex::EstimateFlags est;  // --kernel, --graded, --jitter, --seed (cubic, uniform)
+  ex::Cli cli("convergence",
+              "Observed orders of the estimates of Figs. 2-3 and of the scenes of Figs. 4-5 under refinement\n"
+              "(ends and interior apart).\n"
+              "Usage: convergence [options]");
+  cli.real("--h-ratio", o.h_ratio, 0, 1000, "smoothing length h as a multiple of the spacing (Figs. 2-3)", true);
+  cli.integer("--n0", o.n0, 3, 100000, "particles at the coarsest level (Figs. 2-3)");
+  cli.integer("--levels", o.levels, 2, 14, "refinement levels");
+  cli.integer("--scene-levels", o.scene_levels, 0, 8, "refinement levels for the scenes of Figs. 4-5 (0: skip them)");
+  est.add(cli);
+  cli.integer("--seeds", o.setup.seeds, 1, 10000,
+              "Figs. 2-3 and the rod on a jittered layout: the largest error over seeds --seed ... --seed + N - 1 "
+              "at each N (one draw's worst particle makes single-layout orders jump; the bar takes --seed only)");
+  std::string figure_list = "fig2,fig3,fig4,fig4s,fig5a,fig5b";
+  cli.text("--figures", figure_list, "LIST",
+           "the studies to run, comma-separated: fig2, fig3 (the estimates), fig4, fig4s (the bar, square and smooth "
+           "pulse), fig5a, fig5b (the rod, both ends hot and insulated)");
+  std::string rod_integrator = "heun";
+  cli.choice("--rod-integrator", rod_integrator, {"heun", "euler"},
+             "Fig. 5's time update: heun (second order in time, so that the orders are those of space) or "
+             "euler (fig5_heat's default: its O(dt) error is about 1e-5 at n = 161, as large as sbp2's in space)");
+  cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+  cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
+  cli.parse(argc, argv);
+  o.figures = figures_named(cli, figure_list);
+  o.scene_levels = std::min(o.levels, o.scene_levels);
+  o.setup.kernel = est.K();
+  o.setup.layout = est.layout(cli);
+  o.setup.rod_integrator = rod_integrator == "euler" ? sph::Integrator::euler : sph::Integrator::heun;
+  return o;
+}
+
+// A study: an estimate of Figs. 2–3 or a scene of Figs. 4–5, with its errors by region at each
+// N. N − 1 doubles per level; every study has at least one level.
+struct Study {
+  std::string figure, method;
+  std::size_t n0;
+  long levels;
+  double h_ratio;  // written to the CSV; 0 for a scene: its own default
+  std::function<Errors(std::size_t)> errors;
+  // The work of one level at n, in kernel sums or particle-steps (about 10 ns each), said
+  // before any level runs (ex::Work) and counted off as they finish (ex::Progress).
+  std::function<double(std::size_t)> cost;
+};
+std::size_t level_n(std::size_t first, long level) { return (first - 1) * (std::size_t(1) << level) + 1; }  // N − 1 doubling
+
+// The scenes of Figs. 4–5: the bar from N = 51 and the rod from N = 11, over sl levels.
+void add_scene_studies(std::vector<Study>& studies, const Setup& setup, long sl) {
+  using rod::Boundary, rod::Case;
+  // The scenes: particles × steps (the bar's two fields, twice), steps from the scene's own Δt
+  // (the rod's from the Gershgorin bound of κ D2: an upper bound), plus ρ's 500 iterations.
+  const auto rod_cost = [setup](Case ends, Boundary boundary) {
+    return [setup, ends, boundary](std::size_t n) {
+      const rod::Config cfg = rod_config(n, ends, boundary, setup, "cspm");  // (cspm's step: sbp2's is about as long)
+      const double steps = std::ceil(cfg.times.back() / (cfg.dt_factor * rod::dt_safe(rod::System(cfg))));
+      const double seeds = setup.layout.jitter > 0 ? double(setup.seeds) : 1;
+      return seeds * double(n) * ((setup.rod_integrator == sph::Integrator::heun ? 2 : 1) * steps + 500);
+    };
+  };
+  const auto bar_cost = [](std::size_t n) {
+    bar::Config cfg;
+    cfg.n = n;
+    return 2 * double(n) * (double(bar::steps_to(cfg)) + 1000);
+  };
+  const auto rod_study = [&](const char* figure, const char* name, Case ends, Boundary boundary, const char* method) {
+    studies.push_back({figure, name, 11, sl, std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
+                       [ends, boundary, setup, method](std::size_t n) { return rod_errors(n, ends, boundary, setup, method); },
+                       rod_cost(ends, boundary)});
+  };
+  // fig4: the paper's square pulse; fig4s: the smooth one (fig4_stress_wave --pulse smooth).
+  for (bar::Pulse pulse : {bar::Pulse::square, bar::Pulse::smooth})
+    for (const char* method : {"cspm", "sbp", "sbp2", "riemann", "riemann_superbee", "riemann_first"})
+      studies.push_back({pulse == bar::Pulse::square ? "fig4" : "fig4s",
+                         std::string(method) == "cspm" ? "cspm_ghost" : method, 51, sl,
+                         std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
+                         [setup, method, pulse](std::size_t n) { return bar_errors(n, method, pulse, setup); },
+                         [bar_cost, method](std::size_t n) {  // riemann: about three cspm steps a step
+                           return (std::string(method).rfind("riemann", 0) == 0 ? 3 : 1) * bar_cost(n);
+                         }});
+  rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");
+  rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper, "cspm");
+  rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");    // sbp twice, its own ends
+  rod_study("fig5a", "sbp2", Case::both_hot, Boundary::ghost, "sbp2");  // sbp2 twice, damped
+  rod_study("fig5a", "fd", Case::both_hot, Boundary::ghost, "fd");      // the mesh method, for reference
+  rod_study("fig5b", "cspm_ghost", Case::insulated, Boundary::ghost, "cspm");
+  rod_study("fig5b", "cspm_paper", Case::insulated, Boundary::paper, "cspm");
+  rod_study("fig5b", "sbp", Case::insulated, Boundary::ghost, "sbp");
+  rod_study("fig5b", "sbp2", Case::insulated, Boundary::ghost, "sbp2");
+  rod_study("fig5b", "fd", Case::insulated, Boundary::ghost, "fd");
+}
+
+// Every study that --figures names. Figs. 2–3: an operator of band width W built and applied
+// per estimate, about 4 n (W + 20) kernel sums (MSPH twice that).
+std::vector<Study> plan_studies(const Options& o, double W) {
+  const Setup& setup = o.setup;
+  std::vector<Study> studies;
+  for (const Estimate& e : estimates()) {
+    const double h = e.own_h ? methods::sbp2_h_ratio(setup.kernel) : o.h_ratio;
+    const double We = e.own_h ? 2 * setup.kernel.support * h + 3 : W;  // its own band width
+    studies.push_back({e.figure, e.method, std::size_t(o.n0), o.levels, h,
+                       [e, h, setup](std::size_t n) { return estimate_errors(e, n, h, setup); },
+                       [We, setup, twice = e.method == "msph" || e.method == "sbp" || e.own_h](std::size_t n) {
+                         return (twice ? 8 : 4) * double(n) * (We + 20) * double(setup.seeds);  // sbp: S⁰, the band solve, H
+                       }});
+  }
+  if (o.scene_levels > 0) add_scene_studies(studies, setup, o.scene_levels);
+  studies.erase(std::remove_if(studies.begin(), studies.end(),
+                               [&](const Study& st) {
+                                 return std::find(o.figures.begin(), o.figures.end(), st.figure) == o.figures.end();
+                               }),
+                studies.end());
+  return studies;
+}
+
+// The work, estimated before the first level: the sum of every level's cost; the CSV's rows
+// (one per study, region and level); the memory of the finest level of Figs. 2–3, where MSPH
+// holds four operators of n rows at once (its pair, returned by copy), N − 1 doubling from
+// --n0 up to (n0 − 1)·2^(levels − 1) + 1. Returns the cost of every level, in the order they run.
+std::vector<double> check_work(const Options& o, const std::vector<Study>& studies, double W) {
+  std::vector<double> costs;
+  double total = 0, csv_rows = 0;
+  for (const Study& st : studies)
+    for (long level = 0; level < st.levels; ++level) {
+      costs.push_back(st.cost(level_n(st.n0, level)));
+      total += costs.back();
+      csv_rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
+    }
+  const double finest = double(level_n(std::size_t(o.n0), o.levels - 1));
+  ex::Work(total, csv_rows, 8, 4 * ex::operator_bytes(finest, W) + 100 * finest)
+      .counted_in("kernel sums and particle-steps")
+      .check("convergence", o.output);
+  return costs;
+}
+
+using Levels = std::vector<std::pair<std::string, std::vector<double>>>;  // region → error per level
+// One study's levels, a CSV row per region and level with the ratio to the previous level and
+// the observed order log2(ratio); level_done is called after each.
+Levels run_levels(const Study& st, ex::Output& out, const std::function<void()>& level_done) {
+  Levels rows;
+  std::size_t n = st.n0;
+  for (long level = 0; level < st.levels; ++level, n = 2 * n - 1) {
+    const Errors E = st.errors(n);
+    level_done();
+    rows.resize(E.size());
+    for (std::size_t r = 0; r < E.size(); ++r) {
+      auto& [region, errs] = rows[r];
+      region = E[r].first;
+      const double err = E[r].second, prev = errs.empty() ? NAN : errs.back();
+      const double ratio = prev / err, order = std::log2(ratio);
+      errs.push_back(err);
+      out.row({double(n), st.h_ratio, err, ratio, order}, st.figure + "," + st.method + "," + region);
+    }
+  }
+  return rows;
+}
+
+// A study's lines of the table, one per region: the errors at the coarsest and finest N and the
+// observed order of each step. A scene that grew without bound has error inf from that N on: its
+// line gives the orders up to there and the N at which it grew.
+void print_orders(std::FILE* rep, const Study& st, const Levels& rows, const Setup& setup) {
+  for (const auto& [region, errs] : rows) {
+    std::fprintf(rep, "%-5s %-16s %-12s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
+                 region.c_str(), st.n0, errs.front(), level_n(st.n0, st.levels - 1), errs.back());
+    std::size_t g = 0, n_grew = st.n0;  // the first level that grew, and its N
+    while (g < errs.size() && !std::isinf(errs[g])) {
+      ++g;
+      n_grew = 2 * n_grew - 1;
+    }
+    for (std::size_t k = 1; k < g; ++k) std::fprintf(rep, " %5.2f", std::log2(errs[k - 1] / errs[k]));
+    if (g < errs.size()) {
+      // Eq. 10 off the lattice: its operator's spectrum leaves the imaginary axis (docs/findings.md).
+      const bool lost_sbp = st.figure.compare(0, 4, "fig4") == 0 && !methods::own_ends(st.method) && !setup.layout.uniform();
+      std::fprintf(rep, "%s grew from N = %zu%s", g > 1 ? " " : "", n_grew,
+                   lost_sbp ? " (loss of summation by parts; see --method sbp: the fig4 sbp rows)" : "");
+    }
+    std::fprintf(rep, "\n");
+  }
+}
+
+// The table: its legend and header, then per study a line per region (print_orders). It is
+// printed only once every study has run: a study that fails (an h too small for one estimate)
+// must not leave half a table on standard output behind its error.
+void print_table(std::FILE* rep, const Options& o, const std::vector<Study>& studies, const std::vector<Levels>& errors) {
+  const Setup& setup = o.setup;
+  const auto count = [&](const char* f) { return std::count(o.figures.begin(), o.figures.end(), f); };
+  std::fprintf(rep, "kernel %s, %s layout, h = %g dx for Figs. 2-3 (sbp2: %g dx everywhere)%s\n", setup.kernel.name,
+               setup.layout.describe().c_str(), o.h_ratio, methods::sbp2_h_ratio(setup.kernel),
+               o.scene_levels == 0 ? " (scenes of Figs. 4-5 skipped)"
+               : count("fig4") + count("fig4s") > 0 ? "; fig4 the square pulse, fig4s the smooth one"
+                                                    : "");
+  if (setup.seeds > 1 && setup.layout.jitter > 0)
+    std::fprintf(rep, "Figs. 2-3 and 5: the largest error over seeds %u to %lu at each N\n", setup.layout.seed,
+                 (unsigned long)(setup.layout.seed + setup.seeds - 1));
+  std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
+  std::fprintf(rep, "%-5s %-16s %-12s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
+               "method", "region", "N", "error", "N", "error");
+  for (std::size_t k = 0; k < studies.size(); ++k) print_orders(rep, studies[k], errors[k], setup);
+}
+
+// Runs every study, one CSV row per (study, region, N); returns the errors of each.
+std::vector<Levels> run_studies(const std::vector<Study>& studies, const std::vector<double>& costs, bool progress,
+                                ex::Output& out) {
+  out.line("figure,method,region,n,h_ratio,error,ratio,order");
+  ex::Progress shown(std::accumulate(costs.begin(), costs.end(), 0.0), progress);  // check_work's total
+  double done = 0;
+  std::size_t next_cost = 0;
+  std::vector<Levels> errors;
+  for (const Study& st : studies) errors.push_back(run_levels(st, out, [&] { shown.tick(done += costs[next_cost++]); }));
+  return errors;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   return ex::run("convergence", [&] {
     // 1. Parameters.
-    double h_ratio = 1.5;  // h / Δx, the same at every level
-    long n0 = 11;          // particles at the coarsest level (N − 1 doubles per level)
-    long levels = 6;       // number of refinement levels
-    long scene_levels = 5;  // at most this many for the scenes of Figs. 4–5 (their cost grows fast; 0: skip them)
-    long seeds = 1;         // Figs. 2–3 on a jittered layout: the worst over this many seeds
-    ex::EstimateFlags est;  // --kernel, --graded, --jitter, --seed (cubic, uniform)
-    std::string output = "out/convergence.csv";
-    ex::Cli cli("convergence",
-                "Observed orders of the estimates of Figs. 2-3 and of the scenes of Figs. 4-5 under refinement\n"
-                "(ends and interior apart).\n"
-                "Usage: convergence [options]");
-    cli.real("--h-ratio", h_ratio, 0, 1000, "smoothing length h as a multiple of the spacing (Figs. 2-3)", true);
-    cli.integer("--n0", n0, 3, 100000, "particles at the coarsest level (Figs. 2-3)");
-    cli.integer("--levels", levels, 2, 14, "refinement levels");
-    cli.integer("--scene-levels", scene_levels, 0, 8, "refinement levels for the scenes of Figs. 4-5 (0: skip them)");
-    est.add(cli);
-    cli.integer("--seeds", seeds, 1, 10000,
-                "Figs. 2-3 and the rod on a jittered layout: the largest error over seeds --seed ... --seed + N - 1 "
-                "at each N (one draw's worst particle makes single-layout orders jump; the bar takes --seed only)");
-    std::string figure_list = "fig2,fig3,fig4,fig4s,fig5a,fig5b";
-    cli.text("--figures", figure_list, "LIST",
-             "the studies to run, comma-separated: fig2, fig3 (the estimates), fig4, fig4s (the bar, square and smooth "
-             "pulse), fig5a, fig5b (the rod, both ends hot and insulated)");
-    std::string rod_integrator = "heun";
-    cli.choice("--rod-integrator", rod_integrator, {"heun", "euler"},
-               "Fig. 5's time update: heun (second order in time, so that the orders are those of space) or "
-               "euler (fig5_heat's default: its O(dt) error is about 1e-5 at n = 161, as large as sbp2's in space)");
-    bool progress = false;
-    cli.flag("--progress", progress, "show progress on standard error (shown anyway on a terminal for long runs)");
-    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
-    cli.parse(argc, argv);
-    std::vector<std::string> figures;
-    if (!ex::Cli::list_items(figure_list, figures) || figures.empty())
-      cli.error("--figures expects a comma-separated list without empty items, got '" + figure_list + "'");
-    for (const std::string& f : figures)
-      if (f != "fig2" && f != "fig3" && f != "fig4" && f != "fig4s" && f != "fig5a" && f != "fig5b")
-        cli.error("--figures: '" + f + "' is not a study: fig2, fig3, fig4, fig4s, fig5a or fig5b");
-    const Setup setup{est.K(), est.layout(cli), seeds,
-                      rod_integrator == "euler" ? sph::Integrator::euler : sph::Integrator::heun};
-    ex::Output out(output);  // opened now: a path that cannot be written fails before the work
-
-    // 2. Every study: an estimate of Figs. 2–3 or a scene of Figs. 4–5, with its errors by
-    //    region at each N. N − 1 doubles per level; every study has at least one level.
-    struct Study {
-      std::string figure, method;
-      std::size_t n0;
-      long levels;
-      double h_ratio;  // written to the CSV; 0 for a scene: its own default
-      std::function<Errors(std::size_t)> errors;
-      // The work of one level at n, in kernel sums or particle-steps (about 10 ns each), said
-      // before any level runs (ex::Work) and counted off as they finish (ex::Progress).
-      std::function<double(std::size_t)> cost;
-    };
-    // Figs. 2–3: an operator of band width W (the widest row's neighbours, scale-free at a fixed
-    // h/Δx) built and applied per estimate, about 4 n (W + 20) kernel sums (MSPH twice that).
-    const double W = double(ex::band_width(setup.layout, std::size_t(n0) << std::min(levels - 1, 6L), h_ratio,
-                                           setup.kernel));
-    std::vector<Study> studies;
-    for (const Estimate& e : estimates()) {
-      const double h = e.own_h ? methods::sbp2_h_ratio(setup.kernel) : h_ratio;
-      const double We = e.own_h ? 2 * setup.kernel.support * h + 3 : W;  // its own band width
-      studies.push_back({e.figure, e.method, std::size_t(n0), levels, h,
-                         [e, h, setup](std::size_t n) { return estimate_errors(e, n, h, setup); },
-                         [We, setup, twice = e.method == "msph" || e.method == "sbp" || e.own_h](std::size_t n) {
-                           return (twice ? 8 : 4) * double(n) * (We + 20) * double(setup.seeds);  // sbp: S⁰, the band solve, H
-                         }});
-    }
-    using rod::Boundary, rod::Case;
-    const long sl = std::min(levels, scene_levels);
-    if (sl > 0) {
-      // The scenes: particles × steps (the bar's two fields, twice), steps from the scene's own Δt
-      // (the rod's from the Gershgorin bound of κ D2: an upper bound), plus ρ's 500 iterations.
-      const auto rod_cost = [setup](Case ends, Boundary boundary) {
-        return [setup, ends, boundary](std::size_t n) {
-          rod::Config cfg;
-          cfg.n = n;
-          cfg.ends = ends;
-          cfg.boundary = boundary;
-          cfg.times = {2e-3};
-          cfg.kernel = setup.kernel;
-          cfg.layout = setup.layout;  // (cspm's step: sbp2's is about as long)
-          const double steps = std::ceil(cfg.times.back() / (cfg.dt_factor * rod::dt_safe(rod::System(cfg))));
-          const double seeds = setup.layout.jitter > 0 ? double(setup.seeds) : 1;
-          return seeds * double(n) * ((setup.rod_integrator == sph::Integrator::heun ? 2 : 1) * steps + 500);
-        };
-      };
-      const auto bar_cost = [](std::size_t n) {
-        bar::Config cfg;
-        cfg.n = n;
-        return 2 * double(n) * (double(bar::steps_to(cfg)) + 1000);
-      };
-      const auto rod_study = [&](const char* figure, const char* name, Case ends, Boundary boundary, const char* method) {
-        studies.push_back({figure, name, 11, sl, std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
-                           [ends, boundary, setup, method](std::size_t n) { return rod_errors(n, ends, boundary, setup, method); },
-                           rod_cost(ends, boundary)});
-      };
-      // fig4: the paper's square pulse; fig4s: the smooth one (fig4_stress_wave --pulse smooth).
-      for (bar::Pulse pulse : {bar::Pulse::square, bar::Pulse::smooth})
-        for (const char* method : {"cspm", "sbp", "sbp2", "riemann", "riemann_superbee", "riemann_first"})
-          studies.push_back({pulse == bar::Pulse::square ? "fig4" : "fig4s",
-                             std::string(method) == "cspm" ? "cspm_ghost" : method, 51, sl,
-                             std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
-                             [setup, method, pulse](std::size_t n) { return bar_errors(n, method, pulse, setup); },
-                             [bar_cost, method](std::size_t n) {  // riemann: about three cspm steps a step
-                               return (std::string(method).rfind("riemann", 0) == 0 ? 3 : 1) * bar_cost(n);
-                             }});
-      rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");
-      rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper, "cspm");
-      rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");    // sbp twice, its own ends
-      rod_study("fig5a", "sbp2", Case::both_hot, Boundary::ghost, "sbp2");  // sbp2 twice, damped
-      rod_study("fig5a", "fd", Case::both_hot, Boundary::ghost, "fd");      // the mesh method, for reference
-      rod_study("fig5b", "cspm_ghost", Case::insulated, Boundary::ghost, "cspm");
-      rod_study("fig5b", "cspm_paper", Case::insulated, Boundary::paper, "cspm");
-      rod_study("fig5b", "sbp", Case::insulated, Boundary::ghost, "sbp");
-      rod_study("fig5b", "sbp2", Case::insulated, Boundary::ghost, "sbp2");
-      rod_study("fig5b", "fd", Case::insulated, Boundary::ghost, "fd");
-    }
-    // --figures: only the studies named.
-    studies.erase(std::remove_if(studies.begin(), studies.end(),
-                                 [&](const Study& st) {
-                                   return std::find(figures.begin(), figures.end(), st.figure) == figures.end();
-                                 }),
-                  studies.end());
-
-    // 3. The work, estimated before the first level: the sum of every level's cost; the CSV's
-    //    rows (one per study, region and level); the memory of the finest level of Figs. 2–3,
-    //    where MSPH holds four operators of n rows at once (its pair, returned by copy), N − 1
-    //    doubling from --n0 up to (n0 − 1)·2^(levels − 1) + 1.
-    const auto level_n = [](std::size_t first, long level) { return (first - 1) * (std::size_t(1) << level) + 1; };
-    std::vector<double> costs;  // per study and level, in the order they run
-    double total = 0, csv_rows = 0;
-    for (const Study& st : studies)
-      for (long level = 0; level < st.levels; ++level) {
-        costs.push_back(st.cost(level_n(st.n0, level)));
-        total += costs.back();
-        csv_rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
-      }
-    const double finest = double(level_n(std::size_t(n0), levels - 1));
-    ex::Work(total, csv_rows, 8, 4 * ex::operator_bytes(finest, W) + 100 * finest)
-        .counted_in("kernel sums and particle-steps")
-        .check("convergence", output);
-
-    // 4. Run them: one CSV row per (study, region, N); one printed line per (study, region)
-    //    with the errors at the coarsest and finest N and the observed order of each step. A
-    //    scene that grew without bound has error inf from that N on: its line gives the orders
-    //    up to there and the N at which it grew.
-    out.line("figure,method,region,n,h_ratio,error,ratio,order");
-    // The table is printed only once every study has run: a study that fails (an h too small for
-    // one estimate) must not leave half a table on standard output behind its error.
-    char* table = nullptr;
-    std::size_t table_size = 0;
-    std::FILE* rep = open_memstream(&table, &table_size);
-    if (!rep) throw std::runtime_error("convergence: cannot hold the table in memory");
-    struct Closer {
-      std::FILE*& f;
-      char*& buf;
-      ~Closer() { if (f) std::fclose(f); std::free(buf); }
-    } closer{rep, table};
-    std::fprintf(rep, "kernel %s, %s layout, h = %g dx for Figs. 2-3 (sbp2: %g dx everywhere)%s\n", setup.kernel.name,
-                 setup.layout.describe().c_str(), h_ratio, methods::sbp2_h_ratio(setup.kernel),
-                 sl == 0 ? " (scenes of Figs. 4-5 skipped)"
-                 : std::count(figures.begin(), figures.end(), "fig4") + std::count(figures.begin(), figures.end(), "fig4s") > 0
-                     ? "; fig4 the square pulse, fig4s the smooth one"
-                     : "");
-    if (seeds > 1 && setup.layout.jitter > 0)
-      std::fprintf(rep, "Figs. 2-3 and 5: the largest error over seeds %u to %lu at each N\n", setup.layout.seed,
-                   (unsigned long)(setup.layout.seed + seeds - 1));
-    std::fprintf(rep, "(an error nan: no particle of that N lies a support away from both ends)\n");
-    std::fprintf(rep, "%-5s %-16s %-12s %6s %11s %6s %11s  observed orders log2(e_coarse / e_fine)\n", "fig",
-                 "method", "region", "N", "error", "N", "error");
-    ex::Progress shown(total, progress);
-    double done = 0;
-    std::size_t next_cost = 0;
-    for (const Study& st : studies) {
-      std::vector<std::pair<std::string, std::vector<double>>> rows;  // region → error per level
-      std::size_t n = st.n0, n_last = st.n0;
-      for (long level = 0; level < st.levels; ++level, n = 2 * n - 1) {
-        const Errors E = st.errors(n);
-        shown.tick(done += costs[next_cost++]);
-        n_last = n;
-        rows.resize(E.size());
-        for (std::size_t r = 0; r < E.size(); ++r) {
-          auto& [region, errs] = rows[r];
-          region = E[r].first;
-          const double err = E[r].second, prev = errs.empty() ? NAN : errs.back();
-          const double ratio = prev / err, order = std::log2(ratio);
-          errs.push_back(err);
-          out.row({double(n), st.h_ratio, err, ratio, order}, st.figure + "," + st.method + "," + region);
-        }
-      }
-      for (const auto& [region, errs] : rows) {
-        std::fprintf(rep, "%-5s %-16s %-12s %6zu %11.4e %6zu %11.4e ", st.figure.c_str(), st.method.c_str(),
-                     region.c_str(), st.n0, errs.front(), n_last, errs.back());
-        std::size_t g = 0, n_grew = st.n0;  // the first level that grew, and its N
-        while (g < errs.size() && !std::isinf(errs[g])) {
-          ++g;
-          n_grew = 2 * n_grew - 1;
-        }
-        for (std::size_t k = 1; k < g; ++k) std::fprintf(rep, " %5.2f", std::log2(errs[k - 1] / errs[k]));
-        if (g < errs.size()) {
-          // Eq. 10 off the lattice: its operator's spectrum leaves the imaginary axis (docs/findings.md).
-          const bool lost_sbp = st.figure.compare(0, 4, "fig4") == 0 && !methods::own_ends(st.method) && !setup.layout.uniform();
-          std::fprintf(rep, "%s grew from N = %zu%s", g > 1 ? " " : "", n_grew,
-                       lost_sbp ? " (loss of summation by parts; see --method sbp: the fig4 sbp rows)" : "");
-        }
-        std::fprintf(rep, "\n");
-      }
-    }
+    const Options o = parse(argc, argv);
+    // 2. Outputs: opened now, so that a path that cannot be written fails before the work.
+    ex::Output out(o.output);
+    // 3. Every study, and the work, estimated before any level runs. W: the widest row's
+    //    neighbours of Figs. 2–3 (scale-free at a fixed h/Δx).
+    const double W = double(ex::band_width(o.setup.layout, std::size_t(o.n0) << std::min(o.levels - 1, 6L), o.h_ratio,
+                                           o.setup.kernel));
+    const std::vector<Study> studies = plan_studies(o, W);
+    const std::vector<double> costs = check_work(o, studies, W);
+    // 4. Run them.
+    const std::vector<Levels> errors = run_studies(studies, costs, o.progress, out);
+    // 5. Write the CSV.
     const std::string path = out.commit();
-    // the table is complete: print it
-    std::fclose(rep);
-    rep = nullptr;
-    std::fwrite(table, 1, table_size, out.report());
+    // 6. Summary: the table.
+    print_table(out.report(), o, studies, errors);
     if (path != "-") std::fprintf(out.report(), "wrote %s\n", path.c_str());
   });
 }
