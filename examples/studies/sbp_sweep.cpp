@@ -1,4 +1,4 @@
-// sbp_sweep — the two summation-by-parts first derivatives of examples/operators/methods.hpp, sbp (degree
+// sbp_sweep — the two summation-by-parts first derivatives of examples/operators/sbp.hpp, sbp (degree
 // one) and sbp2 (exact for quadratics), on the bar of Fig. 4 (Eq. 13, examples/scenes/bar.hpp, no mirrors:
 // both close their own ends) for every kernel on the uniform layout, each jitter with seeds
 // 1..--seeds, and the graded layout. Why: summation by parts keeps the energy ½ Σ H_I (ρv² + σ²/E)
