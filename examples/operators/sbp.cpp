@@ -54,51 +54,105 @@ void band_back(const Vec& band, std::size_t M, std::size_t w, Vec& r) {
 
 constexpr int cap_passes = 3;  // step 2b's solves after the first, at most (Weights2::cap)
 
-// Step 2 on the particles P alone: the pair values S_KJ (K < J < last[K], the neighbours to the
-// right), put(K, J, S_KJ) called for each. sbp_build calls it on the whole layout or on blocks.
-template <class Put>
-void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx_layout, const Put& put) {
-  const std::size_t N = P.size(), reach = degree == 2 ? 3 : 1;
-  std::vector<std::size_t> last(N);
-  std::size_t b = 1;  // neighbours on one side
-  for (std::size_t I = 0; I < N; ++I) {
-    last[I] = P.near(P.x[I]).second;
-    b = std::max(b, last[I] - 1 - I);
+// The kernel's neighbour graph: particle I's neighbours to its right are I + 1 … last[I] − 1,
+// b the most neighbours on one side.
+struct Graph {
+  std::vector<std::size_t> last;
+  std::size_t b = 1;
+};
+Graph neighbour_graph(const sph::Particles& P) {
+  Graph G{std::vector<std::size_t>(P.size()), 1};
+  for (std::size_t I = 0; I < P.size(); ++I) {
+    G.last[I] = P.near(P.x[I]).second;
+    G.b = std::max(G.b, G.last[I] - 1 - I);
   }
-  // 2. Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the
-  //    flux across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are
-  //    the values z of the pairs that skip a particle (J ≥ I + 2), and each nearest pair carries
-  //    the rest of its gap's flux, S_{I,I+1} = ½ − Σ_{pairs skipping over gap I} z. The weighed
-  //    conditions and Σ (S − S⁰)²/a are then a least-squares problem in z with no constraint
-  //    left, whose normal matrix is banded and well conditioned (no graph Laplacian: the
-  //    coefficients keep their digits at any N, so a uniform layout's interior rows come out
-  //    identical to round-off). Each term of the objective is ω (g·z − c)², g sparse.
-  const double weight[4] = {0, mu.cell, degree == 2 ? 0 : mu.quadratic, mu.cubic};
-  std::vector<std::size_t> offset(N + 1, 0);  // z index of pair (K, J), J ≥ K + 2: offset[K] + J − K − 2
-  for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
-  const std::size_t Z = offset[N];
-  const auto pair_value = [&](std::size_t K, std::size_t J, std::vector<std::pair<std::size_t, double>>& g) {
+  return G;
+}
+
+std::string where(const sph::Particles& P, std::size_t I) { return "particle " + std::to_string(I) + " at x = " + std::to_string(P.x[I]); }
+
+// Consecutive particles must be neighbours, or no flux can cross the gap between them (sbp2:
+// every particle must reach its third neighbour on each side, see sbp2); refused otherwise,
+// sbp2 with the smallest h/dx that works on the layout.
+void refuse_cut_graph(const sph::Particles& P, const Graph& graph, int degree) {
+  const std::size_t N = P.size(), reach = degree == 2 ? 3 : 1;
+  if (degree == 2 && N < 5)
+    throw std::invalid_argument("sbp2 needs at least 5 particles (three neighbours on each side of the middle one), got " +
+                                std::to_string(N));
+  for (std::size_t I = 0; I + 1 < N; ++I) {
+    const std::size_t J = std::min(I + reach, N - 1);
+    // (sbp2 decides by the distances, not by the rounding of a particle at the support's edge)
+    if (degree == 2 ? P.x[J] - P.x[I] < P.support() * (1 - 1e-12) : graph.last[I] > J) continue;
+    double widest = 0;  // the widest span of `reach` consecutive gaps
+    for (std::size_t K = 0, span = std::min(reach, N - 1); K + span < N; ++K) widest = std::max(widest, P.x[K + span] - P.x[K]);
+    const double dx = sph::mean_spacing(P.x), need = std::floor(widest / (P.K.support * dx) * 100 + 1e-9) / 100 + 0.01;
+    if (degree == 2)
+      throw std::invalid_argument("sbp2: " + where(P, I) + " and particle " + std::to_string(J) + " at x = " +
+                                  std::to_string(P.x[J]) + " are not within the support " +
+                                  std::to_string(P.support()) + " (h = " + short_number(P.h / dx) +
+                                  " dx): exactness for quadratics needs three neighbours on each side; use a larger "
+                                  "h, h/dx >= " + two_decimals(need) + " on this layout" +
+                                  (sbp2_h_ratio(P.K) > need ? " (" + short_number(sbp2_h_ratio(P.K)) +
+                                                                  ", a support of five or six spacings, is what the studies use)"
+                                                            : std::string()));
+    throw std::invalid_argument("sbp: " + where(P, I) + " and particle " + std::to_string(J) + " at x = " +
+                                std::to_string(P.x[J]) + " are farther apart than the support " +
+                                std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
+  }
+}
+
+// Step 2 on the particles P alone (the whole layout or a block of it, see solve_pairs).
+// Row sums exact by construction: with t = (½, 0, …, 0, −½) they hold exactly when the flux
+// across every gap (x_I, x_{I+1}), F_I = Σ_{K ≤ I < J} S_KJ, is ½. So the unknowns are the values
+// z of the pairs that skip a particle (J ≥ I + 2), and each nearest pair carries the rest of its
+// gap's flux, S_{I,I+1} = ½ − Σ_{pairs skipping over gap I} z. The weighed conditions and
+// Σ (S − S⁰)²/a are then a least-squares problem in z with no constraint left, whose normal
+// matrix is banded and well conditioned (no graph Laplacian: the coefficients keep their digits
+// at any N, so a uniform layout's interior rows come out identical to round-off). Each term of
+// the objective is ω (g·z − c)², g sparse; sbp2 adds its constraints G_I = 0 (below).
+struct Correction : Graph {
+  using Row = std::vector<std::pair<std::size_t, double>>;  // a sparse g: (index in z, coefficient)
+  const sph::Particles& P;
+  const Weights& mu;
+  const int degree;
+  const std::size_t N = P.size(), reach = degree == 2 ? 3 : 1;
+  const double weight[4] = {0, mu.cell, degree == 2 ? 0 : mu.quadratic, mu.cubic};  // μ_k of moment k
+  const double a_min = degree == 2 ? 1e-3 * P.h * P.K.w(0, P.h) : 1e-300, dx_mean = sph::mean_spacing(P.x);
+  const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;  // (see assemble)
+  std::vector<std::size_t> offset = std::vector<std::size_t>(N + 1, 0);  // z index of (K, J ≥ K + 2): offset[K] + J − K − 2
+  std::size_t Z = 0, w = 0;  // the unknowns z; the half bandwidth of the normal matrix
+  Vec cubic_factor = Vec(N, 1);  // the cubic weight's factor per row, 1 until step 2b
+  Row g;                         // the row being built
+  Vec &band, &unfactored, rhs, z;
+  std::vector<std::size_t> row_start = {0}, col;  // the constraints, kept as rows (index, coefficient)
+  Vec coef, target, lambda;
+  bool held = false;  // the last solve() went to round-off
+  Correction(const sph::Particles& P_, const Weights& mu_, int degree_, Vec& band_, Vec& unfactored_)
+      : Graph(neighbour_graph(P_)), P(P_), mu(mu_), degree(degree_), band(band_), unfactored(unfactored_) {
+    for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
+    Z = offset[N];
+  }
+  // S_KJ (K < J) as a constant, returned, plus Σ g z, its terms appended to g
+  double pair_value(std::size_t K, std::size_t J) {
     if (J >= K + 2) { g.push_back({offset[K] + J - K - 2, 1.0}); return 0.0; }  // S_KJ = z
     for (std::size_t L = K + 1 > b ? K + 1 - b : 0; L <= K; ++L)                  // S_{K,K+1} = ½ − Σ z
       for (std::size_t M = std::max(K + 1, L + 2); M < last[L]; ++M) g.push_back({offset[L] + M - L - 2, -1.0});
     return 0.5;
-  };
-  std::vector<std::pair<std::size_t, double>> g;
+  }
   // g with each unknown once (a nearest pair lists every pair skipping its gap, and neighbouring
   // pairs share them): the outer products below cost |g|².
-  const auto compact = [](std::vector<std::pair<std::size_t, double>>& gg) {
+  static void compact(Row& gg) {
     std::sort(gg.begin(), gg.end(), [](const auto& e, const auto& f) { return e.first < f.first; });
     std::size_t k = 0;
     for (std::size_t q = 0; q < gg.size(); ++q)
       if (k > 0 && gg[k - 1].first == gg[q].first) gg[k - 1].second += gg[q].second;
       else gg[k++] = gg[q];
     gg.resize(k);
-  };
-  const double a_min = degree == 2 ? 1e-3 * P.h * P.K.w(0, P.h) : 1e-300;
+  }
   // μ_k R_Ik² for k = k0 … 3, R_Ik = Σ_J S_IJ (d/Δx_I)^k − target (the cubic one times the row's
   // factor of step 2b, 1 until then)
-  Vec cubic_factor(N, 1);
-  const auto row_terms = [&](std::size_t I, int k0, const auto& term) {
+  template <class Term>
+  void row_terms(std::size_t I, int k0, const Term& term) {
     for (int k = k0; k < 4; ++k) {
       if (!(weight[k] > 0)) continue;
       g.clear();
@@ -109,20 +163,22 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
         const double r = (P.x[J] - P.x[I]) / P.dx[I], m = k == 1 ? r : k == 2 ? r * r : r * r * r;
         const double sign = J > I ? 1 : -1;  // S_IJ = ±(pair)
         const std::size_t from = g.size();
-        const double p = J > I ? pair_value(I, J, g) : pair_value(J, I, g);
+        const double p = J > I ? pair_value(I, J) : pair_value(J, I);
         for (std::size_t q = from; q < g.size(); ++q) g[q].second *= sign * m;
         c -= sign * m * p;
       }
       compact(g);
       term(g, c, k == 3 ? weight[k] * cubic_factor[I] : weight[k]);
     }
-  };
-  // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective.
-  const auto terms = [&](const auto& term) {
+  }
+  // Calls term(g, c, ω) for every term ω (g·z − c)² of the objective: step 1's S⁰ and the
+  // smallest correction, then the moments.
+  template <class Term>
+  void objective(const Term& term) {
     for (std::size_t K = 0; K + 1 < N; ++K)  // Σ (S_KJ − S⁰_KJ)² / a_KJ, over every pair
       for (std::size_t J = K + 1; J < last[K]; ++J) {
         g.clear();
-        const double p = pair_value(K, J, g), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
+        const double p = pair_value(K, J), s0 = -P.dx[K] * P.dx[J] * P.dw_dx(K, J);
         // (a pair at the support's very edge, w → 0, is held at S⁰ ≈ 0; w = 0 would divide by
         // zero; sbp2 needs its pairs up to the third neighbour, so it holds those at most as
         // firmly as a pair with 10⁻³ of the kernel's central value)
@@ -132,11 +188,11 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
         if (mu.size > 0) term(g, -p, mu.size);
       }
     for (std::size_t I = 0; I < N; ++I) row_terms(I, 1, term);
-  };
+  }
   // sbp2's constraints, one per gap (x_I, x_{I+1}): G_I = Σ_{K ≤ I < J} S_KJ (x_J − x_K)² = 0,
   // with S_{I,I+1} = ½ − Σ z: Σ_{z crossing I} z ((x_J − x_K)² − d²) = −½ d², d = x_{I+1} − x_I.
-  const double dx_mean = sph::mean_spacing(P.x);
-  const auto constraints = [&](const auto& row) {
+  template <class Constraint>
+  void constraints(const Constraint& row) {
     if (degree != 2) return;
     for (std::size_t I = 0; I + 1 < N; ++I) {
       g.clear();
@@ -148,57 +204,48 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
         }
       row(I, g, -0.5 * d * d);
     }
-  };
-  std::size_t w = 0;  // half bandwidth of the normal matrix
-  const auto widen = [&](const auto& gg) {
+  }
+  void widen(const Row& gg) {  // w: at least the spread of g's unknowns
     std::size_t lo = Z, hi = 0;
-    for (const auto& e : gg) {
-      lo = std::min(lo, e.first);
-      hi = std::max(hi, e.first);
-    }
+    for (const auto& e : gg) lo = std::min(lo, e.first), hi = std::max(hi, e.first);
     if (hi > lo) w = std::max(w, hi - lo);
-  };
-  terms([&](const auto& gg, double, double) { widen(gg); });
-  constraints([&](std::size_t, const auto& gg, double) { widen(gg); });
-  // (the two band arrays are reused from block to block by each thread: a block's are a few MB,
-  // and fresh ones cost about as much in page faults, on this machine, as factoring them)
-  thread_local Vec band, unfactored;
-  const std::size_t size = Z * (w + 1);
-  if (band.capacity() < size) band.reserve(size + size / 4);  // (room for the blocks to come)
-  band.assign(size, 0);
-  unfactored.clear();
-  Vec rhs(Z, 0), z(Z, 0);
-  const auto add_to = [&](Vec& normal, const auto& gg, double c, double omega) {
+  }
+  void add_to(Vec& normal, const Row& gg, double c, double om) {
     for (const auto& e : gg) {
-      rhs[e.first] += omega * c * e.second;
+      rhs[e.first] += om * c * e.second;
       for (const auto& f : gg)
-        if (f.first <= e.first) normal[e.first * (w + 1) + (e.first - f.first)] += omega * e.second * f.second;
+        if (f.first <= e.first) normal[e.first * (w + 1) + (e.first - f.first)] += om * e.second * f.second;
     }
-  };
-  const auto add = [&](const auto& gg, double c, double omega) { add_to(band, gg, c, omega); };
-  terms(add);
-  // The constraints by the method of multipliers (augmented Lagrangian): the objective plus
-  // ω Σ (G_I − target)², whose minimum misses the constraints by O(1/ω), is solved again with the
-  // targets moved by the multipliers λ_I += ω (G_I − target) until the constraints hold to
-  // round-off; the banded factors are made once a solve and each pass is one back-substitution.
-  const double omega = degree == 2 ? 10 * std::max(1 / a_min, mu.cell + mu.cubic) : 0;
-  constraints([&](std::size_t, const auto& gg, double c) { add(gg, c, omega); });
-  std::vector<std::size_t> row_start = {0}, col;  // the constraints, kept as rows (index, coefficient)
-  Vec coef, target;
-  constraints([&](std::size_t, const auto& gg, double c) {
-    for (const auto& e : gg) col.push_back(e.first), coef.push_back(e.second);
-    row_start.push_back(col.size());
-    target.push_back(c);
-  });
-  Vec lambda(target.size(), 0);
-  // z from the normal matrix (band, or unfactored when kept) and rhs, the multipliers kept; a pass
-  // of step 2b stops short of round-off (it only needs the third moments)
-  const auto factor = [&]() {
-    if (Z > 0) band_factor(band, Z, w, unfactored.empty() ? nullptr : &unfactored);
-  };
-  bool held = false;  // the last iterate() went to round-off
-  const auto iterate = [&](bool last) {
-    held = last;
+  }
+  // The normal equations in band: each term ω (g·z − c)² adds ω g gᵀ and ω c g. The constraints
+  // by the method of multipliers (augmented Lagrangian): the objective plus ω Σ (G_I − target)²,
+  // whose minimum misses the constraints by O(1/ω), is solved again with the targets moved by the
+  // multipliers λ_I += ω (G_I − target) until the constraints hold to round-off; the banded factors
+  // are made once a solve and each pass is one back-substitution (solve).
+  void assemble() {
+    objective([&](const Row& gg, double, double) { widen(gg); });
+    constraints([&](std::size_t, const Row& gg, double) { widen(gg); });
+    const std::size_t size = Z * (w + 1);
+    if (band.capacity() < size) band.reserve(size + size / 4);  // (room for the blocks to come)
+    band.assign(size, 0);
+    unfactored.clear();
+    rhs.assign(Z, 0);
+    z.assign(Z, 0);
+    objective([&](const Row& gg, double c, double om) { add_to(band, gg, c, om); });
+    constraints([&](std::size_t, const Row& gg, double c) {
+      add_to(band, gg, c, omega);
+      for (const auto& e : gg) col.push_back(e.first), coef.push_back(e.second);
+      row_start.push_back(col.size());
+      target.push_back(c);
+    });
+    lambda.assign(target.size(), 0);
+  }
+  // the normal matrix factored in band (from unfactored when kept, for step 2b)
+  void factor() { if (Z > 0) band_factor(band, Z, w, unfactored.empty() ? nullptr : &unfactored); }
+  // z from the factors and rhs, the multipliers kept; a pass of step 2b stops short of
+  // round-off (it only needs the third moments)
+  void solve(bool last_solve) {
+    held = last_solve;
     if (Z == 0) return;
     int passes = 0;
     Vec best;  // the pass that missed the constraints least (the last may be a little worse)
@@ -220,30 +267,24 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
         best = z;
       }
       // held, at the rounding floor (~10⁻¹⁴), or no longer falling; at most 500 passes
-      if (!(miss > (last ? 1e-15 : 1e-9) && miss < 0.9 * before) || ++passes == 500) break;
+      if (!(miss > (last_solve ? 1e-15 : 1e-9) && miss < 0.9 * before) || ++passes == 500) break;
       before = miss;
     }
     if (!best.empty()) z = best;
-  };
-  const auto pair = [&](std::size_t K, std::size_t J) {  // S_KJ from z
+  }
+  double pair(std::size_t K, std::size_t J) {  // S_KJ from z
     g.clear();
-    double s = pair_value(K, J, g);
+    double s = pair_value(K, J);
     for (const auto& e : g) s += e.second * z[e.first];
     return s;
-  };
-  const bool capped = degree == 2 && mu.cap > 0 && weight[3] > 0;
-  if (capped) unfactored.swap(band);  // (factored into band, row by row)
-  factor();
-  iterate(!capped);
-  // 2b. (sbp2) The tail of the cubic moments cut (see Weights2::cap): a row I at least a support
-  //     from both ends (by index, as convergence's interior) whose m3_I = Σ_J D_IJ (x_J − x_I)³
-  //     exceeds cap·Δx² in size has its cubic weight multiplied by (|m3_I| / (cap·Δx²))² (at most
-  //     100 in all), and the problem is solved again, up to cap_passes more times (the terms added
-  //     to the normal matrix kept unfactored, the multipliers kept). Δx is the whole layout's mean
-  //     spacing, in every block: blocks that capped differently, by even 10⁻⁴, would leave a seam
-  //     the repair below cannot make exact.
-  const std::size_t from = std::size_t(std::ceil(P.support() / dx_layout - 1e-9));
-  for (int pass = 0; capped && pass < cap_passes; ++pass) {
+  }
+  // 2b. (sbp2) The tail of the cubic moments cut (Weights2::cap): a row I at least a support from
+  //     both ends (by index, as convergence's interior) whose |m3_I| exceeds cap·Δx² has its cubic
+  //     weight multiplied by (|m3_I| / (cap·Δx²))² (at most 100 in all), into the normal matrix kept
+  //     unfactored; true if some row was. Δx is the whole layout's mean spacing, in every block:
+  //     blocks that capped differently, by even 10⁻⁴, would leave a seam the repair cannot make exact.
+  bool reweigh_cubic(double dx_layout) {
+    const std::size_t from = std::size_t(std::ceil(P.support() / dx_layout - 1e-9));
     Vec H(N, 0), C3(N, 0);  // Σ_J S_IJ d and Σ_J S_IJ d³ from the pairs
     for (std::size_t K = 0; K + 1 < N; ++K)
       for (std::size_t J = K + 1; J < last[K]; ++J) {
@@ -260,157 +301,144 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
       const double before = cubic_factor[I];
       cubic_factor[I] = std::min(100.0, before * over * over);
       changed = true;
-      row_terms(I, 3, [&](const auto& gg, double c, double omega) { add_to(unfactored, gg, c, omega * (1 - before / cubic_factor[I])); });
+      row_terms(I, 3, [&](const Row& gg, double c, double om) { add_to(unfactored, gg, c, om * (1 - before / cubic_factor[I])); });
     }
-    if (!changed) break;
-    factor();
-    iterate(pass + 1 == cap_passes);
+    return changed;
   }
-  if (!held) iterate(true);  // the same factors: the constraints to round-off
-  for (std::size_t K = 0; K + 1 < N; ++K)
-    for (std::size_t J = K + 1; J < last[K]; ++J) put(K, J, pair(K, J));
+};
+
+// Step 2 on the particles P alone: the pair values S_KJ (K < J < last[K], the neighbours to the
+// right), put(K, J, S_KJ) called for each. solve_pairs calls it on the whole layout or on blocks.
+template <class Put>
+void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx_layout, const Put& put) {
+  // (the two band arrays are reused from block to block by each thread: a block's are a few MB,
+  // and fresh ones cost about as much in page faults, on this machine, as factoring them)
+  thread_local Vec band, unfactored;
+  Correction problem(P, mu, degree, band, unfactored);
+  problem.assemble();
+  const bool capped = degree == 2 && mu.cap > 0 && problem.weight[3] > 0;
+  if (capped) unfactored.swap(band);  // (factored into band, row by row)
+  problem.factor();
+  problem.solve(!capped);
+  for (int pass = 0; capped && pass < cap_passes; ++pass) {  // 2b., up to cap_passes more solves
+    if (!problem.reweigh_cubic(dx_layout)) break;
+    problem.factor();
+    problem.solve(pass + 1 == cap_passes);
+  }
+  if (!problem.held) problem.solve(true);  // the same factors: the constraints to round-off
+  for (std::size_t K = 0; K + 1 < P.size(); ++K)
+    for (std::size_t J = K + 1; J < problem.last[K]; ++J) put(K, J, problem.pair(K, J));
 }
 
-}  // namespace
-
-SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core) {
+// sbp2 at the seam c0 of two blocks: the gaps [c0 − 2b, c0 + 2b) get the smallest change δ of
+// the pairs that skip a particle and lie inside them (each nearest pair changed by minus the δ
+// of the pairs skipping its gap, so the fluxes F stay ½) that makes their G zero again:
+// δ = −Cᵀ(CCᵀ)⁻¹ G, C the constraints' rows there (a few dozen: a dense solve).
+void meet_constraints_at_seam(const sph::Particles& P, const Graph& graph, std::size_t c0, double dx, sph::Operator& D) {
+  const auto& [last, b] = graph;
   const std::size_t N = P.size();
-  const auto where = [&](std::size_t I) { return "particle " + std::to_string(I) + " at x = " + std::to_string(P.x[I]); };
-  const char* name = degree == 2 ? "sbp2" : "sbp";
-  SBP out{sph::neighbour_operator(P), Vec(N, 0)};
-  sph::Operator& D = out.D;
-  // The graph: particle I's neighbours to its right are I + 1 … last[I] − 1; consecutive
-  // particles must be neighbours, or no flux can cross the gap between them (sbp2: every
-  // particle must reach its third neighbour on each side, see sbp2).
-  std::vector<std::size_t> last(N);
-  std::size_t b = 1;  // neighbours on one side
-  const std::size_t reach = degree == 2 ? 3 : 1;
-  if (degree == 2 && N < 5)
-    throw std::invalid_argument("sbp2 needs at least 5 particles (three neighbours on each side of the middle one), got " +
-                                std::to_string(N));
-  double widest = 0;  // the widest span of `reach` consecutive gaps
-  for (std::size_t I = 0; I < N; ++I) {
-    last[I] = P.near(P.x[I]).second;
-    b = std::max(b, last[I] - 1 - I);
-    if (I + std::min(reach, N - 1) < N) widest = std::max(widest, P.x[I + std::min(reach, N - 1)] - P.x[I]);
+  const std::size_t g0 = c0 > 2 * b ? c0 - 2 * b : 0, g1 = std::min(N - 1, c0 + 2 * b);
+  std::vector<std::pair<std::size_t, std::size_t>> z;  // the pairs (K, J) moved
+  for (std::size_t K = g0; K < g1; ++K)
+    for (std::size_t J = K + 2; J < last[K] && J <= g1; ++J) z.push_back({K, J});
+  const std::size_t m = g1 - g0;
+  Vec C(m * z.size(), 0), G(m, 0);  // C(g, q) = ∂G_g/∂z_q, G_g in mean spacings²
+  for (std::size_t g = g0; g < g1; ++g) {
+    const double d = (P.x[g + 1] - P.x[g]) / dx;
+    for (std::size_t K = g + 1 > b ? g + 1 - b : 0; K <= g; ++K)
+      for (std::size_t J = g + 1; J < last[K]; ++J) {
+        const double r = (P.x[J] - P.x[K]) / dx;
+        G[g - g0] += D.at(K, J) * r * r;
+      }
+    for (std::size_t q = 0; q < z.size(); ++q)
+      if (z[q].first <= g && g < z[q].second) {
+        const double r = (P.x[z[q].second] - P.x[z[q].first]) / dx;
+        C[(g - g0) * z.size() + q] = r * r - d * d;
+      }
   }
-  for (std::size_t I = 0; I + 1 < N; ++I) {
-    const std::size_t J = std::min(I + reach, N - 1);
-    // (sbp2 decides by the distances, not by the rounding of a particle at the support's edge)
-    if (degree == 2 ? P.x[J] - P.x[I] < P.support() * (1 - 1e-12) : last[I] > J) continue;
-    const double dx = sph::mean_spacing(P.x), need = std::floor(widest / (P.K.support * dx) * 100 + 1e-9) / 100 + 0.01;
-    if (degree == 2)
-      throw std::invalid_argument("sbp2: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
-                                  std::to_string(P.x[J]) + " are not within the support " +
-                                  std::to_string(P.support()) + " (h = " + short_number(P.h / dx) +
-                                  " dx): exactness for quadratics needs three neighbours on each side; use a larger "
-                                  "h, h/dx >= " + two_decimals(need) + " on this layout" +
-                                  (sbp2_h_ratio(P.K) > need ? " (" + short_number(sbp2_h_ratio(P.K)) +
-                                                                  ", a support of five or six spacings, is what the studies use)"
-                                                            : std::string()));
-    throw std::invalid_argument("sbp: " + where(I) + " and particle " + std::to_string(J) + " at x = " +
-                                std::to_string(P.x[J]) + " are farther apart than the support " +
-                                std::to_string(P.support()) + ": the neighbour graph is cut; use a larger h");
+  Vec band(m * m, 0);  // CCᵀ as a band of half width m − 1 (band_factor's storage)
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t k = 0; k <= i; ++k)
+      for (std::size_t q = 0; q < z.size(); ++q) band[i * m + k] += C[i * z.size() + q] * C[(i - k) * z.size() + q];
+  band_factor(band, m, m - 1);
+  band_back(band, m, m - 1, G);  // y = (CCᵀ)⁻¹ G
+  for (std::size_t q = 0; q < z.size(); ++q) {
+    double delta = 0;
+    for (std::size_t i = 0; i < m; ++i) delta -= C[i * z.size() + q] * G[i];
+    const auto [K, J] = z[q];
+    D.at(K, J) += delta;
+    D.at(J, K) -= delta;
+    for (std::size_t g = K; g < J; ++g) {
+      D.at(g, g + 1) -= delta;
+      D.at(g + 1, g) += delta;
+    }
   }
-  // 2. The pairs (sbp_pairs). The correction's influence decays fast along the layout (about
-  //    10⁻² every ten particles at h/Δx = 2.5, measured; slower at a larger h), so a long layout
-  //    is solved in overlapping blocks, each as if it were the whole layout, keeping the pairs
-  //    that start in the block's core: the result equals the one-piece solve to that solve's own
-  //    reproducibility (10⁻¹¹ to 10⁻⁹ of the coefficients: the least-squares problem is
-  //    ill-conditioned), and the band matrix is a block's, not the layout's (memory O(block)).
-  //    sbp2's constraints G = 0 at a seam mix two solves, so they are met again there (below).
-  const std::size_t margin = std::max<std::size_t>(256, 64 * b);
+}
+
+// 2. The pairs (sbp_pairs), S_KJ into D. The correction's influence decays fast along the layout
+//    (about 10⁻² every ten particles at h/Δx = 2.5, measured; slower at a larger h), so a long
+//    layout is solved in overlapping blocks, each as if it were the whole layout, keeping the
+//    pairs that start in the block's core: the result equals the one-piece solve to that solve's
+//    own reproducibility (10⁻¹¹ to 10⁻⁹ of the coefficients: the least-squares problem is
+//    ill-conditioned), and the band matrix is a block's, not the layout's (memory O(block)).
+//    sbp2's constraints G = 0 at a seam mix two solves, so they are met again there.
+void solve_pairs(const sph::Particles& P, const Weights& mu, int degree, std::size_t core, const Graph& graph,
+                 sph::Operator& D) {
+  const std::size_t N = P.size(), margin = std::max<std::size_t>(256, 64 * graph.b);
   const double dx_layout = sph::mean_spacing(P.x);  // (a block's own would cap differently)
   const auto put = [&](std::size_t K, std::size_t J, double s) {
     D.at(K, J) = s;
     D.at(J, K) = -s;
   };
-  try {  // (band_factor's error, said for this operator)
-  if (N / 2 <= core + margin) {
-    sbp_pairs(P, mu, degree, dx_layout, put);
-  } else {  // the blocks on every core: each writes the pairs of its own core, no two the same
-    parallel_for((N + core - 1) / core, [&](std::size_t k) {
-      const std::size_t c0 = k * core, c1 = std::min(N, c0 + core);
-      const std::size_t e0 = c0 > margin ? c0 - margin : 0, e1 = std::min(N, c1 + margin);
-      const sph::Particles block(Vec(P.x.begin() + long(e0), P.x.begin() + long(e1)), P.h, P.K);
-      sbp_pairs(block, mu, degree, dx_layout, [&](std::size_t K, std::size_t J, double s) {
-        if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
-      });
+  if (N / 2 <= core + margin) return sbp_pairs(P, mu, degree, dx_layout, put);
+  parallel_for((N + core - 1) / core, [&](std::size_t k) {  // each block writes the pairs of its own core
+    const std::size_t c0 = k * core, c1 = std::min(N, c0 + core);
+    const std::size_t e0 = c0 > margin ? c0 - margin : 0, e1 = std::min(N, c1 + margin);
+    const sph::Particles block(Vec(P.x.begin() + long(e0), P.x.begin() + long(e1)), P.h, P.K);
+    sbp_pairs(block, mu, degree, dx_layout, [&](std::size_t K, std::size_t J, double s) {
+      if (K + e0 >= c0 && K + e0 < c1) put(K + e0, J + e0, s);
     });
-    // sbp2 at each seam c0: the gaps [c0 − 2b, c0 + 2b) get the smallest change δ of the pairs
-    // that skip a particle and lie inside them (each nearest pair changed by minus the δ of the
-    // pairs skipping its gap, so the fluxes F stay ½) that makes their G zero again:
-    // δ = −Cᵀ(CCᵀ)⁻¹ G, C the constraints' rows there (a few dozen: a dense solve).
-    for (std::size_t c0 = core; degree == 2 && c0 < N; c0 += core) {
-      const double dx = sph::mean_spacing(P.x);
-      const std::size_t g0 = c0 > 2 * b ? c0 - 2 * b : 0, g1 = std::min(N - 1, c0 + 2 * b);
-      std::vector<std::pair<std::size_t, std::size_t>> z;  // the pairs (K, J) moved
-      for (std::size_t K = g0; K < g1; ++K)
-        for (std::size_t J = K + 2; J < last[K] && J <= g1; ++J) z.push_back({K, J});
-      const std::size_t m = g1 - g0;
-      Vec C(m * z.size(), 0), G(m, 0);  // C(g, q) = ∂G_g/∂z_q, G_g in mean spacings²
-      for (std::size_t g = g0; g < g1; ++g) {
-        const double d = (P.x[g + 1] - P.x[g]) / dx;
-        for (std::size_t K = g + 1 > b ? g + 1 - b : 0; K <= g; ++K)
-          for (std::size_t J = g + 1; J < last[K]; ++J) {
-            const double r = (P.x[J] - P.x[K]) / dx;
-            G[g - g0] += D.at(K, J) * r * r;
-          }
-        for (std::size_t q = 0; q < z.size(); ++q)
-          if (z[q].first <= g && g < z[q].second) {
-            const double r = (P.x[z[q].second] - P.x[z[q].first]) / dx;
-            C[(g - g0) * z.size() + q] = r * r - d * d;
-          }
-      }
-      Vec band(m * m, 0);  // CCᵀ as a band of half width m − 1 (band_factor's storage)
-      for (std::size_t i = 0; i < m; ++i)
-        for (std::size_t k = 0; k <= i; ++k)
-          for (std::size_t q = 0; q < z.size(); ++q) band[i * m + k] += C[i * z.size() + q] * C[(i - k) * z.size() + q];
-      band_factor(band, m, m - 1);
-      band_back(band, m, m - 1, G);  // y = (CCᵀ)⁻¹ G
-      for (std::size_t q = 0; q < z.size(); ++q) {
-        double delta = 0;
-        for (std::size_t i = 0; i < m; ++i) delta -= C[i * z.size() + q] * G[i];
-        const auto [K, J] = z[q];
-        D.at(K, J) += delta;
-        D.at(J, K) -= delta;
-        for (std::size_t g = K; g < J; ++g) {
-          D.at(g, g + 1) -= delta;
-          D.at(g + 1, g) += delta;
-        }
-      }
-    }
-  }
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string(name) + ": " + e.what() + ": the layout is too irregular for this construction" +
-                                (degree == 2 ? " (sbp, exact for linears, builds on it)" : ""));
-  }
-  // 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
-  // whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
-  // pair (I, I + 1), the one pair that crosses only that gap, so nothing accumulates along N.
-  for (std::size_t I = 0; I + 1 < N; ++I) {
+  });
+  for (std::size_t c0 = core; degree == 2 && c0 < N; c0 += core) meet_constraints_at_seam(P, graph, c0, dx_layout, D);
+}
+
+// 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
+// whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
+// pair (I, I + 1), the one pair that crosses only that gap, so nothing accumulates along N.
+void clear_flux_rounding(const Graph& graph, sph::Operator& D) {
+  const auto& [last, b] = graph;
+  for (std::size_t I = 0; I + 1 < last.size(); ++I) {
     double F = 0;
     for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
       for (std::size_t J = I + 1; J < last[K]; ++J) F += D.at(K, J);
     D.at(I, I + 1) += 0.5 - F;
     D.at(I + 1, I) -= 0.5 - F;
   }
-  // 4. Q = S + B/2, 5. H = Q x (as Σ_J Q_IJ (x_J − x_I)), 6. D = H⁻¹ Q.
+}
+
+// 4. Q = S + B/2, 5. H = Q x (as Σ_J Q_IJ (x_J − x_I)), 6. D = H⁻¹ Q: the norm and the operator,
+// in place; refused when some H_I ≤ 0.
+void norm_and_operator(const sph::Particles& P, const char* name, SBP& out) {
+  sph::Operator& D = out.D;
+  const std::size_t N = P.size();
   D.at(0, 0) -= 0.5;
   D.at(N - 1, N - 1) += 0.5;
   for (std::size_t I = 0; I < N; ++I) {
     double H = 0;
     for (std::size_t k = 0; k < D.width; ++k) H += D.c[I * D.width + k] * (P.x[D.first[I] + k] - P.x[I]);
     if (!(H > 0))
-      throw std::invalid_argument(std::string(name) + ": the norm H_I = " + std::to_string(H / P.dx[I]) + " dx_I of " + where(I) +
-                                  " is not positive: the layout is too irregular for h = " +
+      throw std::invalid_argument(std::string(name) + ": the norm H_I = " + std::to_string(H / P.dx[I]) + " dx_I of " +
+                                  where(P, I) + " is not positive: the layout is too irregular for h = " +
                                   std::to_string(P.h / sph::mean_spacing(P.x)) + " dx");
     out.H[I] = H;
     for (std::size_t k = 0; k < D.width; ++k) D.c[I * D.width + k] /= H;
   }
-  // sbp2: what the constraints promise, checked row by row (a layout with too few particles for
-  // the stencil can leave them unmet): Σ_J D_IJ (x_J − x_I)² = 0 to round-off of its terms.
-  for (std::size_t I = 0; degree == 2 && I < N; ++I) {
+}
+
+// sbp2: what the constraints promise, checked row by row (a layout with too few particles for
+// the stencil can leave them unmet): Σ_J D_IJ (x_J − x_I)² = 0 to round-off of its terms.
+void check_exact_for_quadratics(const sph::Particles& P, const sph::Operator& D) {
+  for (std::size_t I = 0; I < P.size(); ++I) {
     double m2 = 0, scale = 0;
     for (std::size_t k = 0; k < D.width; ++k) {
       const double d = P.x[D.first[I] + k] - P.x[I], t = D.c[I * D.width + k] * d * d;
@@ -418,10 +446,28 @@ SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_
       scale += std::abs(t);
     }
     if (!(std::abs(m2) <= 1e-10 * scale))
-      throw std::invalid_argument("sbp2: cannot be exact for quadratics at " + where(I) + " (second moment " +
+      throw std::invalid_argument("sbp2: cannot be exact for quadratics at " + where(P, I) + " (second moment " +
                                   short_number(m2 / scale) + " of its terms: the multipliers stalled); the layout is "
                                   "too irregular there for this construction (sbp, exact for linears, builds on it)");
   }
+}
+
+}  // namespace
+
+SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core) {
+  const char* name = degree == 2 ? "sbp2" : "sbp";
+  SBP out{sph::neighbour_operator(P), Vec(P.size(), 0)};
+  const Graph graph = neighbour_graph(P);
+  refuse_cut_graph(P, graph, degree);
+  try {  // 1., 2. and 2b. (band_factor's error, said for this operator)
+    solve_pairs(P, mu, degree, core, graph, out.D);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(name) + ": " + e.what() + ": the layout is too irregular for this construction" +
+                                (degree == 2 ? " (sbp, exact for linears, builds on it)" : ""));
+  }
+  clear_flux_rounding(graph, out.D);  // 3.
+  norm_and_operator(P, name, out);    // 4. to 6.
+  if (degree == 2) check_exact_for_quadratics(P, out.D);
   return out;
 }
 

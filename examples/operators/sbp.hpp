@@ -53,7 +53,7 @@ using sph::Vec;
 //      The row sums are met exactly by the unknowns chosen (the code's step 2: the pairs that
 //      skip a particle are free, each nearest pair carries the rest of its gap's flux ½); what
 //      is left is an unconstrained least-squares problem with a banded, well-conditioned
-//      normal matrix (band_factor in methods.cpp, O(N b⁴) for b neighbours on one side), so the
+//      normal matrix (band_factor in sbp.cpp, O(N b⁴) for b neighbours on one side), so the
 //      coefficients keep their digits at any N;
 //   2b. (sbp2 only) the rare rows with a large third moment reweighed and the problem solved again
 //      (Weights2::cap, below);
@@ -123,7 +123,7 @@ struct Weights {
 // smallest stable c·Δt/Δx of the bar fell to 0.16 at jitter 0.45, h/Δx = 2.5. A support of
 // about five spacings (h/Δx = 2.5 with the cubic spline) leaves the freedom this needs; at the
 // smallest h the stable c·Δt/Δx drops (docs/findings.md, finding 8, has the sweep).
-//   c. The tail of the third moments cut (cap, step 2b in methods.cpp). A row's error on a smooth u is
+//   c. The tail of the third moments cut (cap, step 2b in sbp.cpp). A row's error on a smooth u is
 //      u‴(x_I) m3_I / 6 + O(Δx³), m3_I = Σ_J D_IJ (x_J − x_I)³; the weighed cubic term keeps the
 //      typical |m3_I| small (median 0.3 Δx² at jitter 0.45) but not the rare one (4 to 7 Δx² in a
 //      few rows of 10⁴), and the largest error of a layout is that rare row's: an extreme value,
@@ -169,7 +169,7 @@ inline std::string two_decimals(double v) {
 
 // The common construction of sbp (degree 1) and sbp2 (degree 2, exact for quadratics), steps 1–6
 // above; core: the block length of step 2 (a layout up to about twice that is solved in one
-// piece). In examples/operators/methods.cpp, compiled once: every program and the tests link it.
+// piece). In sbp.cpp, compiled once: every program and the tests link it.
 SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core = 4096);
 inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) { return sbp_build(P, mu, 1); }
 inline sph::Operator sbp_dx(const sph::Particles& P) { return sbp(P).D; }
