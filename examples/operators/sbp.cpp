@@ -59,15 +59,13 @@ constexpr int cap_passes = 3;  // step 2b's solves after the first, at most (Wei
 struct Graph {
   std::vector<std::size_t> last;
   std::size_t b = 1;
-};
-Graph neighbour_graph(const sph::Particles& P) {
-  Graph G{std::vector<std::size_t>(P.size()), 1};
-  for (std::size_t I = 0; I < P.size(); ++I) {
-    G.last[I] = P.near(P.x[I]).second;
-    G.b = std::max(G.b, G.last[I] - 1 - I);
+  explicit Graph(const sph::Particles& P) : last(P.size()) {
+    for (std::size_t I = 0; I < P.size(); ++I) {
+      last[I] = P.near(P.x[I]).second;
+      b = std::max(b, last[I] - 1 - I);
+    }
   }
-  return G;
-}
+};
 
 std::string where(const sph::Particles& P, std::size_t I) { return "particle " + std::to_string(I) + " at x = " + std::to_string(P.x[I]); }
 
@@ -110,7 +108,7 @@ void refuse_cut_graph(const sph::Particles& P, const Graph& graph, int degree) {
 // matrix is banded and well conditioned (no graph Laplacian: the coefficients keep their digits
 // at any N, so a uniform layout's interior rows come out identical to round-off). Each term of
 // the objective is ω (g·z − c)², g sparse; sbp2 adds its constraints G_I = 0 (below).
-struct Correction : Graph {
+struct Correction : Graph {  // (on P's graph: last and b)
   using Row = std::vector<std::pair<std::size_t, double>>;  // a sparse g: (index in z, coefficient)
   const sph::Particles& P;
   const Weights& mu;
@@ -128,7 +126,7 @@ struct Correction : Graph {
   Vec coef, target, lambda;
   bool held = false;  // the last solve() went to round-off
   Correction(const sph::Particles& P_, const Weights& mu_, int degree_, Vec& band_, Vec& unfactored_)
-      : Graph(neighbour_graph(P_)), P(P_), mu(mu_), degree(degree_), band(band_), unfactored(unfactored_) {
+      : Graph(P_), P(P_), mu(mu_), degree(degree_), band(band_), unfactored(unfactored_) {
     for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
     Z = offset[N];
   }
@@ -457,7 +455,7 @@ void check_exact_for_quadratics(const sph::Particles& P, const sph::Operator& D)
 SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core) {
   const char* name = degree == 2 ? "sbp2" : "sbp";
   SBP out{sph::neighbour_operator(P), Vec(P.size(), 0)};
-  const Graph graph = neighbour_graph(P);
+  const Graph graph(P);
   refuse_cut_graph(P, graph, degree);
   try {  // 1., 2. and 2b. (band_factor's error, said for this operator)
     solve_pairs(P, mu, degree, core, graph, out.D);
