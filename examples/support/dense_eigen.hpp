@@ -135,7 +135,8 @@ inline void trailing_pair(double x, double y, double w, double shift, Complex& f
 }
 
 // 2c. One double-shift QR step on the block l..n, the shifts s1, s2 the eigenvalues of its
-//     trailing 2 × 2 block (diagonal y, x; w the product of its off-diagonal entries).
+//     trailing 2 × 2 block (diagonal y, x; w the product of its off-diagonal entries; or an
+//     exceptional shift's x, y, w).
 inline void francis_step(Dense& a, long l, long n, double x, double y, double w, double eps) {
   // The first column of (H − s1)(H − s2), from the row mm where the step can start (two small
   // subdiagonal entries in a row make it decouple there).
