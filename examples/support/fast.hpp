@@ -24,9 +24,8 @@
 // a stencil's loads cannot all be aligned). So the march of a large bar is compiled a second
 // time with vectors of at most 256 bits and runs that way from narrow_from particles on: the
 // crossover measured here (docs/speed.md: make bench times this build and one with 512-bit
-// vectors at every size, from 10⁴ to 10⁷). The
-// results are the same bits either way (the same operations in the same order). Other
-// compilers, or machines without the attribute, get one version.
+// vectors at every size, from 10⁴ to 10⁷). The results are the same bits either way (the same
+// operations in the same order). Other compilers, or machines without the attribute, get one version.
 // (-DFAST_WIDE_ONLY builds the one version everywhere: make bench's comparison.)
 #if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__)) && !defined(FAST_WIDE_ONLY)
 #define FAST_NARROW_VECTORS __attribute__((target("prefer-vector-width=256"), noinline))  // (inlined, it would take its caller's options)
@@ -94,6 +93,14 @@ class Operator {
 
   static double join(double a, double b) { return a == a && b == b ? std::max(a, b) : NAN; }  // max, nan kept
 
+  // The constructor's phases (fast.cpp): the longest run of rows that share a stencil, the band
+  // among the other rows, the shared stencil itself, and the band's and the rest's coefficients.
+  bool centre(const sph::Operator& D, std::size_t I, double tolerance, Vec& out) const;  // row I, centred
+  void find_run(const sph::Operator& D, double tolerance);
+  void choose_band(const sph::Operator& D);
+  void keep_stencil(const sph::Operator& D, double tolerance);
+  void keep_band_and_rest(const sph::Operator& D);
+
   // add() compiled again with vectors of at most 256 bits (the banner): the loops are inlined
   // into it and vectorized with its options.
   template <bool track>
@@ -108,17 +115,12 @@ class Operator {
     for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
     for (std::size_t k = 0; k < bR_.size(); ++k) out[n_ - 1 - k] += a * bR_[k] * gR;
     double big;
-    switch (width_ * 2 + odd_) {  // h/Δx from 1 to 2.5 (sbp2's) gives widths 3 to 11 (2: 9)
-      case 7: big = run<3, true, track>(u, out, a); break;
-      case 11: big = run<5, true, track>(u, out, a); break;
-      case 15: big = run<7, true, track>(u, out, a); break;
-      case 19: big = run<9, true, track>(u, out, a); break;
-      case 23: big = run<11, true, track>(u, out, a); break;
-      case 6: big = run<3, false, track>(u, out, a); break;
-      case 10: big = run<5, false, track>(u, out, a); break;
-      case 14: big = run<7, false, track>(u, out, a); break;
-      case 18: big = run<9, false, track>(u, out, a); break;
-      case 22: big = run<11, false, track>(u, out, a); break;
+    switch (width_) {  // h/Δx from 1 to 2.5 (sbp2's) gives widths 3 to 11 (2: 9)
+      case 3: big = odd_ ? run<3, true, track>(u, out, a) : run<3, false, track>(u, out, a); break;
+      case 5: big = odd_ ? run<5, true, track>(u, out, a) : run<5, false, track>(u, out, a); break;
+      case 7: big = odd_ ? run<7, true, track>(u, out, a) : run<7, false, track>(u, out, a); break;
+      case 9: big = odd_ ? run<9, true, track>(u, out, a) : run<9, false, track>(u, out, a); break;
+      case 11: big = odd_ ? run<11, true, track>(u, out, a) : run<11, false, track>(u, out, a); break;
       default: big = run<0, false, track>(u, out, a);
     }
     std::uint64_t in_band = 0;
@@ -226,11 +228,10 @@ class Operator {
     for (; I < run_last_; ++I, ++uI) row(I, uI);
     return from_magnitude_bits(big);
   }
-  // The shared stencil's vector loop, its arrays as restrict parameters (see band_loop): the
-  // same sums in the same order as row() above, and the same bits, but the compiler takes
-  // restrict on parameters, not on the local pointers above, and without it guards the loop
-  // with overlap tests; measured here, the march at 10⁶ particles took 0.54–0.59 ns a
-  // particle-step this way against 0.69 (make bench, cspm-march).
+  // The shared stencil's vector loop: the same sums in the same order as row() above (the same
+  // bits), its arrays as restrict parameters as in band_loop (without them, overlap tests guard
+  // the loop: the march at 10⁶ particles took 0.69 ns a particle-step, 0.54–0.59 this way; make
+  // bench, cspm-march).
   template <std::size_t W, bool odd, bool track>
   static FAST_INLINE std::uint64_t run_loop(std::size_t m, const double* __restrict sp, const double* __restrict uI,
                                             double* __restrict o) {
