@@ -323,267 +323,323 @@ Child run_child(const std::string& command) {
   c.peak_bytes = double(ru.ru_maxrss) * 1024;  // Linux: kilobytes
   return c;
 }
+// The options (--help lists them); the scene is bar::Config's: uniform, h/Δx = 1.2,
+// Δt = 0.3 Δx/c, leapfrog, ghost ends.
+struct Options {
+  long repeats = 5;                                      // timings per measurement (median)
+  std::vector<double> sizes = {1e3, 1e4, 1e5, 1e6, 1e7};  // particles of the march [-]
+  std::vector<double> whole_sizes = {1e4, 1e6, 1e7};     // particles of the whole-program runs [-]
+  double work = 1e9;                                     // particle-steps per size and variant [-] (see the banner)
+  long min_steps = 500;                                  // at least this many steps per size [-]
+  double long_s = 30;                                    // a whole-program run longer than this [s]: timed once
+  std::string program;                                   // the figure program (default: beside bench)
+  bool no_whole = false, with_riemann = false, quick = false, show_progress = false;
+  std::string output = "out/bench.csv";
+  std::size_t steps_for(std::size_t n) const {  // --work / n steps, at least --min-steps
+    return std::max(std::size_t(min_steps), std::size_t(work / double(n)));
+  }
+};
+
+// Fills o from the command line; the Cli is returned for the refusals that follow.
+ex::Cli parse(int argc, char** argv, Options& o) {
+  ex::Cli cli("bench",
+              "Speed of the bar (Fig. 4): the program's march (cspm, fd) against a hand-fused leapfrog loop,\n"
+              "in ns per particle-step from 1e3 to 1e7 particles, and the whole fig4_stress_wave program end to end.\n"
+              "Usage: bench [options]");
+  cli.integer("--repeats", o.repeats, 1, 999, "timings per measurement; the median is kept");
+  cli.reals("--sizes", o.sizes, 51, 1e8, "particle counts of the march (whole numbers)");
+  cli.reals("--whole-sizes", o.whole_sizes, 51, 1e8, "particle counts of the whole-program runs (whole numbers)");
+  cli.flag("--no-whole", o.no_whole, "skip the whole-program runs");
+  cli.real("--work", o.work, 1, 1e12, "particle-steps per size and variant (steps = work / n, at least --min-steps)");
+  cli.integer("--min-steps", o.min_steps, 1, 1000000000, "steps per size at least (the largest n: more than --work)");
+  cli.real("--long", o.long_s, 0, 1e6, "a whole-program run longer than this [s] is timed once");
+  cli.text("--program", o.program, "PATH", "the figure program to run whole (default: fig4_stress_wave beside bench)");
+  cli.flag("--riemann", o.with_riemann, "also time bar::run with method riemann (against cspm-run, in a table of its own)");
+  cli.flag("--quick", o.quick, "a run of a few seconds (smoke test), too small to judge the ratios");
+  cli.flag("--progress", o.show_progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+  cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
+  for (int i = 1; i < argc; ++i)  // --quick sets the defaults; the other flags apply on top of it
+    if (std::string(argv[i]) == "--quick") {
+      o.sizes = {1e3, 1e4};
+      o.whole_sizes = {1e3, 1e4};
+      o.work = 2e6;
+      o.repeats = 1;
+    }
+  cli.parse(argc, argv);
+  return cli;
+}
+
+// One run of the whole program: --t-end (steps + 1/2)·Δt, from which it counts `steps` steps
+// itself (floor(t_end/Δt)), and what time_whole_program measured.
+struct WholeRun {
+  std::size_t n, steps;
+  std::string t_end;
+  double wall = NAN, ns_ps = NAN, bytes = NAN;  // median wall time [s], per particle-step [ns], peak memory per particle [B]
+  std::size_t timings = 0;
+};
+
+// The whole program's runs, one per --whole-sizes n (none with --no-whole); refuses sizes that
+// are not whole, a program that is not there, and an end time past fig4_stress_wave's 1 s.
+std::vector<WholeRun> whole_runs(const ex::Cli& cli, Options& o, const bar::Config& base) {
+  const std::vector<std::size_t> whole_ns = counts(cli, "--whole-sizes", o.whole_sizes);
+  if (o.program.empty()) o.program = own_directory() + "/fig4_stress_wave";
+  if (!o.no_whole && ::access(o.program.c_str(), X_OK) != 0)
+    cli.error("--program '" + o.program + "' is not an executable (build it: make examples/fig4_stress_wave)");
+  std::vector<WholeRun> runs;
+  if (!o.no_whole)
+    for (std::size_t n : whole_ns) {
+      bar::Config c = base;
+      c.n = n;
+      const std::size_t steps = o.steps_for(n);
+      const double dt = bar::time_step(c), t_end = (double(steps) + 0.5) * dt;
+      if (t_end > 1)
+        cli.error("--work / --min-steps: " + std::to_string(steps) + " steps at n = " + std::to_string(n) +
+                  " (--whole-sizes) would need fig4_stress_wave --t-end " + ex::fmt(t_end, 4) +
+                  " s, above its limit of 1 s; give a smaller --work");
+      if (ex::step_count(t_end, dt, "--work / --whole-sizes") != steps)
+        throw std::logic_error("bench: --t-end " + ex::fmt(t_end) + " does not give " + std::to_string(steps) + " steps");
+      runs.push_back({n, steps, ex::fmt(t_end)});
+    }
+  return runs;
+}
+
+// The work, estimated before any timing, in particle-steps at about 3 ns each (the marches
+// measured here run at 2–3 ns; a build of bar::System costs about 170 of them per particle,
+// the whole program about 230 per particle beyond its steps). Memory: every size of the march
+// is built before the timings and kept (about 160 B per particle: positions, the three systems'
+// state, the fused arrays, the march's own v and σ); the whole-program children run first, one
+// at a time (about 120 B per particle, fig4_stress_wave's own estimate). Returns the timings.
+double estimate_work(const Options& o, const std::vector<std::size_t>& ns, const std::vector<WholeRun>& whole) {
+  const double unit_ns = 3;  // a particle-step here, in ns
+  constexpr double variants = 7;
+  double cost = 0, rows = 0, march_memory = 0, child_memory = 0, timings = 0;
+  for (std::size_t n : ns) {
+    const double riemann = o.with_riemann ? 3 : 0;  // (riemann: up to three times the others a particle-step)
+    cost += (variants + riemann) * double(o.repeats) * double(n) * double(o.steps_for(n)) + 3 * 170 * double(n);
+    march_memory += (176 + riemann * 16) * double(n);
+    timings += (variants + (o.with_riemann ? 1 : 0)) * double(o.repeats);
+    rows += variants;
+  }
+  for (const WholeRun& run : whole) {
+    const double one = double(run.n) * (double(run.steps) + 230);
+    cost += one * (one * unit_ns * 1e-9 > o.long_s ? 1 : double(o.repeats));
+    child_memory = std::max(child_memory, 120 * double(run.n));
+    timings += double(o.repeats);
+    rows += 1;
+  }
+  ex::Work(cost, rows, 10, std::max(march_memory, child_memory))
+      .ns_each(unit_ns).noting("a whole-program run over " + ex::fmt(o.long_s, 3) + " s is timed once")
+      .check("bench", o.output);
+  return timings;
+}
+
+struct Timings {  // the timings counted off as they finish (--progress)
+  ex::Progress& shown;
+  double done = 0;
+  void tick() { shown.tick(done += 1); }
+};
+
+// Each whole-program run, repeated (once when it takes longer than --long): its median wall
+// time, per particle-step, and the children's peak memory per particle. The child writes its
+// CSV to standard output, read here through the pipe (and dropped): no file of its own, so an
+// interrupt, which ends the child too (a broken pipe), leaves none.
+void time_whole_program(const Options& o, std::vector<WholeRun>& whole, Timings& timed) {
+  for (WholeRun& run : whole) {
+    const std::string command = quoted(o.program) + " --n " + std::to_string(run.n) + " --t-end " + run.t_end + " -o -";
+    std::vector<double> walls;
+    Child ch;
+    for (long k = 0; k < o.repeats; ++k) {
+      ch = run_child(command);
+      walls.push_back(ch.seconds);
+      timed.tick();
+      if (ch.seconds > o.long_s) {
+        timed.done += double(o.repeats - k - 1);  // not repeated: counted off
+        break;
+      }
+    }
+    if (ch.steps != run.steps)
+      throw std::runtime_error(o.program + " took " + std::to_string(ch.steps) + " steps, expected " + std::to_string(run.steps));
+    run.wall = median(walls);
+    run.ns_ps = run.wall / (double(run.n) * double(run.steps)) * 1e9;
+    run.bytes = ch.peak_bytes / double(run.n);
+    run.timings = walls.size();
+  }
+}
+
+constexpr int V = 7;  // the march's variants, timed at every size in this order
+const char* const variants[V] = {"fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run", "triad"};
+struct March {
+  std::vector<std::unique_ptr<Size>> sizes;
+  std::vector<double> t;                      // median times: V per size, then riemann-run's per size (--riemann)
+  std::vector<bar::Result> results, riemann;  // bar::run's: cspm, fd, sbp per size; riemann per size
+};
+
+// Every size built first, then every size and variant timed in turn per repeat.
+March time_march(const Options& o, const bar::Config& base, const std::vector<std::size_t>& ns, Timings& timed) {
+  March m;
+  for (std::size_t n : ns) m.sizes.push_back(std::make_unique<Size>(base, n, o.steps_for(n), o.with_riemann));
+  std::vector<std::function<void()>> tasks;
+  m.results.resize(m.sizes.size() * 3);
+  m.riemann.resize(m.sizes.size());
+  for (std::size_t i = 0; i < m.sizes.size(); ++i) {
+    Size& s = *m.sizes[i];
+    tasks.push_back([&s] { s.fused->march(s.steps); });
+    tasks.push_back([&s, &m, i] { m.results[3 * i] = bar::run(*s.cspm, s.steps); });
+    tasks.push_back([&s] { s.sigma_march = Size::march(*s.cspm, s.steps); });
+    tasks.push_back([&s, &m, i] { m.results[3 * i + 1] = bar::run(*s.fd, s.steps); });
+    tasks.push_back([&s] { Size::march(*s.fd, s.steps); });
+    tasks.push_back([&s, &m, i] { m.results[3 * i + 2] = bar::run(*s.sbp, s.steps); });
+    tasks.push_back([&s] { s.triad->march(s.steps); });
+  }
+  if (o.with_riemann)  // timed in turn with the others, after them in each repeat
+    for (std::size_t i = 0; i < m.sizes.size(); ++i)
+      tasks.push_back([&s = *m.sizes[i], &m, i] { m.riemann[i] = bar::run(*s.riemann, s.steps); });
+  m.t = medians(tasks, int(o.repeats), [&] { timed.tick(); });
+  return m;
+}
+
+// One CSV row of the march: a variant's median time at one size.
+void record(ex::Output& out, const std::string& variant, const Size& s, long repeats, double t, double ratio, double diff) {
+  const double n = double(s.n), steps = double(s.steps);
+  out.row({n, steps, double(repeats), t, t / (n * steps) * 1e9, ratio, NAN, diff}, "march," + variant);
+}
+
+struct Rates {
+  std::vector<std::array<double, V>> ns_ps;  // per size and variant: ns per particle-step
+  double worst_diff = 0;                     // the largest |σ_cspm-march − σ_fused| / |p0|
+};
+
+// Table 1 and its CSV rows: every variant at every size, in ns per particle-step and as ratios.
+Rates write_march_table(std::FILE* r, ex::Output& out, const Options& o, const bar::Config& base, const March& m) {
+  std::fprintf(r, "1. the march of the bar (uniform, h/dx = %g, leapfrog, ghost ends), %.3g particle-steps per size and\n"
+               "   variant (at least %ld steps), ns per particle-step (median of %ld); ratios to fused at the same n,\n"
+               "   and of cspm-run to the bandwidth bound (triad: 48 B per particle-step at the triad's rate)\n"
+               "   %8s %6s | %6s %8s %10s %6s %8s %7s %6s | %8s %8s %8s %8s %8s | %8s %6s | %9s %8s\n", base.h_ratio,
+               o.work, o.min_steps, o.repeats, "n", "steps", "fused", "cspm-run", "cspm-march", "fd-run", "fd-march",
+               "sbp-run", "triad", "cspm-run", "fd-run", "cspm-mch", "fd-march", "sbp-run", "/triad", "GB/s", "|diff|", "build");
+  Rates rates;
+  rates.ns_ps.resize(m.sizes.size());
+  for (std::size_t i = 0; i < m.sizes.size(); ++i) {
+    const Size& s = *m.sizes[i];
+    const double diff = max_diff(s.sigma_march, s.fused->sigma_real(), std::abs(base.p0));
+    rates.worst_diff = std::max(rates.worst_diff, diff);
+    auto& v = rates.ns_ps[i];
+    for (int k = 0; k < V; ++k) v[k] = m.t[V * i + k] / (double(s.n) * double(s.steps)) * 1e9;
+    for (int k = 0; k < V; ++k) record(out, variants[k], s, o.repeats, m.t[V * i + k], v[k] / v[0], k == 2 ? diff : NAN);
+    for (int k = 0; k < 3; ++k)
+      if (m.results[3 * i + k].steps != s.steps || m.results[3 * i + k].blew_up)
+        throw std::runtime_error("bar::run did not take the steps asked for at n = " + std::to_string(s.n));
+    std::fprintf(r, "   %8zu %6zu | %6.2f %8.2f %10.2f %6.2f %8.2f %7.2f %6.2f | %7.2fx %7.2fx %7.2fx %7.2fx %7.2fx | "
+                 "%7.2fx %6.1f | %9.2g %7.2gs\n", s.n, s.steps, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[1] / v[0],
+                 v[3] / v[0], v[2] / v[0], v[4] / v[0], v[5] / v[0], v[1] / v[6], 48 / v[6], diff, s.build_s);
+  }
+  std::fprintf(r, "   |diff|: largest |sigma_cspm-march - sigma_fused| / |p0| after the same steps; build: bar::System "
+               "(cspm), once.\n"
+               "   triad: two passes of y = y + s*x over n values (what a step must read and write: 48 B per\n"
+               "   particle); GB/s: 48 B / its time. In a cache it is that cache's rate; the state of 1e6 particles\n"
+               "   (16 MB) may still fit in the last level; at 1e7 (160 MB) it is main memory's.\n");
+  return rates;
+}
+
+// With --riemann: riemann-run against cspm-run, both bar::run, and its CSV rows.
+void write_riemann_table(std::FILE* r, ex::Output& out, const Options& o, const March& m, const Rates& rates) {
+  std::fprintf(r, "\n   riemann (--riemann: the Riemann flux, limiter mc, MUSCL-Hancock) against cspm, both bar::run\n"
+               "   %8s %6s | %11s %8s | %8s\n", "n", "steps", "riemann-run", "cspm-run", "ratio");
+  for (std::size_t i = 0; i < m.sizes.size(); ++i) {
+    const Size& s = *m.sizes[i];
+    if (m.riemann[i].steps != s.steps || m.riemann[i].blew_up)
+      throw std::runtime_error("riemann did not take the steps asked for at n = " + std::to_string(s.n));
+    const double t = m.t[V * m.sizes.size() + i], ns_r = t / (double(s.n) * double(s.steps)) * 1e9;
+    record(out, "riemann-run", s, o.repeats, t, ns_r / rates.ns_ps[i][0], NAN);
+    std::fprintf(r, "   %8zu %6zu | %11.2f %8.2f | %7.2fx\n", s.n, s.steps, ns_r, rates.ns_ps[i][1], ns_r / rates.ns_ps[i][1]);
+  }
+}
+
+// Table 2 and its CSV rows: the whole program, against the march of table 1 at the same n.
+void write_whole_table(std::FILE* r, ex::Output& out, const Options& o, const std::vector<WholeRun>& whole,
+                       const March& m, const Rates& rates) {
+  const std::string shown = o.program == own_directory() + "/fig4_stress_wave" ? "fig4_stress_wave" : o.program;
+  std::fprintf(r, "\n2. the whole program: %s --n N --t-end (steps + 1/2)*dt -o TMP, %.3g particle-steps per size\n"
+               "   (at least %ld steps), wall time the median of up to %ld timings (once above %g s)\n"
+               "   %8s %6s %8s %10s %12s %14s %10s\n", shown.c_str(), o.work, o.min_steps, o.repeats, o.long_s, "n",
+               "steps", "timings", "wall [s]", "ns/part-step", "/ cspm-run", "B/particle");
+  for (const WholeRun& w : whole) {
+    double march_ns = NAN;  // cspm-run at the same n, if measured
+    for (std::size_t i = 0; i < m.sizes.size(); ++i)
+      if (m.sizes[i]->n == w.n) march_ns = rates.ns_ps[i][1];
+    out.row({double(w.n), double(w.steps), double(w.timings), w.wall, w.ns_ps, w.ns_ps / march_ns, w.bytes, NAN},
+            "whole,fig4_stress_wave");
+    std::fprintf(r, "   %8zu %6zu %8zu %10.3g %12.4g %13.3gx %10.0f\n", w.n, w.steps, w.timings, w.wall, w.ns_ps,
+                 w.ns_ps / march_ns, w.bytes);
+  }
+  std::fprintf(r, "   / cspm-run: ratio to the march of table 1 at the same n (nan: n not among --sizes); B/particle:\n"
+               "   peak resident memory of the children so far (they run in increasing n) / n.\n");
+}
+
+// The summary: the ratios the speed work aims at, all measured in this run (total: seconds).
+void print_summary(std::FILE* r, const Options& o, const March& m, const Rates& rates, const std::vector<WholeRun>& whole,
+                   double total) {
+  const auto& v = rates.ns_ps;
+  const auto per_size = [&](const char* what, int a, int b) {  // what, then variant a / variant b at each n
+    std::fprintf(r, "%s", what);
+    for (std::size_t i = 0; i < v.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", m.sizes[i]->n, v[i][a] / v[i][b]);
+  };
+  std::fprintf(r, "\nSummary (medians of %ld timings, all in this run; %.0f s in all)%s:\n", o.repeats, total,
+               o.quick ? "\n(--quick: too few sizes, steps and timings to judge)" : "");
+  per_size("  cspm-run / fused:", 1, 0);
+  per_size("\n  fd-run / fused:  ", 3, 0);
+  per_size("\n  sbp-run / fused: ", 5, 0);
+  per_size("\n  cspm-run / the bandwidth bound (triad):", 1, 6);
+  std::fprintf(r, "\n  triad rate: ");
+  for (std::size_t i = 0; i < v.size(); ++i) std::fprintf(r, "%s n = %zu: %.0f GB/s", i ? "," : "", m.sizes[i]->n, 48 / v[i][6]);
+  double lo = 1e300, hi = 0;
+  for (const auto& x : v) { lo = std::min(lo, x[1]); hi = std::max(hi, x[1]); }
+  std::fprintf(r, "\n  cspm-run ns per particle-step from n = %zu to %zu: %.3g to %.3g (max/min %.2f)\n",
+               m.sizes.front()->n, m.sizes.back()->n, lo, hi, hi / lo);
+  if (whole.size() >= 2) {
+    std::fprintf(r, "  whole program per particle-step against n = %zu:", whole.front().n);
+    for (std::size_t w = 1; w < whole.size(); ++w)
+      std::fprintf(r, "%s n = %zu: %.2fx", w > 1 ? "," : "", whole[w].n, whole[w].ns_ps / whole.front().ns_ps);
+    std::fprintf(r, "; peak memory at n = %zu: %.0f B per particle\n", whole.back().n, whole.back().bytes);
+  }
+  std::fprintf(r, "  fused and cspm-march end on the same sigma to %.2g |p0|\n", rates.worst_diff);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   return ex::run("bench", [&] {
-    // 1. Parameters (the scene is bar::Config's: uniform, h/Δx = 1.2, Δt = 0.3 Δx/c, leapfrog, ghost ends).
-    long repeats = 5;                                      // timings per measurement (median)
-    std::vector<double> sizes = {1e3, 1e4, 1e5, 1e6, 1e7};  // particles of the march [-]
-    std::vector<double> whole_sizes = {1e4, 1e6, 1e7};     // particles of the whole-program runs [-]
-    double work = 1e9;                                     // particle-steps per size and variant [-] (see the banner)
-    long min_steps = 500;                                  // at least this many steps per size [-]
-    double long_s = 30;                                    // a whole-program run longer than this [s]: timed once
-    std::string program;                                   // the figure program (default: beside bench)
-    bool quick = false;
-    std::string output = "out/bench.csv";
-    ex::Cli cli("bench",
-                "Speed of the bar (Fig. 4): the program's march (cspm, fd) against a hand-fused leapfrog loop,\n"
-                "in ns per particle-step from 1e3 to 1e7 particles, and the whole fig4_stress_wave program end to end.\n"
-                "Usage: bench [options]");
-    cli.integer("--repeats", repeats, 1, 999, "timings per measurement; the median is kept");
-    cli.reals("--sizes", sizes, 51, 1e8, "particle counts of the march (whole numbers)");
-    cli.reals("--whole-sizes", whole_sizes, 51, 1e8, "particle counts of the whole-program runs (whole numbers)");
-    bool no_whole = false;
-    cli.flag("--no-whole", no_whole, "skip the whole-program runs");
-    cli.real("--work", work, 1, 1e12, "particle-steps per size and variant (steps = work / n, at least --min-steps)");
-    cli.integer("--min-steps", min_steps, 1, 1000000000, "steps per size at least (the largest n: more than --work)");
-    cli.real("--long", long_s, 0, 1e6, "a whole-program run longer than this [s] is timed once");
-    cli.text("--program", program, "PATH", "the figure program to run whole (default: fig4_stress_wave beside bench)");
-    bool with_riemann = false;
-    cli.flag("--riemann", with_riemann, "also time bar::run with method riemann (against cspm-run, in a table of its own)");
-    cli.flag("--quick", quick, "a run of a few seconds (smoke test), too small to judge the ratios");
-    bool show_progress = false;
-    cli.flag("--progress", show_progress, "show progress on standard error (shown anyway on a terminal for long runs)");
-    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
-    for (int i = 1; i < argc; ++i)  // --quick sets the defaults; the other flags apply on top of it
-      if (std::string(argv[i]) == "--quick") {
-        sizes = {1e3, 1e4};
-        whole_sizes = {1e3, 1e4};
-        work = 2e6;
-        repeats = 1;
-      }
-    cli.parse(argc, argv);
-    ex::Output out(output);  // opened now: a path that cannot be written fails before the work
+    // 1. Parameters, and the output, opened now: a path that cannot be written fails before the work.
+    Options o;
+    const ex::Cli cli = parse(argc, argv, o);
+    ex::Output out(o.output);
     std::FILE* r = out.report();
-    const std::vector<std::size_t> ns = counts(cli, "--sizes", sizes), whole_ns = counts(cli, "--whole-sizes", whole_sizes);
-    if (program.empty()) program = own_directory() + "/fig4_stress_wave";
-    if (!no_whole && ::access(program.c_str(), X_OK) != 0)
-      cli.error("--program '" + program + "' is not an executable (build it: make examples/fig4_stress_wave)");
+
+    // 2. What to time (refused when it cannot run), and the work, estimated before any timing.
     bar::Config base;
     base.modes = 0;  // bar::Config's defaults otherwise: h/Δx = 1.2, leapfrog, ghost ends
-    const auto steps_for = [&](std::size_t n) {  // --work / n steps, at least --min-steps
-      return std::max(std::size_t(min_steps), std::size_t(work / double(n)));
-    };
-    // The whole program's run: --t-end (steps + 1/2)·Δt, from which it counts `steps` steps itself
-    // (floor(t_end/Δt)); its --t-end accepts at most 1 s.
-    struct WholeRun {
-      std::size_t n, steps;
-      std::string t_end;
-    };
-    std::vector<WholeRun> whole_runs;
-    if (!no_whole)
-      for (std::size_t n : whole_ns) {
-        bar::Config c = base;
-        c.n = n;
-        const std::size_t steps = steps_for(n);
-        const double dt = bar::time_step(c), t_end = (double(steps) + 0.5) * dt;
-        if (t_end > 1)
-          cli.error("--work / --min-steps: " + std::to_string(steps) + " steps at n = " + std::to_string(n) +
-                    " (--whole-sizes) would need fig4_stress_wave --t-end " + ex::fmt(t_end, 4) +
-                    " s, above its limit of 1 s; give a smaller --work");
-        if (ex::step_count(t_end, dt, "--work / --whole-sizes") != steps)
-          throw std::logic_error("bench: --t-end " + ex::fmt(t_end) + " does not give " + std::to_string(steps) + " steps");
-        whole_runs.push_back({n, steps, ex::fmt(t_end)});
-      }
-
-    // The work, estimated before any timing, in particle-steps at about 3 ns each (the marches
-    // measured here run at 2–3 ns; a build of bar::System costs about 170 of them per particle,
-    // the whole program about 230 per particle beyond its steps). Memory: every size of the march
-    // is built before the timings and kept (about 160 B per particle: positions, the three systems'
-    // state, the fused arrays, the march's own v and σ); the whole-program children run first, one
-    // at a time (about 120 B per particle, fig4_stress_wave's own estimate).
-    const double unit_ns = 3;  // a particle-step here, in ns
-    constexpr double variants = 7;
-    double cost = 0, rows = 0, march_memory = 0, child_memory = 0, timings = 0;
-    for (std::size_t n : ns) {
-      const double riemann = with_riemann ? 3 : 0;  // (riemann: up to three times the others a particle-step)
-      cost += (variants + riemann) * double(repeats) * double(n) * double(steps_for(n)) + 3 * 170 * double(n);
-      march_memory += (176 + riemann * 16) * double(n);
-      timings += (variants + (with_riemann ? 1 : 0)) * double(repeats);
-      rows += variants;
-    }
-    for (const WholeRun& run : whole_runs) {
-      const double one = double(run.n) * (double(run.steps) + 230);
-      cost += one * (one * unit_ns * 1e-9 > long_s ? 1 : double(repeats));
-      child_memory = std::max(child_memory, 120 * double(run.n));
-      timings += double(repeats);
-      rows += 1;
-    }
-    ex::Work(cost, rows, 10, std::max(march_memory, child_memory))
-        .ns_each(unit_ns).noting("a whole-program run over " + ex::fmt(long_s, 3) + " s is timed once")
-        .check("bench", output);
-    ex::Progress progress(timings, show_progress);
-    double timed = 0;
-    const auto tick = [&] { progress.tick(timed += 1); };
-
+    const std::vector<std::size_t> ns = counts(cli, "--sizes", o.sizes);
+    std::vector<WholeRun> whole = whole_runs(cli, o, base);
+    ex::Progress progress(estimate_work(o, ns, whole), o.show_progress);
+    Timings timed{progress};
     out.line("experiment,variant,n,steps,repeats,seconds,ns_per_particle_step,ratio,bytes_per_particle,max_diff");
-    auto record = [&](const char* experiment, const std::string& variant, std::size_t n, std::size_t steps, double s,
-                      double ratio, double bytes, double diff) {
-      out.row({double(n), double(steps), double(repeats), s, s / (double(n) * double(steps)) * 1e9, ratio, bytes, diff},
-              std::string(experiment) + "," + variant);
-    };
     const auto t_all = Clock::now();
 
-    // 2. The whole program, end to end, at equal particle-steps per size. First, before the march
+    // 3. The whole program, end to end, at equal particle-steps per size. First, before the march
     //    allocates its systems: a child starts as a copy of this process, and ru_maxrss counts that
     //    copy's resident memory too, so this process must be small while the children run.
-    std::vector<double> whole_ns_ps(whole_ns.size(), NAN), whole_bytes(whole_ns.size(), NAN), whole_wall(whole_ns.size(), NAN);
-    std::vector<std::size_t> whole_steps(whole_ns.size(), 0), whole_timings(whole_ns.size(), 0);
-    if (!no_whole) {
-      // The child writes its CSV to standard output, read here through the pipe (and dropped):
-      // no file of its own, so an interrupt, which ends the child too (a broken pipe), leaves none.
-      {
-        for (std::size_t w = 0; w < whole_runs.size(); ++w) {
-          const std::size_t n = whole_runs[w].n, steps = whole_runs[w].steps;
-          const std::string command = quoted(program) + " --n " + std::to_string(n) + " --t-end " + whole_runs[w].t_end + " -o -";
-          std::vector<double> walls;
-          Child ch;
-          for (long k = 0; k < repeats; ++k) {
-            ch = run_child(command);
-            walls.push_back(ch.seconds);
-            tick();
-            if (ch.seconds > long_s) {
-              timed += double(repeats - k - 1);  // not repeated: counted off
-              break;
-            }
-          }
-          if (ch.steps != steps)
-            throw std::runtime_error(program + " took " + std::to_string(ch.steps) + " steps, expected " + std::to_string(steps));
-          const double wall = median(walls);
-          whole_ns_ps[w] = wall / (double(n) * double(steps)) * 1e9;
-          whole_bytes[w] = ch.peak_bytes / double(n);
-          whole_steps[w] = steps;
-          whole_timings[w] = walls.size();
-          whole_wall[w] = wall;
-        }
-      }
-    }
+    time_whole_program(o, whole, timed);
 
-    // 3. The march: every size built first, then every size and variant timed in turn per repeat.
-    std::vector<std::unique_ptr<Size>> S;
-    for (std::size_t n : ns) S.push_back(std::make_unique<Size>(base, n, steps_for(n), with_riemann));
-    const char* names[] = {"fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run", "triad"};
-    constexpr int V = 7;
-    std::vector<std::function<void()>> tasks;
-    std::vector<bar::Result> results(S.size() * 3);
-    for (std::size_t i = 0; i < S.size(); ++i) {
-      Size& s = *S[i];
-      tasks.push_back([&s] { s.fused->march(s.steps); });
-      tasks.push_back([&s, &results, i] { results[3 * i] = bar::run(*s.cspm, s.steps); });
-      tasks.push_back([&s] { s.sigma_march = Size::march(*s.cspm, s.steps); });
-      tasks.push_back([&s, &results, i] { results[3 * i + 1] = bar::run(*s.fd, s.steps); });
-      tasks.push_back([&s] { Size::march(*s.fd, s.steps); });
-      tasks.push_back([&s, &results, i] { results[3 * i + 2] = bar::run(*s.sbp, s.steps); });
-      tasks.push_back([&s] { s.triad->march(s.steps); });
-    }
-    std::vector<bar::Result> riemann_results(S.size());
-    if (with_riemann)  // timed in turn with the others, after them in each repeat
-      for (std::size_t i = 0; i < S.size(); ++i)
-        tasks.push_back([&s = *S[i], &riemann_results, i] { riemann_results[i] = bar::run(*s.riemann, s.steps); });
-    const std::vector<double> t = medians(tasks, int(repeats), tick);
-    std::fprintf(r, "1. the march of the bar (uniform, h/dx = %g, leapfrog, ghost ends), %.3g particle-steps per size and\n"
-                 "   variant (at least %ld steps), ns per particle-step (median of %ld); ratios to fused at the same n,\n"
-                 "   and of cspm-run to the bandwidth bound (triad: 48 B per particle-step at the triad's rate)\n"
-                 "   %8s %6s | %6s %8s %10s %6s %8s %7s %6s | %8s %8s %8s %8s %8s | %8s %6s | %9s %8s\n", base.h_ratio,
-                 work, min_steps, repeats, "n", "steps", "fused", "cspm-run", "cspm-march", "fd-run", "fd-march", "sbp-run",
-                 "triad", "cspm-run", "fd-run", "cspm-mch", "fd-march", "sbp-run", "/triad", "GB/s", "|diff|", "build");
-    std::vector<std::array<double, V>> ns_ps(S.size());
-    double worst_diff = 0;
-    for (std::size_t i = 0; i < S.size(); ++i) {
-      const Size& s = *S[i];
-      const double diff = max_diff(s.sigma_march, s.fused->sigma_real(), std::abs(base.p0));
-      worst_diff = std::max(worst_diff, diff);
-      for (int k = 0; k < V; ++k) ns_ps[i][k] = t[V * i + k] / (double(s.n) * double(s.steps)) * 1e9;
-      for (int k = 0; k < V; ++k)
-        record("march", names[k], s.n, s.steps, t[V * i + k], ns_ps[i][k] / ns_ps[i][0], NAN, k == 2 ? diff : NAN);
-      for (int m = 0; m < 3; ++m)
-        if (results[3 * i + m].steps != s.steps || results[3 * i + m].blew_up)
-          throw std::runtime_error("bar::run did not take the steps asked for at n = " + std::to_string(s.n));
-      const auto& v = ns_ps[i];
-      std::fprintf(r, "   %8zu %6zu | %6.2f %8.2f %10.2f %6.2f %8.2f %7.2f %6.2f | %7.2fx %7.2fx %7.2fx %7.2fx %7.2fx | "
-                   "%7.2fx %6.1f | %9.2g %7.2gs\n", s.n, s.steps, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[1] / v[0],
-                   v[3] / v[0], v[2] / v[0], v[4] / v[0], v[5] / v[0], v[1] / v[6], 48 / v[6], diff, s.build_s);
-    }
-    std::fprintf(r, "   |diff|: largest |sigma_cspm-march - sigma_fused| / |p0| after the same steps; build: bar::System "
-                 "(cspm), once.\n"
-                 "   triad: two passes of y = y + s*x over n values (what a step must read and write: 48 B per\n"
-                 "   particle); GB/s: 48 B / its time. In a cache it is that cache's rate; the state of 1e6 particles\n"
-                 "   (16 MB) may still fit in the last level; at 1e7 (160 MB) it is main memory's.\n");
-    if (with_riemann) {
-      std::fprintf(r, "\n   riemann (--riemann: the Riemann flux, limiter mc, MUSCL-Hancock) against cspm, both bar::run\n"
-                   "   %8s %6s | %11s %8s | %8s\n", "n", "steps", "riemann-run", "cspm-run", "ratio");
-      for (std::size_t i = 0; i < S.size(); ++i) {
-        const Size& s = *S[i];
-        if (riemann_results[i].steps != s.steps || riemann_results[i].blew_up)
-          throw std::runtime_error("riemann did not take the steps asked for at n = " + std::to_string(s.n));
-        const double ns_r = t[V * S.size() + i] / (double(s.n) * double(s.steps)) * 1e9;
-        record("march", "riemann-run", s.n, s.steps, t[V * S.size() + i], ns_r / ns_ps[i][0], NAN, NAN);
-        std::fprintf(r, "   %8zu %6zu | %11.2f %8.2f | %7.2fx\n", s.n, s.steps, ns_r, ns_ps[i][1], ns_r / ns_ps[i][1]);
-      }
-    }
+    // 4. The march, each variant at each size (the variants: the banner).
+    const March m = time_march(o, base, ns, timed);
 
-    // 4. The whole-program table, now that the march it is compared with has been measured.
-    if (!no_whole) {
-      const std::string shown = program == own_directory() + "/fig4_stress_wave" ? "fig4_stress_wave" : program;
-      std::fprintf(r, "\n2. the whole program: %s --n N --t-end (steps + 1/2)*dt -o TMP, %.3g particle-steps per size\n"
-                   "   (at least %ld steps), wall time the median of up to %ld timings (once above %g s)\n"
-                   "   %8s %6s %8s %10s %12s %14s %10s\n", shown.c_str(), work, min_steps, repeats, long_s, "n", "steps",
-                   "timings", "wall [s]",
-                   "ns/part-step", "/ cspm-run", "B/particle");
-      for (std::size_t w = 0; w < whole_ns.size(); ++w) {
-        double march_ns = NAN;  // cspm-run at the same n, if measured
-        for (std::size_t i = 0; i < S.size(); ++i)
-          if (S[i]->n == whole_ns[w]) march_ns = ns_ps[i][1];
-        out.row({double(whole_ns[w]), double(whole_steps[w]), double(whole_timings[w]), whole_wall[w], whole_ns_ps[w],
-                 whole_ns_ps[w] / march_ns, whole_bytes[w], NAN},
-                "whole,fig4_stress_wave");
-        std::fprintf(r, "   %8zu %6zu %8zu %10.3g %12.4g %13.3gx %10.0f\n", whole_ns[w], whole_steps[w], whole_timings[w],
-                     whole_wall[w], whole_ns_ps[w], whole_ns_ps[w] / march_ns, whole_bytes[w]);
-      }
-      std::fprintf(r, "   / cspm-run: ratio to the march of table 1 at the same n (nan: n not among --sizes); B/particle:\n"
-                   "   peak resident memory of the children so far (they run in increasing n) / n.\n");
-    }
+    // 5. The tables; the whole program's last, now that the march it is compared with has been measured.
+    const Rates rates = write_march_table(r, out, o, base, m);
+    if (o.with_riemann) write_riemann_table(r, out, o, m, rates);
+    if (!o.no_whole) write_whole_table(r, out, o, whole, m, rates);
 
-    // 5. Summary: the ratios the speed work aims at, all measured in this run.
-    const double total = seconds_since(t_all);
-    std::fprintf(r, "\nSummary (medians of %ld timings, all in this run; %.0f s in all)%s:\n", repeats, total,
-                 quick ? "\n(--quick: too few sizes, steps and timings to judge)" : "");
-    std::fprintf(r, "  cspm-run / fused:");
-    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][1] / ns_ps[i][0]);
-    std::fprintf(r, "\n  fd-run / fused:  ");
-    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][3] / ns_ps[i][0]);
-    std::fprintf(r, "\n  sbp-run / fused: ");
-    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][5] / ns_ps[i][0]);
-    std::fprintf(r, "\n  cspm-run / the bandwidth bound (triad):");
-    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", S[i]->n, ns_ps[i][1] / ns_ps[i][6]);
-    std::fprintf(r, "\n  triad rate: ");
-    for (std::size_t i = 0; i < S.size(); ++i) std::fprintf(r, "%s n = %zu: %.0f GB/s", i ? "," : "", S[i]->n, 48 / ns_ps[i][6]);
-    double lo = 1e300, hi = 0;
-    for (std::size_t i = 0; i < S.size(); ++i) {
-      lo = std::min(lo, ns_ps[i][1]);
-      hi = std::max(hi, ns_ps[i][1]);
-    }
-    std::fprintf(r, "\n  cspm-run ns per particle-step from n = %zu to %zu: %.3g to %.3g (max/min %.2f)\n", S.front()->n,
-                 S.back()->n, lo, hi, hi / lo);
-    if (!no_whole && whole_ns.size() >= 2) {
-      std::fprintf(r, "  whole program per particle-step against n = %zu:", whole_ns.front());
-      for (std::size_t w = 1; w < whole_ns.size(); ++w)
-        std::fprintf(r, "%s n = %zu: %.2fx", w > 1 ? "," : "", whole_ns[w], whole_ns_ps[w] / whole_ns_ps.front());
-      std::fprintf(r, "; peak memory at n = %zu: %.0f B per particle\n", whole_ns.back(), whole_bytes.back());
-    }
-    std::fprintf(r, "  fused and cspm-march end on the same sigma to %.2g |p0|\n", worst_diff);
+    // 6. Summary.
+    print_summary(r, o, m, rates, whole, seconds_since(t_all));
     const std::string path = out.commit();
     if (path != "-") std::fprintf(r, "wrote %s\n", path.c_str());
   });
