@@ -36,27 +36,27 @@
 //      fused and cspm-march must end on the same σ to round-off; the output says how close.
 //      Building bar::System is timed apart (the build column).
 //   2. The whole program a user runs: examples/fig4_stress_wave --n N (otherwise its defaults)
-//      end to end as a child process, -o to a temporary file, at each --whole-sizes N over
-//      --work / N steps (at least --min-steps; equal particle-steps at every N otherwise): its
-//      wall time per particle-step, its
-//      ratio to cspm-run at the same N, and its peak resident memory per particle
-//      (getrusage RUSAGE_CHILDREN ru_maxrss, the children run in increasing N). A child that
-//      takes longer than --long seconds is timed once.
+//      end to end as a child process, its CSV read through a pipe (-o -), at each --whole-sizes N
+//      over --work / N steps (at least --min-steps; equal particle-steps at every N otherwise):
+//      its wall time per particle-step, its ratio to cspm-run at the same N, and its peak resident
+//      memory per particle (getrusage RUSAGE_CHILDREN ru_maxrss, the children run in increasing
+//      N). A child that takes longer than --long seconds is timed once.
 //
-// What to look at: the ratios cspm-run / fused, fd-run / fused and sbp-run / fused at every n (how far the
-// program's march is from the hand-written loop, both compiled together with the same flags: the
-// fused loop at 10⁴, in cache, is the machine's compute bound for this stencil); cspm-run / triad
-// at 10⁶ and 10⁷ (how far it is from the bandwidth bound once the state leaves the caches);
-// run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
-// 10⁷ (at 10⁷ the arrays no longer fit in any cache); and for the whole program, whether its time per particle-step at 10⁶ stays near that at
-// 10⁴ (work done once per run, such as a power iteration or building operators, shows up as a
-// ratio that grows when the steps shrink), and its bytes per particle. Every program links
-// examples/support/huge_pages.cpp (large blocks on huge pages): without it, the first touch of the ~70 MB a
-// 10⁶-particle build writes can cost more than the build's arithmetic on a virtual machine
-// (4 kB page faults), and that shows up here as a whole-program ratio that grows with n.
+// What to look at: the ratios cspm-run / fused, fd-run / fused and sbp-run / fused at every n
+// (how far the program's march is from the hand-written loop, both compiled together with the
+// same flags: the fused loop at 10⁴, in cache, is the machine's compute bound for this stencil);
+// cspm-run / triad at 10⁶ and 10⁷ (how far it is from the bandwidth bound once the state leaves
+// the caches); run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
+// 10⁷ (at 10⁷ the arrays no longer fit in any cache); and for the whole program, whether its time
+// per particle-step at 10⁶ stays near that at 10⁴ (work done once per run, such as a power
+// iteration or building operators, shows up as a ratio that grows when the steps shrink), and its
+// bytes per particle. Every program links examples/support/huge_pages.cpp (large blocks on huge
+// pages): without it, the first touch of the ~70 MB a 10⁶-particle build writes can cost more
+// than the build's arithmetic on a virtual machine (4 kB page faults), and that shows up here as
+// a whole-program ratio that grows with n.
 //
-// The work is estimated before any timing (examples/support/work.hpp: refused when it cannot fit in
-// memory, announced above ~10 s); --progress counts the timings off as they finish. The tables
+// The work is estimated before any timing (examples/support/estimate.hpp: refused when it cannot
+// fit in memory, announced above ~10 s); --progress counts the timings off as they finish. The tables
 // go to standard output, or to standard error with -o - (standard output is then the CSV alone).
 //
 // Build and run:   make && ./examples/bench           (make bench runs it and pastes the tables
@@ -471,6 +471,7 @@ const char* const variants[V] = {"fused", "cspm-run", "cspm-march", "fd-run", "f
 struct March {
   std::vector<std::unique_ptr<Size>> sizes;
   std::vector<double> t;                      // median times: V per size, then riemann-run's per size (--riemann)
+  std::vector<std::array<double, V>> ns_ps;   // per size and variant: ns per particle-step
   std::vector<bar::Result> results, riemann;  // bar::run's: cspm, fd, sbp per size; riemann per size
 };
 
@@ -495,6 +496,9 @@ March time_march(const Options& o, const bar::Config& base, const std::vector<st
     for (std::size_t i = 0; i < m.sizes.size(); ++i)
       tasks.push_back([&s = *m.sizes[i], &m, i] { m.riemann[i] = bar::run(*s.riemann, s.steps); });
   m.t = medians(tasks, int(o.repeats), [&] { timed.tick(); });
+  m.ns_ps.resize(m.sizes.size());
+  for (std::size_t i = 0; i < m.sizes.size(); ++i)
+    for (int k = 0; k < V; ++k) m.ns_ps[i][k] = m.t[V * i + k] / (double(m.sizes[i]->n) * double(m.sizes[i]->steps)) * 1e9;
   return m;
 }
 
@@ -504,27 +508,21 @@ void record(ex::Output& out, const std::string& variant, const Size& s, long rep
   out.row({n, steps, double(repeats), t, t / (n * steps) * 1e9, ratio, NAN, diff}, "march," + variant);
 }
 
-struct Rates {
-  std::vector<std::array<double, V>> ns_ps;  // per size and variant: ns per particle-step
-  double worst_diff = 0;                     // the largest |σ_cspm-march − σ_fused| / |p0|
-};
-
-// Table 1 and its CSV rows: every variant at every size, in ns per particle-step and as ratios.
-Rates write_march_table(std::FILE* r, ex::Output& out, const Options& o, const bar::Config& base, const March& m) {
+// Table 1 and its CSV rows: every variant at every size, in ns per particle-step and as ratios;
+// returns the largest |σ_cspm-march − σ_fused| / |p0|.
+double write_march_table(std::FILE* r, ex::Output& out, const Options& o, const bar::Config& base, const March& m) {
   std::fprintf(r, "1. the march of the bar (uniform, h/dx = %g, leapfrog, ghost ends), %.3g particle-steps per size and\n"
                "   variant (at least %ld steps), ns per particle-step (median of %ld); ratios to fused at the same n,\n"
                "   and of cspm-run to the bandwidth bound (triad: 48 B per particle-step at the triad's rate)\n"
                "   %8s %6s | %6s %8s %10s %6s %8s %7s %6s | %8s %8s %8s %8s %8s | %8s %6s | %9s %8s\n", base.h_ratio,
                o.work, o.min_steps, o.repeats, "n", "steps", "fused", "cspm-run", "cspm-march", "fd-run", "fd-march",
                "sbp-run", "triad", "cspm-run", "fd-run", "cspm-mch", "fd-march", "sbp-run", "/triad", "GB/s", "|diff|", "build");
-  Rates rates;
-  rates.ns_ps.resize(m.sizes.size());
+  double worst_diff = 0;
   for (std::size_t i = 0; i < m.sizes.size(); ++i) {
     const Size& s = *m.sizes[i];
     const double diff = max_diff(s.sigma_march, s.fused->sigma_real(), std::abs(base.p0));
-    rates.worst_diff = std::max(rates.worst_diff, diff);
-    auto& v = rates.ns_ps[i];
-    for (int k = 0; k < V; ++k) v[k] = m.t[V * i + k] / (double(s.n) * double(s.steps)) * 1e9;
+    worst_diff = std::max(worst_diff, diff);
+    const auto& v = m.ns_ps[i];
     for (int k = 0; k < V; ++k) record(out, variants[k], s, o.repeats, m.t[V * i + k], v[k] / v[0], k == 2 ? diff : NAN);
     for (int k = 0; k < 3; ++k)
       if (m.results[3 * i + k].steps != s.steps || m.results[3 * i + k].blew_up)
@@ -538,11 +536,11 @@ Rates write_march_table(std::FILE* r, ex::Output& out, const Options& o, const b
                "   triad: two passes of y = y + s*x over n values (what a step must read and write: 48 B per\n"
                "   particle); GB/s: 48 B / its time. In a cache it is that cache's rate; the state of 1e6 particles\n"
                "   (16 MB) may still fit in the last level; at 1e7 (160 MB) it is main memory's.\n");
-  return rates;
+  return worst_diff;
 }
 
 // With --riemann: riemann-run against cspm-run, both bar::run, and its CSV rows.
-void write_riemann_table(std::FILE* r, ex::Output& out, const Options& o, const March& m, const Rates& rates) {
+void write_riemann_table(std::FILE* r, ex::Output& out, const Options& o, const March& m) {
   std::fprintf(r, "\n   riemann (--riemann: the Riemann flux, limiter mc, MUSCL-Hancock) against cspm, both bar::run\n"
                "   %8s %6s | %11s %8s | %8s\n", "n", "steps", "riemann-run", "cspm-run", "ratio");
   for (std::size_t i = 0; i < m.sizes.size(); ++i) {
@@ -550,14 +548,13 @@ void write_riemann_table(std::FILE* r, ex::Output& out, const Options& o, const 
     if (m.riemann[i].steps != s.steps || m.riemann[i].blew_up)
       throw std::runtime_error("riemann did not take the steps asked for at n = " + std::to_string(s.n));
     const double t = m.t[V * m.sizes.size() + i], ns_r = t / (double(s.n) * double(s.steps)) * 1e9;
-    record(out, "riemann-run", s, o.repeats, t, ns_r / rates.ns_ps[i][0], NAN);
-    std::fprintf(r, "   %8zu %6zu | %11.2f %8.2f | %7.2fx\n", s.n, s.steps, ns_r, rates.ns_ps[i][1], ns_r / rates.ns_ps[i][1]);
+    record(out, "riemann-run", s, o.repeats, t, ns_r / m.ns_ps[i][0], NAN);
+    std::fprintf(r, "   %8zu %6zu | %11.2f %8.2f | %7.2fx\n", s.n, s.steps, ns_r, m.ns_ps[i][1], ns_r / m.ns_ps[i][1]);
   }
 }
 
 // Table 2 and its CSV rows: the whole program, against the march of table 1 at the same n.
-void write_whole_table(std::FILE* r, ex::Output& out, const Options& o, const std::vector<WholeRun>& whole,
-                       const March& m, const Rates& rates) {
+void write_whole_table(std::FILE* r, ex::Output& out, const Options& o, const std::vector<WholeRun>& whole, const March& m) {
   const std::string shown = o.program == own_directory() + "/fig4_stress_wave" ? "fig4_stress_wave" : o.program;
   std::fprintf(r, "\n2. the whole program: %s --n N --t-end (steps + 1/2)*dt -o TMP, %.3g particle-steps per size\n"
                "   (at least %ld steps), wall time the median of up to %ld timings (once above %g s)\n"
@@ -566,7 +563,7 @@ void write_whole_table(std::FILE* r, ex::Output& out, const Options& o, const st
   for (const WholeRun& w : whole) {
     double march_ns = NAN;  // cspm-run at the same n, if measured
     for (std::size_t i = 0; i < m.sizes.size(); ++i)
-      if (m.sizes[i]->n == w.n) march_ns = rates.ns_ps[i][1];
+      if (m.sizes[i]->n == w.n) march_ns = m.ns_ps[i][1];
     out.row({double(w.n), double(w.steps), double(w.timings), w.wall, w.ns_ps, w.ns_ps / march_ns, w.bytes, NAN},
             "whole,fig4_stress_wave");
     std::fprintf(r, "   %8zu %6zu %8zu %10.3g %12.4g %13.3gx %10.0f\n", w.n, w.steps, w.timings, w.wall, w.ns_ps,
@@ -577,9 +574,9 @@ void write_whole_table(std::FILE* r, ex::Output& out, const Options& o, const st
 }
 
 // The summary: the ratios the speed work aims at, all measured in this run (total: seconds).
-void print_summary(std::FILE* r, const Options& o, const March& m, const Rates& rates, const std::vector<WholeRun>& whole,
+void print_summary(std::FILE* r, const Options& o, const March& m, const std::vector<WholeRun>& whole, double worst_diff,
                    double total) {
-  const auto& v = rates.ns_ps;
+  const auto& v = m.ns_ps;
   const auto per_size = [&](const char* what, int a, int b) {  // what, then variant a / variant b at each n
     std::fprintf(r, "%s", what);
     for (std::size_t i = 0; i < v.size(); ++i) std::fprintf(r, "%s n = %zu: %.2fx", i ? "," : "", m.sizes[i]->n, v[i][a] / v[i][b]);
@@ -602,7 +599,7 @@ void print_summary(std::FILE* r, const Options& o, const March& m, const Rates& 
       std::fprintf(r, "%s n = %zu: %.2fx", w > 1 ? "," : "", whole[w].n, whole[w].ns_ps / whole.front().ns_ps);
     std::fprintf(r, "; peak memory at n = %zu: %.0f B per particle\n", whole.back().n, whole.back().bytes);
   }
-  std::fprintf(r, "  fused and cspm-march end on the same sigma to %.2g |p0|\n", rates.worst_diff);
+  std::fprintf(r, "  fused and cspm-march end on the same sigma to %.2g |p0|\n", worst_diff);
 }
 
 }  // namespace
@@ -634,12 +631,12 @@ int main(int argc, char** argv) {
     const March m = time_march(o, base, ns, timed);
 
     // 5. The tables; the whole program's last, now that the march it is compared with has been measured.
-    const Rates rates = write_march_table(r, out, o, base, m);
-    if (o.with_riemann) write_riemann_table(r, out, o, m, rates);
-    if (!o.no_whole) write_whole_table(r, out, o, whole, m, rates);
+    const double worst_diff = write_march_table(r, out, o, base, m);
+    if (o.with_riemann) write_riemann_table(r, out, o, m);
+    if (!o.no_whole) write_whole_table(r, out, o, whole, m);
 
     // 6. Summary.
-    print_summary(r, o, m, rates, whole, seconds_since(t_all));
+    print_summary(r, o, m, whole, worst_diff, seconds_since(t_all));
     const std::string path = out.commit();
     if (path != "-") std::fprintf(r, "wrote %s\n", path.c_str());
   });

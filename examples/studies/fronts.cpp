@@ -125,14 +125,6 @@ void run_all(std::vector<Run>& runs, const bar::Config& base, bool progress) {
   shown.tick(double(runs.size()));
 }
 
-void write_csv(ex::Output& out, const std::vector<Run>& runs, long n) {
-  out.line("method,limiter,variables,alpha,layout,pulse,n,l1,peak_GPa,grew");
-  for (const Run& r : runs)
-    out.row({double(n), r.l1, r.peak * 1e-9, double(r.grew)},
-            r.method + "," + r.limiter + "," + r.variables + "," + ex::fmt(r.alpha) + "," + r.layout + "," +
-                bar::pulse_name(r.pulse));
-}
-
 // Per method, the square pulse's L1 and peak and the smooth pulse's L1 on each layout; then per
 // method the best square-pulse L1 over the alphas and its overshoot.
 void print_summary(std::FILE* f, const std::vector<Run>& runs, const Options& o, const bar::Config& base) {
@@ -196,7 +188,11 @@ int main(int argc, char** argv) {
     run_all(runs, base, o.progress);
 
     // 4. The CSV.
-    write_csv(out, runs, o.n);
+    out.line("method,limiter,variables,alpha,layout,pulse,n,l1,peak_GPa,grew");
+    for (const Run& r : runs)
+      out.row({double(o.n), r.l1, r.peak * 1e-9, double(r.grew)},
+              r.method + "," + r.limiter + "," + r.variables + "," + ex::fmt(r.alpha) + "," + r.layout + "," +
+                  bar::pulse_name(r.pulse));
     const std::string path = out.commit();
 
     // 5. Summary.

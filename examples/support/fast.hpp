@@ -93,8 +93,7 @@ class Operator {
 
   static double join(double a, double b) { return a == a && b == b ? std::max(a, b) : NAN; }  // max, nan kept
 
-  // The constructor's phases (fast.cpp): the longest run of rows that share a stencil, the band
-  // among the other rows, the shared stencil itself, and the band's and the rest's coefficients.
+  // The constructor's phases (fast.cpp).
   bool centre(const sph::Operator& D, std::size_t I, double tolerance, Vec& out) const;  // row I, centred
   void find_run(const sph::Operator& D, double tolerance);
   void choose_band(const sph::Operator& D);
