@@ -374,354 +374,421 @@ const Row* cheapest(const std::vector<Row>& rows, const std::string& scene, cons
   return best;
 }
 
+// ---------------------------------------------------------------------------------------
+// 1. Parameters (the scenes' own data — E, ρ, L, κ, the pulse — are in bar::Config and rod::Config).
+struct Options {
+  std::string scene = "both";                                        // bar | rod | both
+  std::string layout_list = "uniform,graded,jitter0.2,jitter0.45";   // where the particles sit
+  long seed = 1;                                                     // seed of the jittered layouts
+  std::vector<double> bar_n = {51, 101, 201, 401, 801, 1601, 3201};  // particles [-]
+  std::vector<double> rod_n = {11, 21, 51, 101, 201, 401};           // particles [-]
+  std::vector<double> hs = {1, 1.2, 1.5};                            // smoothing lengths h/Δx [-]
+  double bar_t_end = 40e-6;                                          // bar: end of the window [s]
+  double rod_t = 5e-4;                                               // rod: time of the error [s]
+  std::string rod_case = "both-hot";                                 // rod: Fig. 5a or 5b
+  std::string boundary_list = "ghost";                               // ghost and/or paper
+  std::string bar_integrator_list = "leapfrog", rod_integrator_list = "euler,heun";
+  long literal_max_bar = 201, literal_max_rod = 101;                 // literal only up to these n
+  long repeats = 3;                                                  // timings per run (median)
+  double long_s = 0.3;                                               // runs longer than this [s]: timed once
+  std::vector<double> bar_targets;                                   // relative L1 errors [-]; default by pulse
+  std::vector<double> rod_targets = {1e-4, 1e-5};                    // max |T − T_exact| [K]
+  std::string pulse = "square";                                      // bar: p(t), the paper's or smooth
+  bool quick = false, show_progress = false;
+  std::string output = "out/tradeoff.csv";
+  ex::EstimateFlags est;  // --kernel
+  // What the lists name (lists() below), and the methods of each scene.
+  std::vector<std::size_t> bar_sizes, rod_sizes;
+  std::vector<ex::NamedLayout> layouts;
+  std::vector<sph::Integrator> bar_ints, rod_ints;
+  std::vector<std::string> boundaries, bar_methods, rod_methods;
+  sph::Kernel kernel{};
+  std::string rod_scene;  // the CSV's scene of the rod: rod, or rod-insulated
+};
+
+// The flags into opt; the Cli returned refuses, in lists() below, what a list names wrongly.
+ex::Cli parse(Options& opt, int argc, char** argv) {
+  ex::Cli cli("tradeoff",
+              "Work-precision study of the bar (Fig. 4) and the rod (Fig. 5): error against wall time for\n"
+              "each layout and method (cspm, the other methods of the scene, literal O(N^2) sums), over n and h/dx.\n"
+              "Usage: tradeoff [options]");
+  cli.choice("--scene", opt.scene, {"bar", "rod", "both"}, "which scene(s) to sweep");
+  cli.text("--layouts", opt.layout_list, "LIST", "layouts: comma-separated uniform, graded, jitterJ (0 < J < 0.5)");
+  cli.integer("--seed", opt.seed, 0, 2147483647, "seed of the jittered layouts (the same seed gives the same layout)");
+  opt.est.add(cli, false);  // --kernel only: the layouts are a list here
+  cli.reals("--bar-n", opt.bar_n, 3, 1e7, "bar: particle counts");
+  cli.reals("--rod-n", opt.rod_n, 3, 1e7, "rod: particle counts");
+  cli.reals("--h-ratios", opt.hs, 0.5, 10, "smoothing lengths h / dx (every method but fd)");
+  cli.real("--bar-t-end", opt.bar_t_end, 0, 1, "bar: end of the run and of the L1 window [s]", true);
+  cli.real("--rod-t", opt.rod_t, 0, 1e3, "rod: the time at which the largest error is taken [s]", true);
+  cli.choice("--pulse", opt.pulse, {"square", "smooth"},
+             "bar: p(t) = p0 (the paper's) or p0 sin^2(pi t/T) on 0 <= t < T (the targets default to 0.15,0.08 or 1e-2,1e-3)");
+  cli.choice("--rod-case", opt.rod_case, {"both-hot", "insulated"}, "rod: Fig. 5a (both ends hot) or 5b (x = L insulated)");
+  cli.text("--boundaries", opt.boundary_list, "LIST", "ends: comma-separated ghost (mirror particles), paper (one-sided)");
+  cli.text("--bar-integrators", opt.bar_integrator_list, "LIST", "bar: comma-separated euler, symplectic, leapfrog");
+  cli.text("--rod-integrators", opt.rod_integrator_list, "LIST",
+           "rod: comma-separated euler, symplectic (forward Euler too, for one field), leapfrog, heun "
+           "(second order in time, two rates a step)");
+  cli.integer("--literal-max-bar", opt.literal_max_bar, 0, 10000000, "bar: run literal only for n up to this");
+  cli.integer("--literal-max-rod", opt.literal_max_rod, 0, 10000000, "rod: run literal only for n up to this");
+  cli.integer("--repeats", opt.repeats, 1, 1000, "timings per run; the median is kept");
+  cli.real("--long", opt.long_s, 0, 1e6, "a run longer than this [s] is timed once");
+  cli.reals("--bar-targets", opt.bar_targets, 0, 1e6, "bar: target errors of the summary (default 0.15,0.08, with --quick 0.3,0.15; smooth pulse: 0.01,0.001, with --quick 0.1,0.03)", true);
+  cli.reals("--rod-targets", opt.rod_targets, 0, 1e6, "rod: target errors of the summary", true);
+  cli.flag("--quick", opt.quick, "a small sweep of a few seconds (n <= 101 bar, <= 41 rod; one timing each); "
+           "other flags still apply on top of it");
+  cli.flag("--progress", opt.show_progress, "show progress on standard error (shown anyway on a terminal for long runs)");
+  cli.text("--output", opt.output, "FILE", "CSV file to write, - for standard output", "-o");
+  // --quick changes the defaults, so it is read first and the other flags apply on top of it.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--quick") {
+      opt.bar_n = {51, 101};
+      opt.rod_n = {11, 21, 41};
+      opt.hs = {1, 1.5};
+      opt.literal_max_bar = 51;
+      opt.literal_max_rod = 21;
+      opt.repeats = 1;
+    }
+  cli.parse(argc, argv);
+  // (--quick's n ≤ 101 reach neither pulse's targets: its own pairs show a ranking)
+  if (opt.bar_targets.empty())
+    opt.bar_targets = opt.pulse == "smooth" ? (opt.quick ? std::vector<double>{0.1, 0.03} : std::vector<double>{1e-2, 1e-3})
+                                            : (opt.quick ? std::vector<double>{0.3, 0.15} : std::vector<double>{0.15, 0.08});
+  return cli;
+}
+
+// The lists of the flags, each checked (refused by cli), and the methods of each scene.
+void lists(const ex::Cli& cli, Options& opt) {
+  opt.bar_sizes = sizes(cli, "--bar-n", opt.bar_n);
+  opt.rod_sizes = sizes(cli, "--rod-n", opt.rod_n);
+  opt.layouts = ex::layouts(cli, opt.layout_list, unsigned(opt.seed));
+  opt.bar_ints = integrators(cli, "--bar-integrators", opt.bar_integrator_list, false);
+  opt.rod_ints = integrators(cli, "--rod-integrators", opt.rod_integrator_list, true);
+  opt.boundaries = split(cli, "--boundaries", opt.boundary_list);
+  for (const std::string& b : opt.boundaries)
+    if (b != "ghost" && b != "paper") cli.error("--boundaries expects a comma-separated list of ghost, paper, got '" + b + "'");
+  if (opt.boundaries.empty()) cli.error("--boundaries needs at least one boundary");
+  opt.kernel = opt.est.K();
+  opt.rod_scene = opt.rod_case == "both-hot" ? "rod" : "rod-insulated";
+  // The methods of each scene: the scene's own, then literal (the paper's sums, timed).
+  // The bar also runs the sharp-front remedies (docs/findings.md, finding 9): riemann (its own
+  // one-pass steps and ends: once, whatever --bar-integrators and --boundaries say), and
+  // cspm and sbp with the artificial viscosity at their best α for L1 on the square pulse
+  // (0.5 and 0.25 on the uniform layout: ./examples/fronts).
+  opt.bar_methods = methods::dx_names();
+  opt.rod_methods = {"cspm", "fd", "sbp", "sbp2"};
+  for (const char* m : {"riemann", "cspm+v0.5", "sbp+v0.25"}) opt.bar_methods.push_back(m);
+  opt.bar_methods.push_back("literal");
+  opt.rod_methods.push_back("literal");
+}
+
+// fd has no h; sbp2 needs three neighbours a side: its own h (methods::sbp2_h_ratio), and
+// those of --h-ratios above it.
+std::vector<double> h_ratios(const std::string& method, const std::vector<double>& hs, const sph::Kernel& kernel) {
+  if (method == "fd" || method == "riemann") return std::vector<double>{NAN};
+  if (method != "sbp2") return hs;
+  std::vector<double> own = {methods::sbp2_h_ratio(kernel)};
+  for (double h : hs)
+    if (h > own[0]) own.push_back(h);
+  return own;
+}
+
+// 2. The grid: every scene × layout × n × boundary × integrator × method × h/Δx (fd: no h),
+//    planned before any run so that its work can be estimated and checked first.
+struct Job {
+  Row row;
+  bar::Config bar_cfg;  // scene bar
+  rod::Config rod_cfg;  // scene rod
+  std::size_t steps = 0;  // the bar's: floor(t_end/Δt) (ex::step_count), what the run takes
+  double units = 0;       // its cost in particle-steps (literal: n per particle-step, its sums over all J)
+};
+
+void plan_bar(const Options& opt, std::vector<Job>& jobs) {
+  for (std::size_t n : opt.bar_sizes)
+    for (const ex::NamedLayout& L : opt.layouts)
+      for (const std::string& boundary : opt.boundaries)
+        for (sph::Integrator integrator : opt.bar_ints)
+          for (const std::string& method : opt.bar_methods) {
+            if (method == "literal" && long(n) > opt.literal_max_bar) continue;
+            if (method == "riemann" && (integrator != opt.bar_ints[0] || boundary != opt.boundaries[0])) continue;
+            for (double h : h_ratios(method, opt.hs, opt.kernel)) {
+              Job j;
+              bar::Config& cfg = j.bar_cfg;
+              cfg.n = n;
+              cfg.t_end = opt.bar_t_end;
+              cfg.modes = 0;
+              cfg.integrator = integrator;
+              cfg.pulse = opt.pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
+              cfg.layout = L.layout;
+              cfg.kernel = opt.kernel;
+              if (method != "fd" && method != "riemann") cfg.h_ratio = h;
+              cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
+              cfg.method = method == "literal" ? "cspm" : method.substr(0, method.find('+'));
+              if (method.find("+v") != std::string::npos) cfg.viscosity = std::stod(method.substr(method.find("+v") + 2));
+              const bool riemann = method == "riemann";
+              j.row = Row{"bar", L.name, method, riemann ? "riemann" : boundary, riemann ? "muscl-hancock" : name(integrator), n, h};
+              j.row.t_end = cfg.t_end;
+              j.steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--bar-t-end / --bar-n");
+              j.units = double(n) * double(j.steps) * (method == "literal" ? double(n) : riemann ? 3 : 1);
+              jobs.push_back(j);
+            }
+          }
+}
+
+void plan_rod(const Options& opt, std::vector<Job>& jobs) {
+  for (std::size_t n : opt.rod_sizes)
+    for (const ex::NamedLayout& L : opt.layouts)
+      for (const std::string& boundary : opt.boundaries)
+        for (sph::Integrator integrator : opt.rod_ints)
+          for (const std::string& method : opt.rod_methods) {
+            if (method == "literal" && long(n) > opt.literal_max_rod) continue;
+            for (double h : h_ratios(method, opt.hs, opt.kernel)) {
+              Job j;
+              rod::Config& cfg = j.rod_cfg;
+              cfg.n = n;
+              cfg.times = {opt.rod_t};
+              cfg.integrator = integrator;
+              cfg.layout = L.layout;
+              cfg.kernel = opt.kernel;
+              cfg.ends = opt.rod_case == "both-hot" ? rod::Case::both_hot : rod::Case::insulated;
+              if (method != "fd") cfg.h_ratio = h;
+              cfg.boundary = boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
+              cfg.method = method == "literal" ? "cspm" : method;
+              j.row = Row{opt.rod_scene, L.name, method, boundary, name(integrator), n, h};
+              j.row.t_end = opt.rod_t;
+              jobs.push_back(j);
+            }
+          }
+}
+
+// 3. The work, before any run. Memory first (the largest n of each scene: the operators being
+//    built and folded, the state, the history at the probe), so that the rod's step counts
+//    below, which build its operators, are only counted when they fit. Fills in the rod's units.
+void check_work(std::vector<Job>& jobs, const Options& opt) {
+  double memory = 0;
+  std::size_t bar_max = 0, rod_max = 0;
+  for (const Job& j : jobs) (j.row.scene == "bar" ? bar_max : rod_max) = std::max(j.row.scene == "bar" ? bar_max : rod_max, j.row.n);
+  for (const Job& j : jobs) {
+    const bool is_bar = j.row.scene == "bar";
+    const std::size_t n = j.row.n;
+    if (n != (is_bar ? bar_max : rod_max)) continue;
+    const double N = double(n), h = std::isnan(j.row.h_ratio) ? 1 : j.row.h_ratio;
+    const double W = double(ex::band_width(is_bar ? j.bar_cfg.layout : j.rod_cfg.layout, n, h, opt.kernel));
+    memory = std::max(memory, 6 * ex::operator_bytes(N, W) + 200 * N + 24 * double(j.steps));
+  }
+  ex::Work work(0, double(jobs.size()), 15, memory);
+  work.check("tradeoff", opt.output);
+  // The rod's steps: to rod_t at Δt = dt_factor × 2/(the Gershgorin bound of κ D2), a lower bound
+  // of the stable step (an upper bound of the steps), plus the power iteration that fixes Δt
+  // (500 products with κ D2). Then every run at ~10 ns a unit, timed --repeats times unless
+  // its estimate is above --long.
+  for (Job& j : jobs) {
+    if (j.row.scene != "bar") {
+      const rod::System S(j.rod_cfg);
+      const double dt = j.rod_cfg.dt_factor * rod::dt_safe(S);
+      const double steps = opt.rod_t >= dt ? double(ex::step_count(opt.rod_t, dt, "--rod-t / --rod-n")) + 1 : 1;
+      const double rates = j.rod_cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
+      j.units = double(j.row.n) * (rates * steps * (j.row.method == "literal" ? double(j.row.n) : 1) + 500);
+    }
+    work.particle_steps += j.units * (j.units * work.ns * 1e-9 > opt.long_s ? 1 : double(opt.repeats));
+  }
+  work.noting("the bar's runs that grow stop early").check("tradeoff", opt.output);
+}
+
+// 4. One run of the grid, timed: the bar (Eq. 13 marched to t_end, the L1 error of σ at the
+//    probe) or the rod (Eq. 16 marched to rod_t, the largest error there).
+Row run_job(const Job& j, long repeats, double long_s) {
+  Row r = j.row;
+  if (r.scene == "bar") {
+    const bar::Config& cfg = j.bar_cfg;
+    const bar::Result R = timed<bar::Result>(
+        [&] {
+          if (r.method == "literal") return literal_bar(cfg, j.steps);
+          const bar::System S(cfg);  // built inside the timing: a user pays for it
+          return bar::run(S, j.steps);
+        },
+        int(repeats), long_s, r.wall_s, r.repeats);
+    r.dt = R.dt;
+    r.steps = R.steps;
+    r.blew_up = R.blew_up;
+    r.error = R.blew_up ? inf : R.l1;
+  } else {
+    const rod::Config& cfg = j.rod_cfg;
+    const rod::Result R = timed<rod::Result>(
+        [&] { return r.method == "literal" ? literal_rod(cfg) : rod::run(cfg); }, int(repeats), long_s, r.wall_s,
+        r.repeats);
+    r.dt = R.dt;
+    r.steps = R.steps;
+    r.blew_up = R.blew_up || R.profiles.empty();
+    r.error = r.blew_up ? inf : R.profiles.back().max_error;
+  }
+  return r;
+}
+
+// Every run of the grid, in order; seconds: the wall time of the sweep.
+std::vector<Row> run_sweep(const std::vector<Job>& jobs, const Options& opt, double& seconds) {
+  std::vector<Row> rows;
+  const auto t_sweep = Clock::now();
+  // Progress by the work done (the runs' estimated units), not by the count of runs: the runs
+  // differ in cost by orders of magnitude, and counting them said "0.5 s left" for minutes.
+  double total_units = 0, done_units = 0;
+  for (const Job& j : jobs) total_units += j.units;
+  ex::Progress shown(total_units, opt.show_progress);
+  for (const Job& j : jobs) {
+    rows.push_back(run_job(j, opt.repeats, opt.long_s));
+    shown.tick(done_units += j.units);
+  }
+  seconds = std::chrono::duration<double>(Clock::now() - t_sweep).count();
+  return rows;
+}
+
+// 5. One row per run; the file moved into place, its path returned ("-": standard output).
+std::string write_csv(ex::Output& out, const std::vector<Row>& rows) {
+  out.line("scene,layout,method,boundary,integrator,n,h_ratio,dt,steps,wall_s,ns_per_particle_step,error,blew_up,"
+           "repeats,t_end");
+  for (const Row& r : rows)
+    out.row({double(r.n), r.h_ratio, r.dt, double(r.steps), r.wall_s, r.ns_per_particle_step(), r.error,
+             double(r.blew_up), double(r.repeats), r.t_end},
+            r.scene + "," + r.layout + "," + r.method + "," + r.boundary + "," + r.integrator);
+  return out.commit();
+}
+
+// 6. Summary. One line of a layout's table: the method's cheapest run reaching each target (best:
+//    the cheapest of all methods so far), and the n at which its runs grew.
+void print_method(std::FILE* o, const std::vector<Row>& rows, const std::string& sc, const std::string& layout,
+                  const std::string& m, const std::vector<double>& targets, std::vector<const Row*>& best) {
+  std::fprintf(o, "    %-9s", m.c_str());
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const Row* c = cheapest(rows, sc, layout, m, targets[k]);
+    if (c) {
+      if (!best[k] || c->wall_s < best[k]->wall_s) best[k] = c;
+      std::fprintf(o, " | %18s %5zu %4s %9.3g %8.3g", "", c->n, std::isnan(c->h_ratio) ? "-" : ex::fmt(c->h_ratio, 3).c_str(),
+                   c->wall_s, c->error);
+    } else {
+      double smallest = inf;
+      for (const Row& r : rows)
+        if (r.scene == sc && r.layout == layout && r.method == m && !r.blew_up) smallest = std::min(smallest, r.error);
+      std::fprintf(o, " | %18s %5s %4s %9s %8.3g", "", "-", "", "", smallest);
+    }
+  }
+  std::vector<std::size_t> grew;
+  std::size_t blown = 0, runs = 0;
+  for (const Row& r : rows)
+    if (r.scene == sc && r.layout == layout && r.method == m) {
+      ++runs;
+      blown += r.blew_up;
+      if (r.blew_up && std::find(grew.begin(), grew.end(), r.n) == grew.end()) grew.push_back(r.n);
+    }
+  std::string g;
+  for (std::size_t n : grew) g += (g.empty() ? "n = " : ", ") + std::to_string(n);
+  std::fprintf(o, " | %s (%zu/%zu)\n", g.empty() ? "none" : g.c_str(), blown, runs);
+}
+
+// The table of a scene, per layout: a line per method, then the cheapest method at each target.
+void print_table(std::FILE* o, const std::vector<Row>& rows, const std::vector<ex::NamedLayout>& layouts,
+                 const std::string& sc, const std::vector<std::string>& ms, const std::vector<double>& targets,
+                 const char* what) {
+  if (std::none_of(rows.begin(), rows.end(), [&](const Row& r) { return r.scene == sc; })) return;
+  std::fprintf(o, "\n%s: %s\n  per target: the cheapest run of each method reaching it (n, h/dx, wall time, error);"
+               " '-': not reached (its\n  smallest finite error); grew: the n at which runs of the method blew up "
+               "(stopped at the first sign of growth)\n", sc.c_str(), what);
+  for (const ex::NamedLayout& L : layouts) {
+    std::fprintf(o, "  layout %s\n    %-9s", L.name.c_str(), "method");
+    for (double target : targets) std::fprintf(o, " | error <= %-9g %5s %4s %9s %8s", target, "n", "h/dx", "wall [s]", "error");
+    std::fprintf(o, " | grew (runs that blew up / runs)\n");
+    std::vector<const Row*> best(targets.size(), nullptr);
+    for (const std::string& m : ms) print_method(o, rows, sc, L.name, m, targets, best);
+    std::fprintf(o, "    cheapest:");
+    for (std::size_t k = 0; k < targets.size(); ++k)
+      std::fprintf(o, "%s error <= %g: %s", k ? ";" : "", targets[k],
+                   best[k] ? (best[k]->method + " at n = " + std::to_string(best[k]->n) +
+                              (std::isnan(best[k]->h_ratio) ? "" : ", h/dx = " + ex::fmt(best[k]->h_ratio, 3)))
+                                 .c_str()
+                           : "none of the methods");
+    std::fprintf(o, "\n");
+  }
+}
+
+// literal and cspm compute the same sums: their errors agree to round-off, and literal's cost
+// per particle-step grows with n.
+void check_literal(std::FILE* o, const std::vector<Row>& rows) {
+  double worst = 0, slow = 0;
+  std::size_t pairs = 0;
+  for (const Row& l : rows)
+    if (l.method == "literal" && !l.blew_up)
+      for (const Row& c : rows)
+        if (c.method == "cspm" && c.scene == l.scene && c.layout == l.layout && c.boundary == l.boundary &&
+            c.integrator == l.integrator && c.n == l.n && c.h_ratio == l.h_ratio && !c.blew_up) {
+          worst = std::max(worst, std::abs(l.error - c.error) / c.error);
+          ++pairs;
+          slow = std::max(slow, l.wall_s / c.wall_s);
+        }
+  if (pairs)
+    std::fprintf(o, "\nliteral vs cspm over %zu matching runs: largest relative difference of the error %.2g "
+                 "(round-off, grown over the steps); literal up to %.0fx slower\n", pairs, worst, slow);
+}
+
+// At h = Δx on the uniform layout the CSPM rows are the central differences: cspm reproduces fd.
+// (The error is a difference of nearby numbers: on the rod at n = 401 it is 1e-6 of T, so a
+// round-off of 1e-13 in T after 10⁵ steps shows as 1e-7 of it; hence the absolute figure too.)
+void check_cspm_is_fd(std::FILE* o, const std::vector<Row>& rows, const sph::Kernel& kernel) {
+  double worst_abs = 0, worst = 0;
+  std::size_t pairs = 0;
+  for (const Row& f : rows)
+    if (f.method == "fd" && f.boundary == "ghost" && f.layout == "uniform" && !f.blew_up)
+      for (const Row& c : rows)
+        if (c.method == "cspm" && c.h_ratio == 1 && c.scene == f.scene && c.layout == f.layout &&
+            c.boundary == f.boundary && c.integrator == f.integrator && c.n == f.n && !c.blew_up) {
+          worst = std::max(worst, std::abs(c.error - f.error) / f.error);
+          ++pairs;
+          worst_abs = std::max(worst_abs, std::abs(c.error - f.error));
+        }
+  if (pairs && kernel.support == 2)
+    std::fprintf(o, "cspm at h/dx = 1 vs fd, uniform layout, ghost ends, over %zu matching runs: the errors differ by "
+                 "at most %.2g (%.2g of the error): the same scheme\n", pairs, worst_abs, worst);
+}
+
+// Per scene and layout: each method's cheapest run reaching each target, the n at which its runs
+// grew, and the cheapest method; then the checks (literal = cspm; at h = Δx on the uniform layout
+// cspm = fd).
+void summary(std::FILE* o, const std::vector<Row>& rows, const Options& opt, double sweep_s, const std::string& path) {
+  std::fprintf(o, "tradeoff: %zu runs in %.1f s (median of up to %ld timings each; runs over %g s timed once); "
+               "%s kernel, %s ends (sbp, sbp2: their own)\n", rows.size(), sweep_s, opt.repeats, opt.long_s,
+               opt.kernel.name, opt.boundary_list.c_str());
+  char bar_what[200], rod_what[160];
+  std::snprintf(bar_what, sizeof bar_what, "relative L1 error of sigma at mid-bar over [0, %g us] (this sweep's window, "
+                "not Fig. 4's 150 us), %s pulse, %s", opt.bar_t_end * 1e6, opt.pulse.c_str(), opt.bar_integrator_list.c_str());
+  std::snprintf(rod_what, sizeof rod_what, "max |T - T_exact| at t = %g s (%s), %s", opt.rod_t, opt.rod_case.c_str(),
+                opt.rod_integrator_list.c_str());
+  print_table(o, rows, opt.layouts, "bar", opt.bar_methods, opt.bar_targets, bar_what);
+  print_table(o, rows, opt.layouts, opt.rod_scene, opt.rod_methods, opt.rod_targets, rod_what);
+  check_literal(o, rows);
+  check_cspm_is_fd(o, rows, opt.kernel);
+  if (path != "-") std::fprintf(o, "wrote %s\n", path.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return ex::run("tradeoff", [&] {
-    // 1. Parameters (the scenes' own data — E, ρ, L, κ, the pulse — are in bar::Config and rod::Config).
-    std::string scene = "both";                                        // bar | rod | both
-    std::string layout_list = "uniform,graded,jitter0.2,jitter0.45";   // where the particles sit
-    long seed = 1;                                                     // seed of the jittered layouts
-    std::vector<double> bar_n = {51, 101, 201, 401, 801, 1601, 3201};  // particles [-]
-    std::vector<double> rod_n = {11, 21, 51, 101, 201, 401};           // particles [-]
-    std::vector<double> hs = {1, 1.2, 1.5};                            // smoothing lengths h/Δx [-]
-    double bar_t_end = 40e-6;                                          // bar: end of the window [s]
-    double rod_t = 5e-4;                                               // rod: time of the error [s]
-    std::string rod_case = "both-hot";                                 // rod: Fig. 5a or 5b
-    std::string boundary_list = "ghost";                               // ghost and/or paper
-    std::string bar_integrator_list = "leapfrog", rod_integrator_list = "euler,heun";
-    long literal_max_bar = 201, literal_max_rod = 101;                 // literal only up to these n
-    long repeats = 3;                                                  // timings per run (median)
-    double long_s = 0.3;                                               // runs longer than this [s]: timed once
-    std::vector<double> bar_targets;                                   // relative L1 errors [-]; default by pulse
-    std::vector<double> rod_targets = {1e-4, 1e-5};                    // max |T − T_exact| [K]
-    std::string pulse = "square";                                      // bar: p(t), the paper's or smooth
-    bool quick = false;
-    std::string output = "out/tradeoff.csv";
-    ex::Cli cli("tradeoff",
-                "Work-precision study of the bar (Fig. 4) and the rod (Fig. 5): error against wall time for\n"
-                "each layout and method (cspm, the other methods of the scene, literal O(N^2) sums), over n and h/dx.\n"
-                "Usage: tradeoff [options]");
-    cli.choice("--scene", scene, {"bar", "rod", "both"}, "which scene(s) to sweep");
-    cli.text("--layouts", layout_list, "LIST", "layouts: comma-separated uniform, graded, jitterJ (0 < J < 0.5)");
-    cli.integer("--seed", seed, 0, 2147483647, "seed of the jittered layouts (the same seed gives the same layout)");
-    ex::EstimateFlags est;
-    est.add(cli, false);  // --kernel only: the layouts are a list here
-    cli.reals("--bar-n", bar_n, 3, 1e7, "bar: particle counts");
-    cli.reals("--rod-n", rod_n, 3, 1e7, "rod: particle counts");
-    cli.reals("--h-ratios", hs, 0.5, 10, "smoothing lengths h / dx (every method but fd)");
-    cli.real("--bar-t-end", bar_t_end, 0, 1, "bar: end of the run and of the L1 window [s]", true);
-    cli.real("--rod-t", rod_t, 0, 1e3, "rod: the time at which the largest error is taken [s]", true);
-    cli.choice("--pulse", pulse, {"square", "smooth"},
-               "bar: p(t) = p0 (the paper's) or p0 sin^2(pi t/T) on 0 <= t < T (the targets default to 0.15,0.08 or 1e-2,1e-3)");
-    cli.choice("--rod-case", rod_case, {"both-hot", "insulated"}, "rod: Fig. 5a (both ends hot) or 5b (x = L insulated)");
-    cli.text("--boundaries", boundary_list, "LIST", "ends: comma-separated ghost (mirror particles), paper (one-sided)");
-    cli.text("--bar-integrators", bar_integrator_list, "LIST", "bar: comma-separated euler, symplectic, leapfrog");
-    cli.text("--rod-integrators", rod_integrator_list, "LIST",
-             "rod: comma-separated euler, symplectic (forward Euler too, for one field), leapfrog, heun "
-             "(second order in time, two rates a step)");
-    cli.integer("--literal-max-bar", literal_max_bar, 0, 10000000, "bar: run literal only for n up to this");
-    cli.integer("--literal-max-rod", literal_max_rod, 0, 10000000, "rod: run literal only for n up to this");
-    cli.integer("--repeats", repeats, 1, 1000, "timings per run; the median is kept");
-    cli.real("--long", long_s, 0, 1e6, "a run longer than this [s] is timed once");
-    cli.reals("--bar-targets", bar_targets, 0, 1e6, "bar: target errors of the summary (default 0.15,0.08, with --quick 0.3,0.15; smooth pulse: 0.01,0.001, with --quick 0.1,0.03)", true);
-    cli.reals("--rod-targets", rod_targets, 0, 1e6, "rod: target errors of the summary", true);
-    cli.flag("--quick", quick, "a small sweep of a few seconds (n <= 101 bar, <= 41 rod; one timing each); "
-             "other flags still apply on top of it");
-    bool show_progress = false;
-    cli.flag("--progress", show_progress, "show progress on standard error (shown anyway on a terminal for long runs)");
-    cli.text("--output", output, "FILE", "CSV file to write, - for standard output", "-o");
-    // --quick changes the defaults, so it is read first and the other flags apply on top of it.
-    for (int i = 1; i < argc; ++i)
-      if (std::string(argv[i]) == "--quick") {
-        bar_n = {51, 101};
-        rod_n = {11, 21, 41};
-        hs = {1, 1.5};
-        literal_max_bar = 51;
-        literal_max_rod = 21;
-        repeats = 1;
-      }
-    cli.parse(argc, argv);
-    // (--quick's n ≤ 101 reach neither pulse's targets: its own pairs show a ranking)
-    if (bar_targets.empty())
-      bar_targets = pulse == "smooth" ? (quick ? std::vector<double>{0.1, 0.03} : std::vector<double>{1e-2, 1e-3})
-                                      : (quick ? std::vector<double>{0.3, 0.15} : std::vector<double>{0.15, 0.08});
-    ex::Output out(output);  // opened now: a path that cannot be written fails before the work
-    const std::vector<std::size_t> bar_sizes = sizes(cli, "--bar-n", bar_n), rod_sizes = sizes(cli, "--rod-n", rod_n);
-    const std::vector<ex::NamedLayout> all_layouts = ex::layouts(cli, layout_list, unsigned(seed));
-    const std::vector<sph::Integrator> bar_ints = integrators(cli, "--bar-integrators", bar_integrator_list, false),
-                                       rod_ints = integrators(cli, "--rod-integrators", rod_integrator_list, true);
-    std::vector<std::string> boundaries = split(cli, "--boundaries", boundary_list);
-    for (const std::string& b : boundaries)
-      if (b != "ghost" && b != "paper") cli.error("--boundaries expects a comma-separated list of ghost, paper, got '" + b + "'");
-    if (boundaries.empty()) cli.error("--boundaries needs at least one boundary");
-    const sph::Kernel& kernel = est.K();
-    const std::string rod_scene = rod_case == "both-hot" ? "rod" : "rod-insulated";
-    // The methods of each scene: the scene's own, then literal (the paper's sums, timed).
-    // The bar also runs the sharp-front remedies (docs/findings.md, finding 9): riemann (its own
-    // one-pass steps and ends: once, whatever --bar-integrators and --boundaries say), and
-    // cspm and sbp with the artificial viscosity at their best α for L1 on the square pulse
-    // (0.5 and 0.25 on the uniform layout: ./examples/fronts).
-    std::vector<std::string> bar_methods = methods::dx_names(), rod_methods = {"cspm", "fd", "sbp", "sbp2"};
-    for (const char* m : {"riemann", "cspm+v0.5", "sbp+v0.25"}) bar_methods.push_back(m);
-    bar_methods.push_back("literal");
-    rod_methods.push_back("literal");
-    // fd has no h; sbp2 needs three neighbours a side: its own h (methods::sbp2_h_ratio), and
-    // those of --h-ratios above it.
-    auto h_list = [&](const std::string& method) {
-      if (method == "fd" || method == "riemann") return std::vector<double>{NAN};
-      if (method != "sbp2") return hs;
-      std::vector<double> own = {methods::sbp2_h_ratio(kernel)};
-      for (double h : hs)
-        if (h > own[0]) own.push_back(h);
-      return own;
-    };
-
-    // 2. The grid: every scene × layout × n × boundary × integrator × method × h/Δx (fd: no h),
-    //    planned before any run so that its work can be estimated and checked first.
-    struct Job {
-      Row row;
-      bar::Config bar_cfg;  // scene bar
-      rod::Config rod_cfg;  // scene rod
-      std::size_t steps = 0;  // the bar's: floor(t_end/Δt) (ex::step_count), what the run takes
-      double units = 0;       // its cost in particle-steps (literal: n per particle-step, its sums over all J)
-    };
+    // 1. Parameters: the flags, then (once the output is open: a path that cannot be written
+    //    fails before anything else) the lists they name.
+    Options opt;
+    const ex::Cli cli = parse(opt, argc, argv);
+    ex::Output out(opt.output);
+    lists(cli, opt);
+    // 2. The grid, planned before any run: the bar's runs, then the rod's.
     std::vector<Job> jobs;
-    if (scene != "rod")
-      for (std::size_t n : bar_sizes)
-        for (const ex::NamedLayout& L : all_layouts)
-          for (const std::string& boundary : boundaries)
-            for (sph::Integrator integrator : bar_ints)
-              for (const std::string& method : bar_methods) {
-                if (method == "literal" && long(n) > literal_max_bar) continue;
-                if (method == "riemann" && (integrator != bar_ints[0] || boundary != boundaries[0])) continue;
-                for (double h : h_list(method)) {
-                  Job j;
-                  bar::Config& cfg = j.bar_cfg;
-                  cfg.n = n;
-                  cfg.t_end = bar_t_end;
-                  cfg.modes = 0;
-                  cfg.integrator = integrator;
-                  cfg.pulse = pulse == "smooth" ? bar::Pulse::smooth : bar::Pulse::square;
-                  cfg.layout = L.layout;
-                  cfg.kernel = kernel;
-                  if (method != "fd" && method != "riemann") cfg.h_ratio = h;
-                  cfg.boundary = boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
-                  cfg.method = method == "literal" ? "cspm" : method.substr(0, method.find('+'));
-                  if (method.find("+v") != std::string::npos) cfg.viscosity = std::stod(method.substr(method.find("+v") + 2));
-                  const bool riemann = method == "riemann";
-                  j.row = Row{"bar", L.name, method, riemann ? "riemann" : boundary, riemann ? "muscl-hancock" : name(integrator), n, h};
-                  j.row.t_end = cfg.t_end;
-                  j.steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--bar-t-end / --bar-n");
-                  j.units = double(n) * double(j.steps) * (method == "literal" ? double(n) : riemann ? 3 : 1);
-                  jobs.push_back(j);
-                }
-              }
-    if (scene != "bar")
-      for (std::size_t n : rod_sizes)
-        for (const ex::NamedLayout& L : all_layouts)
-          for (const std::string& boundary : boundaries)
-            for (sph::Integrator integrator : rod_ints)
-              for (const std::string& method : rod_methods) {
-                if (method == "literal" && long(n) > literal_max_rod) continue;
-                for (double h : h_list(method)) {
-                  Job j;
-                  rod::Config& cfg = j.rod_cfg;
-                  cfg.n = n;
-                  cfg.times = {rod_t};
-                  cfg.integrator = integrator;
-                  cfg.layout = L.layout;
-                  cfg.kernel = kernel;
-                  cfg.ends = rod_case == "both-hot" ? rod::Case::both_hot : rod::Case::insulated;
-                  if (method != "fd") cfg.h_ratio = h;
-                  cfg.boundary = boundary == "paper" ? rod::Boundary::paper : rod::Boundary::ghost;
-                  cfg.method = method == "literal" ? "cspm" : method;
-                  j.row = Row{rod_scene, L.name, method, boundary, name(integrator), n, h};
-                  j.row.t_end = rod_t;
-                  jobs.push_back(j);
-                }
-              }
-
-    // 3. The work, before any run. Memory first (the largest n of each scene: the operators being
-    //    built and folded, the state, the history at the probe), so that the rod's step counts
-    //    below, which build its operators, are only counted when they fit.
-    double memory = 0;
-    std::size_t bar_max = 0, rod_max = 0;
-    for (const Job& j : jobs) (j.row.scene == "bar" ? bar_max : rod_max) = std::max(j.row.scene == "bar" ? bar_max : rod_max, j.row.n);
-    for (const Job& j : jobs) {
-      const bool is_bar = j.row.scene == "bar";
-      const std::size_t n = j.row.n;
-      if (n != (is_bar ? bar_max : rod_max)) continue;
-      const double N = double(n), h = std::isnan(j.row.h_ratio) ? 1 : j.row.h_ratio;
-      const double W = double(ex::band_width(is_bar ? j.bar_cfg.layout : j.rod_cfg.layout, n, h, kernel));
-      memory = std::max(memory, 6 * ex::operator_bytes(N, W) + 200 * N + 24 * double(j.steps));
-    }
-    ex::Work work(0, double(jobs.size()), 15, memory);
-    work.check("tradeoff", output);
-    // The rod's steps: to rod_t at Δt = dt_factor × 2/(the Gershgorin bound of κ D2), a lower bound
-    // of the stable step (an upper bound of the steps), plus the power iteration that fixes Δt
-    // (500 products with κ D2). Then every run at ~10 ns a unit, timed --repeats times unless
-    // its estimate is above --long.
-    for (Job& j : jobs) {
-      if (j.row.scene != "bar") {
-        const rod::System S(j.rod_cfg);
-        const double dt = j.rod_cfg.dt_factor * rod::dt_safe(S);
-        const double steps = rod_t >= dt ? double(ex::step_count(rod_t, dt, "--rod-t / --rod-n")) + 1 : 1;
-        const double rates = j.rod_cfg.integrator == sph::Integrator::heun ? 2 : 1;  // rate evaluations a step
-        j.units = double(j.row.n) * (rates * steps * (j.row.method == "literal" ? double(j.row.n) : 1) + 500);
-      }
-      work.particle_steps += j.units * (j.units * work.ns * 1e-9 > long_s ? 1 : double(repeats));
-    }
-    work.noting("the bar's runs that grow stop early").check("tradeoff", output);
-
-    // 4. Every run of the grid, in order: the bar (Eq. 13 marched to t_end, the L1 error of σ at
-    //    the probe), then the rod (Eq. 16 marched to rod_t, the largest error there).
-    std::vector<Row> rows;
-    const auto t_sweep = Clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t_sweep).count(); };
-    // Progress by the work done (the runs' estimated units), not by the count of runs: the runs
-    // differ in cost by orders of magnitude, and counting them said "0.5 s left" for minutes.
-    double total_units = 0, done_units = 0;
-    for (const Job& j : jobs) total_units += j.units;
-    ex::Progress shown(total_units, show_progress);
-    for (const Job& j : jobs) {
-      Row r = j.row;
-      if (r.scene == "bar") {
-        const bar::Config& cfg = j.bar_cfg;
-        const bar::Result R = timed<bar::Result>(
-            [&] {
-              if (r.method == "literal") return literal_bar(cfg, j.steps);
-              const bar::System S(cfg);  // built inside the timing: a user pays for it
-              return bar::run(S, j.steps);
-            },
-            int(repeats), long_s, r.wall_s, r.repeats);
-        r.dt = R.dt;
-        r.steps = R.steps;
-        r.blew_up = R.blew_up;
-        r.error = R.blew_up ? inf : R.l1;
-      } else {
-        const rod::Config& cfg = j.rod_cfg;
-        const rod::Result R = timed<rod::Result>(
-            [&] { return r.method == "literal" ? literal_rod(cfg) : rod::run(cfg); }, int(repeats), long_s, r.wall_s,
-            r.repeats);
-        r.dt = R.dt;
-        r.steps = R.steps;
-        r.blew_up = R.blew_up || R.profiles.empty();
-        r.error = r.blew_up ? inf : R.profiles.back().max_error;
-      }
-      rows.push_back(r);
-      shown.tick(done_units += j.units);
-    }
-    const double sweep_s = elapsed();
-
-    // 5. One row per run.
-    out.line("scene,layout,method,boundary,integrator,n,h_ratio,dt,steps,wall_s,ns_per_particle_step,error,blew_up,"
-             "repeats,t_end");
-    for (const Row& r : rows)
-      out.row({double(r.n), r.h_ratio, r.dt, double(r.steps), r.wall_s, r.ns_per_particle_step(), r.error,
-               double(r.blew_up), double(r.repeats), r.t_end},
-              r.scene + "," + r.layout + "," + r.method + "," + r.boundary + "," + r.integrator);
-    const std::string path = out.commit();
-
-    // 6. Summary, per scene and layout: each method's cheapest run reaching each target, the n at
-    //    which its runs grew, and the cheapest method; then the checks (literal = cspm; at h = Δx on
-    //    the uniform layout cspm = fd).
-    std::FILE* o = out.report();
-    std::fprintf(o, "tradeoff: %zu runs in %.1f s (median of up to %ld timings each; runs over %g s timed once); "
-                 "%s kernel, %s ends (sbp, sbp2: their own)\n", rows.size(), sweep_s, repeats, long_s, kernel.name,
-                 boundary_list.c_str());
-    auto table = [&](const std::string& sc, const std::vector<std::string>& ms, const std::vector<double>& targets,
-                     const char* what) {
-      std::size_t count = 0;
-      for (const Row& r : rows) count += r.scene == sc;
-      if (!count) return;
-      std::fprintf(o, "\n%s: %s\n  per target: the cheapest run of each method reaching it (n, h/dx, wall time, error);"
-                   " '-': not reached (its\n  smallest finite error); grew: the n at which runs of the method blew up "
-                   "(stopped at the first sign of growth)\n", sc.c_str(), what);
-      for (const ex::NamedLayout& L : all_layouts) {
-        std::fprintf(o, "  layout %s\n    %-9s", L.name.c_str(), "method");
-        for (double target : targets) std::fprintf(o, " | error <= %-9g %5s %4s %9s %8s", target, "n", "h/dx", "wall [s]", "error");
-        std::fprintf(o, " | grew (runs that blew up / runs)\n");
-        std::vector<const Row*> best(targets.size(), nullptr);
-        for (const std::string& m : ms) {
-          std::fprintf(o, "    %-9s", m.c_str());
-          for (std::size_t k = 0; k < targets.size(); ++k) {
-            const Row* c = cheapest(rows, sc, L.name, m, targets[k]);
-            if (c) {
-              if (!best[k] || c->wall_s < best[k]->wall_s) best[k] = c;
-              std::fprintf(o, " | %18s %5zu %4s %9.3g %8.3g", "", c->n, std::isnan(c->h_ratio) ? "-" : ex::fmt(c->h_ratio, 3).c_str(),
-                           c->wall_s, c->error);
-            } else {
-              double smallest = inf;
-              for (const Row& r : rows)
-                if (r.scene == sc && r.layout == L.name && r.method == m && !r.blew_up) smallest = std::min(smallest, r.error);
-              std::fprintf(o, " | %18s %5s %4s %9s %8.3g", "", "-", "", "", smallest);
-            }
-          }
-          std::vector<std::size_t> grew;
-          std::size_t blown = 0, runs = 0;
-          for (const Row& r : rows)
-            if (r.scene == sc && r.layout == L.name && r.method == m) {
-              ++runs;
-              blown += r.blew_up;
-              if (r.blew_up && std::find(grew.begin(), grew.end(), r.n) == grew.end()) grew.push_back(r.n);
-            }
-          std::string g;
-          for (std::size_t n : grew) g += (g.empty() ? "n = " : ", ") + std::to_string(n);
-          std::fprintf(o, " | %s (%zu/%zu)\n", g.empty() ? "none" : g.c_str(), blown, runs);
-        }
-        std::fprintf(o, "    cheapest:");
-        for (std::size_t k = 0; k < targets.size(); ++k)
-          std::fprintf(o, "%s error <= %g: %s", k ? ";" : "", targets[k],
-                       best[k] ? (best[k]->method + " at n = " + std::to_string(best[k]->n) +
-                                  (std::isnan(best[k]->h_ratio) ? "" : ", h/dx = " + ex::fmt(best[k]->h_ratio, 3)))
-                                     .c_str()
-                               : "none of the methods");
-        std::fprintf(o, "\n");
-      }
-    };
-    char bar_what[200], rod_what[160];
-    std::snprintf(bar_what, sizeof bar_what, "relative L1 error of sigma at mid-bar over [0, %g us] (this sweep's window, "
-                  "not Fig. 4's 150 us), %s pulse, %s", bar_t_end * 1e6, pulse.c_str(), bar_integrator_list.c_str());
-    std::snprintf(rod_what, sizeof rod_what, "max |T - T_exact| at t = %g s (%s), %s", rod_t, rod_case.c_str(),
-                  rod_integrator_list.c_str());
-    table("bar", bar_methods, bar_targets, bar_what);
-    table(rod_scene, rod_methods, rod_targets, rod_what);
-
-    // literal and cspm compute the same sums: their errors agree to round-off, and literal's cost
-    // per particle-step grows with n.
-    double worst = 0, slow = 0;
-    std::size_t pairs = 0;
-    for (const Row& l : rows)
-      if (l.method == "literal" && !l.blew_up)
-        for (const Row& c : rows)
-          if (c.method == "cspm" && c.scene == l.scene && c.layout == l.layout && c.boundary == l.boundary &&
-              c.integrator == l.integrator && c.n == l.n && c.h_ratio == l.h_ratio && !c.blew_up) {
-            worst = std::max(worst, std::abs(l.error - c.error) / c.error);
-            ++pairs;
-            slow = std::max(slow, l.wall_s / c.wall_s);
-          }
-    if (pairs)
-      std::fprintf(o, "\nliteral vs cspm over %zu matching runs: largest relative difference of the error %.2g "
-                   "(round-off, grown over the steps); literal up to %.0fx slower\n", pairs, worst, slow);
-    // At h = Δx on the uniform layout the CSPM rows are the central differences: cspm reproduces fd.
-    // (The error is a difference of nearby numbers: on the rod at n = 401 it is 1e-6 of T, so a
-    // round-off of 1e-13 in T after 10⁵ steps shows as 1e-7 of it; hence the absolute figure too.)
-    double worst_abs = 0;
-    worst = 0;
-    pairs = 0;
-    for (const Row& f : rows)
-      if (f.method == "fd" && f.boundary == "ghost" && f.layout == "uniform" && !f.blew_up)
-        for (const Row& c : rows)
-          if (c.method == "cspm" && c.h_ratio == 1 && c.scene == f.scene && c.layout == f.layout &&
-              c.boundary == f.boundary && c.integrator == f.integrator && c.n == f.n && !c.blew_up) {
-            worst = std::max(worst, std::abs(c.error - f.error) / f.error);
-            ++pairs;
-            worst_abs = std::max(worst_abs, std::abs(c.error - f.error));
-          }
-    if (pairs && kernel.support == 2)
-      std::fprintf(o, "cspm at h/dx = 1 vs fd, uniform layout, ghost ends, over %zu matching runs: the errors differ by "
-                   "at most %.2g (%.2g of the error): the same scheme\n", pairs, worst_abs, worst);
-    if (path != "-") std::fprintf(o, "wrote %s\n", path.c_str());
+    if (opt.scene != "rod") plan_bar(opt, jobs);
+    if (opt.scene != "bar") plan_rod(opt, jobs);
+    // 3. Its work, estimated and checked before the first run.
+    check_work(jobs, opt);
+    // 4. Every run, timed.
+    double sweep_s = 0;
+    const std::vector<Row> rows = run_sweep(jobs, opt, sweep_s);
+    // 5. Write: one row per run.
+    const std::string path = write_csv(out, rows);
+    // 6. Summary: the per-layout tables and the checks.
+    summary(out.report(), rows, opt, sweep_s, path);
   }, "--h-ratios");
 }
