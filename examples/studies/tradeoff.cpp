@@ -54,9 +54,9 @@
 //
 // The whole grid is planned before the first run: its work (particle-steps summed over the
 // sweep, the steps counted from the windows and Δt, the CSV, the memory of the largest n) is
-// estimated and checked first (examples/support/work.hpp: refused when it cannot fit, announced above
-// ~10 s), and --progress counts the runs off as they finish. The tables go to standard output,
-// or to standard error with -o - (standard output is then the CSV alone).
+// estimated and checked first (examples/support/estimate.hpp: refused when it cannot fit,
+// announced above ~10 s), and --progress counts that work off as the runs finish. The tables go
+// to standard output, or to standard error with -o - (standard output is then the CSV alone).
 //
 // Build and run:   make && ./examples/tradeoff          (the full sweep; it prints its duration)
 // Sample runs:     ./examples/tradeoff --quick -o -     (a few seconds: the smoke test)
