@@ -13,6 +13,7 @@
 
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
+#include "examples/support/band_width.hpp"
 #include "examples/support/estimate.hpp"
 #include "examples/scenes/scene.hpp"
 #include "sph.hpp"

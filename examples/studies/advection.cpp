@@ -31,6 +31,7 @@
 #include "examples/scenes/advection.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
+#include "examples/support/band_width.hpp"
 #include "examples/support/estimate.hpp"
 #include "sph.hpp"
 #include "examples/operators/by_name.hpp"

@@ -69,6 +69,7 @@
 #include "examples/scenes/bar.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
+#include "examples/support/band_width.hpp"
 #include "examples/support/estimate.hpp"
 #include "examples/figures/at_particles.hpp"
 #include "examples/support/parallel.hpp"

@@ -14,7 +14,6 @@ struct NamedLayout {
   std::string name;
   methods::Layout layout;
 };
-std::vector<NamedLayout> layouts(const Cli& cli, const std::string& list, unsigned seed);
 inline std::vector<NamedLayout> layouts(const Cli& cli, const std::string& list, unsigned seed) {
   std::vector<NamedLayout> out;
   std::vector<std::string> names;

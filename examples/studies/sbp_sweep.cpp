@@ -43,6 +43,7 @@
 #include "examples/scenes/bar.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
+#include "examples/support/band_width.hpp"
 #include "examples/support/estimate.hpp"
 #include "examples/support/parallel.hpp"
 #include "examples/operators/layout.hpp"

@@ -90,6 +90,7 @@
 #include "examples/studies/growth.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
+#include "examples/support/band_width.hpp"
 #include "examples/support/estimate.hpp"
 #include "examples/support/parallel.hpp"
 #include "examples/operators/layout.hpp"

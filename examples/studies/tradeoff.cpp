@@ -78,6 +78,7 @@
 #include "examples/studies/layout_list.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
+#include "examples/support/band_width.hpp"
 #include "examples/support/estimate.hpp"
 #include "examples/operators/layout.hpp"
 #include "examples/operators/by_name.hpp"

@@ -31,8 +31,6 @@
 #include <utility>
 #include <vector>
 
-#include "examples/operators/layout.hpp"
-#include "sph.hpp"
 
 namespace ex {
 
@@ -292,28 +290,5 @@ class Progress {
   bool shown_ = false, ended_ = false;
   std::size_t width_ = 0;
 };
-
-// For a work estimate made before any operator is built: the neighbours of the widest row
-// (sph::neighbour_operator's band width, which every operator on the layout shares) of n
-// particles placed by layout, h = h_ratio × the mean spacing, kernel K. Counted on the layout
-// itself, at up to 100001 particles: h scales with the spacing, so beyond that the count no
-// longer grows with n. Costs O(n log n) for n ≤ 100001, nothing above.
-// The same for particles already placed: counted on all of them.
-// The bytes of a banded operator of rows × width coefficients (8 B each, plus the row's first
-// index), as sph::Operator stores it.
-inline double operator_bytes(double rows, double width) { return rows * (width * 8 + 8); }
-inline std::size_t band_width(const sph::Particles& P) {
-  std::size_t width = 1;
-  for (std::size_t I = 0; I < P.size(); ++I) {
-    const auto [a, b] = P.near(P.x[I]);
-    width = std::max(width, b - a);
-  }
-  return width;
-}
-
-inline std::size_t band_width(const methods::Layout& layout, std::size_t n, double h_ratio, const sph::Kernel& K) {
-  const sph::Vec x = layout.on(0, 1, std::min<std::size_t>(n, 100001));
-  return band_width(sph::Particles(x, h_ratio * sph::mean_spacing(x), K));
-}
 
 }  // namespace ex
