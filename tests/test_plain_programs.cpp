@@ -102,7 +102,7 @@ double largest_difference(const std::vector<std::vector<std::string>>& a, const 
 
 TEST_CASE("fig4_plain computes what fig4_stress_wave computes at the paper's parameters") {
   const std::string d = temporary_folder();
-  const Ran plain = run(program("fig4_plain") + " " + d + "/plain.csv");
+  const Ran plain = run(program("fig4_plain") + " -o " + d + "/plain.csv");
   const Ran full = run(program("fig4_stress_wave") + " -o " + d + "/full.csv");
   REQUIRE(plain.status == 0);
   REQUIRE(full.status == 0);
@@ -117,7 +117,7 @@ TEST_CASE("fig4_plain computes what fig4_stress_wave computes at the paper's par
 
 TEST_CASE("fig5_plain computes what fig5_heat computes at the paper's parameters") {
   const std::string d = temporary_folder();
-  const Ran plain = run(program("fig5_plain") + " " + d + "/plain.csv");
+  const Ran plain = run(program("fig5_plain") + " -o " + d + "/plain.csv");
   const Ran full = run(program("fig5_heat") + " -o " + d + "/full.csv");
   REQUIRE(plain.status == 0);
   REQUIRE(full.status == 0);

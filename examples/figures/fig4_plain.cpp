@@ -4,7 +4,7 @@
 // beside the paper; examples/figures/fig4_stress_wave.cpp is the same run with flags, safety and
 // speed, and tests/test_plain_programs.cpp checks that the two agree.
 //
-// Build and run:   make && ./examples/fig4_plain            (writes out/fig4_plain.csv)
+// Build and run:   make && ./examples/fig4_plain      (writes out/fig4_plain.csv; -o FILE to choose)
 // Writes CSV:      t_us,sigma_cspm_GPa,sigma_modal_GPa,sigma_exact_GPa   (one row per step)
 #include <cmath>
 #include <cstdio>
@@ -49,11 +49,17 @@ double sigma_modal(double x, double t) {
 }
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : "out/fig4_plain.csv";
-  if (argc > 2 || path.empty() || path[0] == '-') {
-    std::printf("Usage: fig4_plain [FILE]   (Fig. 4 with the paper's parameters; CSV to FILE, default "
-                "out/fig4_plain.csv; fig4_stress_wave has the flags)\n");
-    return path == "--help" || path == "-h" ? 0 : 2;
+  std::string path = "out/fig4_plain.csv";  // -o FILE
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc && argv[i + 1][0] && argv[i + 1][0] != '-') {
+      path = argv[++i];
+      continue;
+    }
+    const bool help = a == "-h" || a == "--help";
+    std::fprintf(help ? stdout : stderr, "%sfig4_plain [-o FILE]: Fig. 4 at the paper's parameters, CSV to FILE "
+                 "(default out/fig4_plain.csv); fig4_stress_wave has the flags\n", help ? "" : ("bad argument '" + a + "'; usage: ").c_str());
+    return help ? 0 : 2;
   }
 
   // 3. The particles and the two derivatives of Eq. 13, both Eq. 10 on the particles and their

@@ -5,7 +5,7 @@
 // the same run with flags, safety and more methods, and tests/test_plain_programs.cpp checks that
 // the two agree.
 //
-// Build and run:   make && ./examples/fig5_plain            (writes out/fig5_plain.csv)
+// Build and run:   make && ./examples/fig5_plain      (writes out/fig5_plain.csv; -o FILE to choose)
 // Writes CSV:      case,t,x,T,T_exact   (one row per case, output time and particle)
 #include <cmath>
 #include <cstdio>
@@ -75,11 +75,17 @@ double stable_step(const Rod& R) {
 }
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : "out/fig5_plain.csv";
-  if (argc > 2 || path.empty() || path[0] == '-') {
-    std::printf("Usage: fig5_plain [FILE]   (Fig. 5 with the paper's parameters; CSV to FILE, default "
-                "out/fig5_plain.csv; fig5_heat has the flags)\n");
-    return path == "--help" || path == "-h" ? 0 : 2;
+  std::string path = "out/fig5_plain.csv";  // -o FILE
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc && argv[i + 1][0] && argv[i + 1][0] != '-') {
+      path = argv[++i];
+      continue;
+    }
+    const bool help = a == "-h" || a == "--help";
+    std::fprintf(help ? stdout : stderr, "%sfig5_plain [-o FILE]: Fig. 5 at the paper's parameters, CSV to FILE "
+                 "(default out/fig5_plain.csv); fig5_heat has the flags\n", help ? "" : ("bad argument '" + a + "'; usage: ").c_str());
+    return help ? 0 : 2;
   }
   const sph::Vec x = sph::uniform_layout(0, L, n);
   const double h = h_ratio * L / double(n - 1);
