@@ -13,9 +13,8 @@ namespace bar {
 sph::Operator derivative(const Config& cfg, const Vec& x, Field f, Vec* norm) {
   if (cfg.method != "cspm") return derivative_beyond(cfg, x, f, norm);  // bar_methods.cpp
   const double h = cfg.h_ratio * spacing(cfg);
-  const sph::Particles P(x, h, cfg.kernel);
-  if (norm) *norm = P.dx;  // the cells
-  if (cfg.boundary == Boundary::paper) return sph::cspm_dx(P);  // Eq. 10, one-sided near the ends
+  if (norm) *norm = sph::Particles(x, h, cfg.kernel).dx;  // the cells (a temporary: the build's peak holds none)
+  if (cfg.boundary == Boundary::paper) return sph::cspm_dx(sph::Particles(x, h, cfg.kernel));  // Eq. 10, one-sided near the ends
   using sph::Reflect;  // Eq. 10 on the particles and their mirrors, folded back
   return f == Field::sigma ? sph::assemble(sph::cspm_dx, x, h, cfg.kernel, Reflect::odd, Reflect::even)
                            : sph::assemble(sph::cspm_dx, x, h, cfg.kernel, Reflect::even, Reflect::odd);

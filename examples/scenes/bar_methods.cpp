@@ -10,15 +10,15 @@ namespace bar {
 
 sph::Operator derivative_beyond(const Config& cfg, const Vec& x, Field f, Vec* norm) {
   const double h = cfg.h_ratio * spacing(cfg);
-  const sph::Particles P(x, h, cfg.kernel);
   if (own_ends(cfg)) {  // the operator and its norm H, from one construction
+    const sph::Particles P(x, h, cfg.kernel);
     methods::SBP S = cfg.method == "sbp2" ? methods::sbp2(P) : methods::sbp(P);
     if (norm) *norm = std::move(S.H);
     return std::move(S.D);
   }
   const sph::Builder D = methods::dx_builder(cfg.method);  // fd (throws for an unknown name)
-  if (norm) *norm = P.dx;  // the cells
-  if (one_operator(cfg)) return D(P);
+  if (norm) *norm = sph::Particles(x, h, cfg.kernel).dx;  // the cells (a temporary: the build's peak holds none)
+  if (one_operator(cfg)) return D(sph::Particles(x, h, cfg.kernel));
   using sph::Reflect;
   return f == Field::sigma ? methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, Reflect::odd, Reflect::even)
                            : methods::with_mirrors(cfg.method, D, x, h, cfg.kernel, Reflect::even, Reflect::odd);

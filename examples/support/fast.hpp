@@ -114,12 +114,17 @@ class Operator {
     for (std::size_t I = 0; I < bL_.size(); ++I) out[I] += a * bL_[I] * gL;
     for (std::size_t k = 0; k < bR_.size(); ++k) out[n_ - 1 - k] += a * bR_[k] * gR;
     double big;
-    switch (width_) {  // h/Δx from 1 to 2.5 (sbp2's) gives widths 3 to 11 (2: 9)
-      case 3: big = odd_ ? run<3, true, track>(u, out, a) : run<3, false, track>(u, out, a); break;
-      case 5: big = odd_ ? run<5, true, track>(u, out, a) : run<5, false, track>(u, out, a); break;
-      case 7: big = odd_ ? run<7, true, track>(u, out, a) : run<7, false, track>(u, out, a); break;
-      case 9: big = odd_ ? run<9, true, track>(u, out, a) : run<9, false, track>(u, out, a); break;
-      case 11: big = odd_ ? run<11, true, track>(u, out, a) : run<11, false, track>(u, out, a); break;
+    switch (width_ * 2 + odd_) {  // h/Δx from 1 to 2.5 (sbp2's) gives widths 3 to 11 (2: 9)
+      case 7: big = run<3, true, track>(u, out, a); break;
+      case 11: big = run<5, true, track>(u, out, a); break;
+      case 15: big = run<7, true, track>(u, out, a); break;
+      case 19: big = run<9, true, track>(u, out, a); break;
+      case 23: big = run<11, true, track>(u, out, a); break;
+      case 6: big = run<3, false, track>(u, out, a); break;
+      case 10: big = run<5, false, track>(u, out, a); break;
+      case 14: big = run<7, false, track>(u, out, a); break;
+      case 18: big = run<9, false, track>(u, out, a); break;
+      case 22: big = run<11, false, track>(u, out, a); break;
       default: big = run<0, false, track>(u, out, a);
     }
     std::uint64_t in_band = 0;
