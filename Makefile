@@ -38,6 +38,8 @@ TEST_OPT    ?= -O0
 PROGRAM_OPT ?= -O1
 endif
 HOT_PROGRAMS := examples/studies/bench.o examples/studies/stability.o
+# Quiet unless V=1 (make V=1 shows every command): a compile prints nothing but its warnings.
+Q        := $(if $(V),,@)
 WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
 FLAGS     = $(WARN) $(CXXFLAGS)
 # Each compile also writes which headers it read (-MMD -MP, into FILE.d beside its output), and
@@ -57,14 +59,14 @@ FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4
 all: $(EXAMPLES) tests/run_tests
 
 sph.o: sph.cpp
-	$(CXX) $(FLAGS) $(DEP) -c $< -o $@
+	$(Q)$(CXX) $(FLAGS) $(DEP) -c $< -o $@
 
 # The examples' shared code, compiled once and linked into every program (and, but for the huge
 # pages, into the test runner): every .cpp of scenes/, operators/ and support/.
 SHARED   := $(patsubst %.cpp,%.o,$(filter-out examples/support/huge_pages.cpp,$(wildcard examples/scenes/*.cpp examples/operators/*.cpp examples/support/*.cpp)))
 PAGES    := examples/support/huge_pages.o
 examples/%.o: examples/%.cpp
-	$(CXX) $(FLAGS) $(if $(filter $(SHARED) $(PAGES) $(HOT_PROGRAMS),$@),,$(PROGRAM_OPT)) $(DEP) -I. -c $< -o $@
+	$(Q)$(CXX) $(FLAGS) $(if $(filter $(SHARED) $(PAGES) $(HOT_PROGRAMS),$@),,$(PROGRAM_OPT)) $(DEP) -I. -c $< -o $@
 
 # A program is its own object linked with the shared ones: an edit of shared code recompiles that
 # code and relinks the programs, and recompiles only the programs that include what was edited.
@@ -73,7 +75,7 @@ examples/%.o: examples/%.cpp
 .SECONDARY: $(PAGES) $(PROGRAM_SRC:.cpp=.o)
 define program
 examples/$(notdir $(1:.cpp=)): $(1:.cpp=.o) sph.o $(PAGES) $(SHARED)
-	$$(CXX) $$(FLAGS) $$< sph.o $(PAGES) $(SHARED) -o $$@
+	$(Q)$$(CXX) $$(FLAGS) $$< sph.o $(PAGES) $(SHARED) -o $$@
 endef
 $(foreach p,$(PROGRAM_SRC),$(eval $(call program,$(p))))
 
@@ -86,23 +88,24 @@ doctest:
 # it compiles doctest's own code, and parses little else.
 PCH := $(if $(shell $(CXX) --version 2>/dev/null | grep -q -i clang || echo g++),tests/std.hpp.gch)
 tests/std.hpp.gch: tests/std.hpp
-	$(CXX) $(FLAGS) $(TEST_OPT) -x c++-header $< -o $@
+	$(Q)$(CXX) $(FLAGS) $(TEST_OPT) -x c++-header $< -o $@
 tests/main.o: tests/main.cpp | doctest
-	$(CXX) $(FLAGS) $(TEST_OPT) $(DEP) -I. -c $< -o $@
+	$(Q)$(CXX) $(FLAGS) $(TEST_OPT) $(DEP) -I. -c $< -o $@
 tests/%.o: tests/%.cpp $(PCH) | doctest
-	$(CXX) $(FLAGS) $(TEST_OPT) $(if $(PCH),-include tests/std.hpp) $(DEP) -I. -c $< -o $@
+	$(Q)$(CXX) $(FLAGS) $(TEST_OPT) $(if $(PCH),-include tests/std.hpp) $(DEP) -I. -c $< -o $@
 
 # The list of test files, rewritten only when it changes: a test file deleted relinks the runner
 # (its remaining objects are all older than the runner, so make would keep the stale one).
 TEST_LIST := tests/run_tests.sources
 $(shell echo $(TEST_SRC) | cmp -s - $(TEST_LIST) 2>/dev/null || echo $(TEST_SRC) > $(TEST_LIST))
 tests/run_tests: $(TEST_OBJ) sph.o $(SHARED) $(TEST_LIST)
-	$(CXX) $(FLAGS) $(TEST_OBJ) sph.o $(SHARED) -o $@
+	$(Q)$(CXX) $(FLAGS) $(TEST_OBJ) sph.o $(SHARED) -o $@
 
 run: $(EXAMPLES)
 	@for f in $(FIGURES); do if [ -x examples/$$f ]; then echo "== examples/$$f"; ./examples/$$f || exit 1; fi; done
 
 # Every stage runs, whatever an earlier one gave; then the list of those that failed, if any.
+export VERBOSE
 test check: tests/run_tests $(EXAMPLES)
 	@scripts/test-stages
 

@@ -266,12 +266,12 @@ TEST_CASE("bar with sbp, strong end values: energy bounded over 20 transits at j
   };
   double lo = 0;
   const double hi = run(S.D, S.D, S.H, lo);
-  MESSAGE("sbp, strong ends: energy within [" << lo << ", " << hi << "] of its start over " << steps << " steps");
+  INFO("sbp, strong ends: energy within [" << lo << ", " << hi << "] of its start over " << steps << " steps");
   // Leapfrog keeps a modified energy exactly: per mode of frequency ω the energy lies within
   // [1 − x, 1/(1 − x)] of that invariant, x = (ωΔt/2)², and ω ≤ c·‖D‖∞ (Gershgorin). So the
   // energy may wobble within those bounds and no further (measured: [0.986, 1.000], x_max = 0.22).
   const double x_max = std::pow(bar.c() * dt * methods::gershgorin_bound(S.D) / 2, 2);
-  MESSAGE("the bound that allows: energy within [" << 1 - x_max << ", " << 1 / (1 - x_max) << "] (x_max = (c dt |D|/2)^2 = "
+  INFO("the bound that allows: energy within [" << 1 - x_max << ", " << 1 / (1 - x_max) << "] (x_max = (c dt |D|/2)^2 = "
           << x_max << ")");
   REQUIRE(x_max < 0.5);
   CHECK(hi < 1 / (1 - x_max));

@@ -132,7 +132,7 @@ TEST_CASE("sbp2 on a long layout: the blocked solve equals the one-piece solve, 
     REQUIRE(blocked.D.width == whole.D.width);
     double diff = 0;
     for (std::size_t i = 0; i < whole.D.c.size(); ++i) diff = std::max(diff, std::abs(blocked.D.c[i] - whole.D.c[i]) * dx);
-    MESSAGE("max |D_blocked - D_whole| dx = " << diff);
+    INFO("max |D_blocked - D_whole| dx = " << diff);
     CHECK(diff <= 1e-7);  // measured 3e-10 (h = 2.5) to 3e-9 (h = 4); a wrong seam is O(1)
     const Vec x2 = helpers::sample(x, [](double s) { return s * s; }), d = blocked.D.apply(x2);
     double worst = 0;
@@ -189,7 +189,7 @@ TEST_CASE("sbp2: no light particle, H_I >= 0.6 dx_I over jitter 0 to 0.49, 24 se
         const methods::SBP S = methods::sbp2(P);
         for (std::size_t I = 0; I < P.size(); ++I) lightest = std::min(lightest, S.H[I] / P.dx[I]);
       }
-  MESSAGE("smallest H_I / dx_I: " << lightest);
+  INFO("smallest H_I / dx_I: " << lightest);
   CHECK(lightest >= 0.6);
 }
 
@@ -227,7 +227,7 @@ TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, w
       }
     }
     CAPTURE(jitter);
-    MESSAGE("largest interior |m3| / dx^2: " << capped << " with the cap, " << free << " without");
+    INFO("largest interior |m3| / dx^2: " << capped << " with the cap, " << free << " without");
     CHECK(capped <= methods::Weights2{}.cap * 1.06);
     if (jitter >= 0.45) CHECK(free >= 3);
   }
