@@ -202,6 +202,29 @@ void write(ex::Output& out, ex::Output* field, const bar::Result& R, const Optio
                   bar::v_images(cfg, R.x[I], s.t)});
 }
 
+// Why a scheme made energy, in a few words (finding 9 has the ledger).
+std::string why_created(const bar::Config& cfg) {
+  if (cfg.method == "riemann") return cfg.limiter == "superbee" ? "superbee steepens more than upwinding removes" : "not expected here";
+  if (cfg.boundary == bar::Boundary::paper && !bar::own_ends(cfg)) return "the paper's one-sided ends are not summation by parts (finding 4)";
+  if (!cfg.layout.uniform() && !bar::own_ends(cfg)) return "off the lattice " + cfg.method + " is not summation by parts (finding 6)";
+  return "not expected here";
+}
+
+// The energy ledger (bar::run; docs/findings.md, finding 9) in words: per unit area of the bar's
+// section, the energy the scheme keeps (leapfrog's modified energy), the work its ends did, and
+// what it removed (> 0: viscosity, upwinding) or made (< 0) beyond round-off (1e-12 of the work).
+void energy_summary(std::FILE* r, const bar::Result& R, const Options& o) {
+  const double scale = std::max({std::abs(R.work), R.energy_start, R.energy_end});
+  const double kept = scale > 0 ? R.dissipated / scale : 0.0, step = scale > 0 ? R.least_step / scale : 0.0;
+  std::fprintf(r, "  energy [J/m^2]: %.6g at the start (%s), %.6g at the end; the scheme's work through its ends %.6g\n",
+               R.energy_start, R.energy_start < 0 ? "negative: dt is above leapfrog's limit, the run cannot stay bounded"
+               : "not 0: the pulse already acts on the end particle at t = 0", R.energy_end, R.work);
+  std::fprintf(r, "  dissipated (the work minus the change of energy) %.6g = %.3g of the work%s: %s\n", R.dissipated, kept,
+               R.least_step < INFINITY ? (", least in one step " + ex::fmt(step, 3)).c_str() : "",
+               kept < -1e-12 || step < -1e-12 ? ("the scheme CREATED energy: " + why_created(o.cfg)).c_str()
+               : kept > 1e-12 ? "removed by the scheme" : "none beyond round-off");
+}
+
 // The error at the probe against the method of images, over every step, and the energy ledger.
 void summary(std::FILE* r, const bar::Result& R, const Options& o) {
   const bar::Config& cfg = o.cfg;
@@ -221,6 +244,9 @@ void summary(std::FILE* r, const bar::Result& R, const Options& o) {
   std::fprintf(r, "  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
                "at the fixed end)\n", R.max_probe * 1e-9, std::abs(cfg.p0) * 1e-9, R.max_bar * 1e-9,
                2 * std::abs(cfg.p0) * 1e-9);
+  if (cfg.pulse == bar::Pulse::square && method != "riemann")
+    std::fprintf(r, "  most of that error is ringing behind the fronts: a centred scheme disperses the pulse's jumps "
+                 "(docs/findings.md, finding 9; --method riemann does not ring, --pulse smooth shows each method's order)\n");
   // cspm off the lattice is not summation by parts: it may grow too slowly for the run to stop
   // (finding 6: 3e-2 to 8e-2 per transit at jitter 0.1). Said, not silent.
   if (method == "cspm" && !cfg.layout.uniform())
@@ -229,15 +255,8 @@ void summary(std::FILE* r, const bar::Result& R, const Options& o) {
                  "(column %s), --method sbp does not grow\n",
                  cfg.layout.describe().c_str(), std::min<std::size_t>(cfg.n, bar::max_exact_n), cfg.h_ratio,
                  cfg.layout.jitter, cfg.layout.seed, cfg.layout.graded ? "graded" : ("j=" + ex::fmt(cfg.layout.jitter, 6)).c_str());
-  if (R.ledger) {  // the energy per unit area of the bar's section [J/m^2] (bar::run, finding 9)
-    const double scale = std::max({std::abs(R.work), R.energy_start, R.energy_end});
-    std::fprintf(r, "  energy [J/m^2]: %.6g at the start, %.6g at the end; work through the ends %.6g; dissipated "
-                 "(work - change) %.6g = %.3g of the work%s\n", R.energy_start, R.energy_end, R.work, R.dissipated,
-                 scale > 0 ? R.dissipated / scale : 0.0,
-                 R.least_step < INFINITY ? (", least in one step " + ex::fmt(R.least_step / scale, 3) + " of it").c_str() : "");
-  } else {
-    std::fprintf(r, "  energy ledger: leapfrog and riemann only (%s keeps no modified energy)\n", o.integrator.c_str());
-  }
+  if (R.ledger) energy_summary(r, R, o);
+  else std::fprintf(r, "  energy ledger: leapfrog and riemann only (%s keeps no modified energy)\n", o.integrator.c_str());
 }
 
 }  // namespace
