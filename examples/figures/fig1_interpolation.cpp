@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < hs.size(); ++k)
       std::fprintf(out.report(), "%8g %14.6g %14.6g %14.6g %14.6g\n", hs[k], e_sph[k].end, e_sph[k].interior, e_cspm[k].end,
                   e_cspm[k].interior);
+    std::fprintf(out.report(), "SPH (Eq. 3) loses part of y at an end (about half once the support covers the neighbours): "
+                 "the kernel is cut there, sum w dx = 1/2; CSPM (Eq. 5) divides by that sum; a larger h smooths more, "
+                 "so both errors grow with h (docs/findings.md, finding 2)\n");
     if (path != "-") std::printf("wrote %s\n", path.c_str());
   }, "--h");
 }

@@ -233,6 +233,13 @@ void summary(std::FILE* r, const std::vector<rod::Result>& results, const Option
     std::fprintf(r, "    %12s %16s\n", "t [s]", "max |T - T_exact|");
     for (const rod::Profile& P : R.profiles) std::fprintf(r, "    %12g %16.4e\n", P.t, P.max_error);
   }
+  bool falls = true;  // said only when it holds: the first output time has every case's largest error
+  for (const rod::Result& R : results)
+    for (const rod::Profile& P : R.profiles) falls = falls && P.max_error <= R.profiles.front().max_error;
+  if (falls)
+    std::fprintf(r, "  the error is largest at the first times, where the front entering from a hot end is steepest, "
+                 "and falls as the rod warms%s\n", cfg.integrator == sph::Integrator::heun ? ""
+                 : "; forward Euler adds its own O(dt) (--integrator heun is second order in time)");
 }
 
 }  // namespace
