@@ -27,6 +27,12 @@ namespace helpers {
 using sph::Vec;
 const double pi = 3.14159265358979323846;
 const double eps = std::numeric_limits<double>::epsilon();
+// Said by the tests that compare operators on a uniform layout, where a kernel that does not
+// vanish at its support shows first (docs/recipes.md, "Add a kernel", step 9).
+const char* const cut_hint =
+    "(a new kernel that fails here: is it zero at its support, with dw/ds and d2w/ds2? A neighbour at "
+    "exactly the support counts or not as its position's rounding falls, and a kernel not zero there "
+    "breaks the operators' symmetry)";
 
 // ---- fields and vectors -------------------------------------------------------------------
 inline Vec sample(const Vec& x, const std::function<double(double)>& u) {

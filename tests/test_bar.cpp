@@ -145,7 +145,8 @@ TEST_CASE("bar: with mirrors on a uniform layout H_v D_sigma = -(H_sigma D_v)^T 
         const double ghost = residual(cfg);
         cfg.boundary = bar::Boundary::paper;
         const double paper = residual(cfg);
-        INFO(std::string(K->name) << ", " << method << ", h/dx = " << h_ratio << ": residual ghost " << ghost << ", paper " << paper);
+        INFO(std::string(K->name) << ", " << method << ", h/dx = " << h_ratio << ": residual ghost " << ghost << ", paper " << paper
+             << " " << helpers::cut_hint);
         CHECK(ghost < 1e-12);
         if (method == "cspm") CHECK(paper > 0.1);  // the one-sided end rows
       }

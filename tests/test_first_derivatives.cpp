@@ -218,6 +218,6 @@ TEST_CASE("with one neighbour per side (h = 2dx/support) and mirrors, Eq. 10 is 
       const sph::Operator C = sph::assemble(sph::cspm_dx, x, h, *K, left, sph::Reflect::odd);
       const sph::Operator F = sph::assemble(methods::fd_dx, x, h, *K, left, sph::Reflect::odd);
       const double d = max_diff(C, F, x.size());
-      CHECK_MESSAGE(d <= 1e-12 / (2 * dx), std::string(K->name) << ": max |CSPM − fd| = " << d);
+      CHECK_MESSAGE(d <= 1e-12 / (2 * dx), std::string(K->name) << ": max |CSPM − fd| = " << d << " " << helpers::cut_hint);
     }
 }

@@ -100,7 +100,7 @@ TEST_CASE("rod: with mirrors H K is symmetric (H the cells) with Gershgorin disc
           }
           INFO(std::string(K->name) << std::string(ends == rod::Case::insulated ? ", insulated" : ", both hot") << ", h/dx = "
                << h_ratio << std::string(weight == sph::Weight::kernel ? ", kernel" : ", absgrad") << ": max |HK - (HK)^T|/H = " << asym
-               << ", rightmost Gershgorin edge " << disc << " (diagonal scale " << scale << ")");
+               << ", rightmost Gershgorin edge " << disc << " (diagonal scale " << scale << ") " << helpers::cut_hint);
           CHECK(asym < 1e-12 * scale);
           CHECK(disc < 1e-12 * scale);
         }

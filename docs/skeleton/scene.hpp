@@ -1,13 +1,17 @@
+// TODO begin banner: replace this block (step 1) with the scene's own banner: its equations,
+// boundary conditions, what lives in the file, the boundary treatments and why the default.
 // scene.hpp — the starter of docs/recipes.md "Add a scene", for a problem second order in time,
-//   u_tt = c² u_xx on [0, L],  u = 0 at x = 0 and x = L,  u(x, 0) = u0(x),  u_t(x, 0) = 0
-// (a string fixed at both ends), written as the two fields sph::march takes, p = u_t, q = u:
-//   kick   p += a·c² D2 q   (D2 the second derivative with the ends closed),
+//   u_tt + γ u_t = c² u_xx on [0, L],  u = 0 at x = 0 and x = L,  u(x, 0) = u0(x),  u_t(x, 0) = 0
+// (a string fixed at both ends, damped when γ > 0), written as the two fields sph::march takes,
+// p = u_t, q = u:
+//   kick   p_t = c² D2 q − γ p   (D2 the second derivative with the ends closed; see fields()),
 //   drift  q += a·p.
 // Copy it to examples/scenes/NAME.hpp, rename the namespace, and fill each TODO (the recipe's step is
 // named at each; replace what lies between "TODO begin" and "TODO end"). As it is it compiles
 // and runs, and does nothing: u0, u_exact and D2 are zero.
 // (A first-order form, two fields v = u_t and ε = u_x with Eq. 10 twice, is the bar's shape:
 // examples/scenes/bar.hpp.) The worked answer of a one-field scene is examples/scenes/advection.hpp.
+// TODO end
 #pragma once
 #include <cmath>
 #include <cstddef>
@@ -35,6 +39,7 @@ struct Config {
   double c = 1;       // wave speed [m/s]
   double L = 1;       // length [m]
   double A = 1e-2;    // amplitude of the initial shape [m]
+  double gamma = 0;   // damping rate [1/s] (u_tt + γ u_t = c² u_xx; 0: the plain string)
   std::size_t n = 101;                 // particles on [0, L], both ends included
   methods::Layout layout;              // uniform unless told otherwise
   double h_ratio = 1.5;                // h / mean spacing
@@ -61,7 +66,9 @@ inline double u0(const Config& cfg, double x) {
   // TODO end
 }
 inline double u_exact(const Config& cfg, double x, double t) {
-  // TODO begin u_exact: d'Alembert's two travelling halves of the odd 2L-periodic u0, or its Fourier series
+  // TODO begin u_exact: d'Alembert's two travelling halves of the odd 2L-periodic u0, or its Fourier
+  // series; with damping each sine mode of frequency ω decays as e^{−γt/2} (cos ω_d t + γ/(2ω_d) sin ω_d t),
+  // ω_d² = ω² − γ²/4
   (void)t;
   return u0(cfg, x);
   // TODO end
@@ -96,7 +103,18 @@ class System {
 
   sph::TwoFields fields() const {
     sph::TwoFields F;
-    F.kick = [this](double, const Vec& q, double a, Vec& p) { K.apply_add(q, p, a, 0, 0); };  // data: u = 0
+    // The kick solves p_t = c² D2 q − γ p over its length a with q frozen, exactly:
+    //   p ← e^{−γa} p + (1 − e^{−γa})/γ · c² D2 q   (γ = 0: p += a·c² D2 q).
+    // A term in the kicked field itself (the damping −γ p) must be solved, not added: two half
+    // kicks done so are one whole kick (sph::march merges them), so the march stays second order
+    // in time for any γ and the damping never limits the step. p += a (c² D2 q − γ p) would be
+    // first order in γ (march's merged kick reads p half a step late) and unstable for γ·a > 2.
+    F.kick = [this](double, const Vec& q, double a, Vec& p) {
+      const double decay = std::exp(-cfg.gamma * a), reach = cfg.gamma > 0 ? -std::expm1(-cfg.gamma * a) / cfg.gamma : a;
+      if (cfg.gamma > 0)
+        for (double& v : p) v *= decay;
+      K.apply_add(q, p, reach, 0, 0);  // data: u = 0
+    };
     F.drift = [](double, const Vec& p, double a, Vec& q) {
       for (std::size_t I = 0; I < q.size(); ++I) q[I] += a * p[I];
     };

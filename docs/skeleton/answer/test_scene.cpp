@@ -57,3 +57,51 @@ TEST_CASE("scene (answer): c^2 D2 is exact for quadratics inside, the run conver
   cfg.t_end = 20;
   CHECK(scene::run(cfg).blew_up);
 }
+
+// The damping −γ u_t is a term in the kicked field itself (recipes.md, step 3): solved exactly in
+// the kick it keeps the march second order in time; added as p += a(c² D2 q − γ p), sph::march's
+// merged kick reads p half a step late and the march falls to first order. Measured against a
+// run at a sixteenth of the step (the same particles: only the time error differs), at t = 1 s
+// with γ = 2 (underdamped: γ/2 < ω = π).
+TEST_CASE("scene (answer): damping solved in the kick stays second order in time; added to the rate, first order") {
+  scene::Config cfg;
+  cfg.n = 51;
+  cfg.gamma = 2;
+  cfg.t_end = 1;
+  const auto march = [&](double cfl, bool added) {  // u at t_end
+    scene::Config c = cfg;
+    c.cfl = cfl;
+    const scene::System S(c);
+    sph::TwoFields F = S.fields();
+    if (added)
+      F.kick = [&S](double, const sph::Vec& q, double a, sph::Vec& p) {
+        sph::Vec rate(p.size());
+        S.K.apply(q, rate, 0, 0);
+        for (std::size_t I = 0; I < p.size(); ++I) p[I] += a * (rate[I] - S.cfg.gamma * p[I]);
+      };
+    sph::Vec p(c.n, 0), q(c.n);
+    for (std::size_t I = 0; I < c.n; ++I) q[I] = scene::u0(c, S.x[I]);
+    const std::size_t steps = std::size_t(std::floor(c.t_end / S.dt * (1 + 1e-12)));
+    REQUIRE(std::abs(double(steps) * S.dt - c.t_end) < 1e-12);
+    sph::march(c.integrator, F, 0, S.dt, steps, p, q, [](std::size_t, double, const sph::Vec&, const sph::Vec&) { return true; });
+    return q;
+  };
+  const sph::Vec ref = march(0.025, false);
+  const auto error = [&](const sph::Vec& u) {
+    double e = 0;
+    for (std::size_t I = 0; I < u.size(); ++I) e = std::max(e, std::abs(u[I] - ref[I]));
+    return e;
+  };
+  for (const bool added : {false, true}) {
+    const double e1 = error(march(0.4, added)), e2 = error(march(0.2, added));
+    const double order = std::log2(e1 / e2);
+    INFO(std::string(added ? "added to the rate" : "solved in the kick") << ": errors " << e1 << ", " << e2 << ", order " << order);
+    if (added) CHECK(order == doctest::Approx(1).epsilon(0.15));
+    else CHECK(order == doctest::Approx(2).epsilon(0.1));
+  }
+  // And the damped exact solution: the run against it keeps the undamped run's space error
+  // (measured 6.1e-6 against 8.1e-6 without damping, A = 1e-2); a wrong decay (no e^{−γt/2}, or
+  // no sin term) misses by 1e-3 and more.
+  cfg.cfl = 0.1;
+  CHECK(scene::run(cfg).max_error < 2e-5);
+}
