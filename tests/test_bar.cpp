@@ -427,3 +427,37 @@ TEST_CASE("bar, n = 10^5: the system builds, and five leapfrog steps stay finite
   CHECK(beyond_sigma == 0);
   CHECK(beyond_v == 0);
 }
+
+TEST_CASE("bar: a snapshot time whose nearest level is the last one is kept, with v at that level") {
+  // The --field times T/2 + k L/(2c): the k = 2 one (21.3 µs, the stress doubled at the fixed end)
+  // put just past t_end, by less than half a step, so that its nearest level is the run's last.
+  for (std::size_t n : {51, 61, 71, 81, 91}) {
+    bar::Config cfg;
+    cfg.n = n;
+    cfg.modes = 0;
+    const double dt = bar::time_step(cfg), t2 = cfg.t_pulse / 2 + cfg.L / bar::wave_speed(cfg);
+    const double levels = t2 / dt, frac = levels - std::floor(levels);
+    if (!(frac > 0.05 && frac < 0.45)) continue;  // (the premise: t2 between two levels, nearer the lower)
+    cfg.t_end = std::floor(levels) * dt;
+    const std::size_t steps = bar::steps_to(cfg);
+    const sph::Vec times = bar::snapshot_times(cfg, steps);
+    INFO("n = " << n << ", t2 = " << t2 << ", t_end = " << cfg.t_end << ", steps " << steps);
+    REQUIRE(t2 > cfg.t_end);
+    REQUIRE(times.size() == 3);
+    CHECK(times.back() == t2);
+    cfg.snapshots = times;
+    const bar::Result R = bar::run(bar::System(cfg), steps);
+    REQUIRE(R.snapshots.size() == 3);
+    CHECK(R.snapshots.back().t == R.t.back());  // taken at the last level
+    // leapfrog's v at the last level is complete (the closing half kick), not half a step behind:
+    // the whole-bar energy from it agrees with the ledger's at the end to the step's order
+    double e = 0;
+    const sph::Particles P(R.x, 1.0);
+    for (std::size_t I = 0; I < n; ++I)
+      e += P.dx[I] * (0.5 * cfg.rho * R.snapshots.back().v[I] * R.snapshots.back().v[I] +
+                      R.snapshots.back().sigma[I] * R.snapshots.back().sigma[I] / (2 * cfg.E));
+    CHECK(std::abs(e - R.energy_end) <= 0.01 * R.energy_end);
+    return;
+  }
+  FAIL("no n in 51..91 put the snapshot between two levels");
+}

@@ -118,15 +118,14 @@ void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
                   "its ends closed by their Riemann states): drop it");
   if (o.method == "riemann") o.integrator = "muscl-hancock";
   if (o.field_every > 0 && o.field.empty()) cli.error("--field-every needs --field FILE");
-  if (!o.field.empty() && o.field_every == 0)  // t = T/2 + k·L/(2c): the pulse whole, at mid-bar or overlapping an end
-    for (double t = cfg.t_pulse / 2; t <= cfg.t_end; t += cfg.L / bar::wave_speed(cfg) / 2) cfg.snapshots.push_back(t);
 }
 
 // The work, estimated before it starts (examples/support/estimate.hpp): refused when it cannot
-// fit, announced when long. With --field-every, the snapshots' times are set here.
+// fit, announced when long. The snapshots' times are set here, once the steps are counted.
 std::size_t estimate(Options& o, const ex::Cli& cli) {
   bar::Config& cfg = o.cfg;
   const std::size_t steps = ex::step_count(cfg.t_end, bar::time_step(cfg), "--t-end / --cfl");
+  if (!o.field.empty() && o.field_every == 0) cfg.snapshots = bar::snapshot_times(cfg, steps);
   if (o.field_every > 0) {
     if (double(steps) / double(o.field_every) > 1e6)
       cli.error("--field-every " + std::to_string(o.field_every) + " asks for more than 10^6 snapshots; take a larger K");

@@ -250,6 +250,15 @@ struct Result {
 // has checked floor(t_end/Δt) is representable); stops at the first sign of growth.
 // on_level(n), when given, is called at every level (a progress display).
 Result run(const System& S, std::size_t steps, const std::function<void(std::size_t)>& on_level = {});
+// The times t = T/2 + k·L/(2c), k = 0, 1, … (the pulse whole, at mid-bar or overlapping an end),
+// each of which has its nearest level among the run's `steps`: the --field snapshots. (A time
+// just past t_end whose nearest level is the last one is kept.)
+inline Vec snapshot_times(const Config& cfg, std::size_t steps) {
+  Vec times;
+  const double dt = time_step(cfg), transit = cfg.L / wave_speed(cfg);
+  for (double t = cfg.t_pulse / 2; std::llround(t / dt) <= (long long)steps; t += transit / 2) times.push_back(t);
+  return times;
+}
 // floor(t_end/Δt) steps, for callers that have checked it is representable.
 inline std::size_t steps_to(const Config& cfg) { return std::size_t(std::floor(cfg.t_end / time_step(cfg) * (1 + 1e-12))); }
 inline Result run(const Config& cfg) { return run(System(cfg), steps_to(cfg)); }
