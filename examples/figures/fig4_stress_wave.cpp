@@ -215,9 +215,12 @@ std::string why_created(const bar::Config& cfg) {
 void energy_summary(std::FILE* r, const bar::Result& R, const Options& o) {
   const double scale = std::max({std::abs(R.work), R.energy_start, R.energy_end});
   const double kept = scale > 0 ? R.dissipated / scale : 0.0, step = scale > 0 ? R.least_step / scale : 0.0;
-  std::fprintf(r, "  energy [J/m^2]: %.6g at the start (%s), %.6g at the end; the scheme's work through its ends %.6g\n",
-               R.energy_start, R.energy_start < 0 ? "negative: dt is above leapfrog's limit, the run cannot stay bounded"
-               : "not 0: the pulse already acts on the end particle at t = 0", R.energy_end, R.work);
+  const double exact = bar::exact_work(o.cfg, R.t.back());
+  std::fprintf(r, "  energy [J/m^2]: %.6g at the start%s, %.6g at the end; the scheme's work through its ends %.6g "
+               "(the bar's, exactly: %.6g; %+.2g of it)\n", R.energy_start,
+               R.energy_start < 0   ? " (negative: dt is above leapfrog's limit, the run cannot stay bounded)"
+               : R.energy_start > 0 ? " (not 0: the pulse already acts on the end particle at t = 0)" : "",
+               R.energy_end, R.work, exact, exact > 0 ? R.work / exact - 1 : 0.0);
   std::fprintf(r, "  dissipated (the work minus the change of energy) %.6g = %.3g of the work%s: %s\n", R.dissipated, kept,
                R.least_step < INFINITY ? (", least in one step " + ex::fmt(step, 3)).c_str() : "",
                kept < -1e-12 || step < -1e-12 ? ("the scheme CREATED energy: " + why_created(o.cfg)).c_str()

@@ -123,6 +123,17 @@ inline double v_images(const Config& cfg, double x, double t) {
   return sum / (cfg.rho * c);
 }
 
+// The exact work done on the bar per unit area up to time t [J/m²]: the traction −σ(0, t) = −p(t)
+// times v(0, t) at the free end (the fixed end does none). While the pulse lasts only the incident
+// wave is at x = 0 (its reflection returns after 2L/c, later than t_pulse: 0.3 L/c here), and
+// there v = −p/(ρc), so W = ∫ p²/(ρc) dτ over [0, min(t, t_pulse)]: p0² t1/(ρc) for the square
+// pulse, p0²/(ρc) [3t1/8 − T sin(2πt1/T)/(4π) + T sin(4πt1/T)/(32π)] for the smooth one.
+inline double exact_work(const Config& cfg, double t) {
+  const double T = cfg.t_pulse, t1 = std::min(std::max(t, 0.0), T), k = cfg.p0 * cfg.p0 / (cfg.rho * wave_speed(cfg));
+  if (cfg.pulse == Pulse::square) return k * t1;
+  return k * (3 * t1 / 8 - T * std::sin(2 * pi * t1 / T) / (4 * pi) + T * std::sin(4 * pi * t1 / T) / (32 * pi));
+}
+
 // Modal superposition (the paper's SAP2000 check, undamped), in closed form. Fixed–free modes
 // φ_n = cos(k_n x), k_n = (2n − 1)π/(2L); Eq. 13 tested with φ_n gives q̈_n + ω_n² q_n = −2p(t)/(ρL),
 // ω_n = c k_n, and Duhamel's integral gives, with t1 = min(t, t_pulse),
