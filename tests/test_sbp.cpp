@@ -330,7 +330,7 @@ TEST_CASE("sbp in the bar of Fig. 4, n = 501: bounded, relative L1 at mid-bar <=
 }
 
 TEST_CASE("sbp: the numbers the documents quote: a uniform interior's third moments, and how light the first construction left H") {
-  // docs/findings.md §6 and sbp.hpp: the weighed cubic condition leaves the third moment
+  // docs/findings-record.md §6 and sbp.hpp: the weighed cubic condition leaves the third moment
   // m3 = Σ_J D_IJ (x_J − x_I)³ of a uniform interior row at 0.16, 0.046 and 0.011 Δx² (h/Δx = 1.2,
   // 1.5, 2): small (the central difference's is 1) but not 0, so that interior is second order,
   // not fourth. Each quoted number must round to what the construction gives.

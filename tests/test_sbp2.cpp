@@ -210,7 +210,7 @@ TEST_CASE("sbp2 cuts the tail of the third moments: |m3_I| <= cap dx^2 inside, w
   // more solves (sbp.hpp, step 2b); here the largest is 1.50, 1.54 and 1.57 Δx² at the three
   // jitters (the check allows 6 %). The control, the same
   // construction without the cap (cap = 0), has rows above 3 Δx² at jitter 0.45 and 0.49 (2.0 at
-  // 0.3): the long tail that set the largest error (docs/findings.md, finding 8). The end rows are
+  // 0.3): the long tail that set the largest error (docs/findings-record.md, finding 8). The end rows are
   // not capped. (On other seeds the capped maximum reaches 1.58 at 0.45 and 1.69 at 0.49: three
   // more solves do not always bring the last rows down to the cap.)
   for (double jitter : {0.3, 0.45, 0.49}) {
@@ -283,7 +283,7 @@ TEST_CASE("bar with sbp2, strong end values: skew-adjoint in the energy norm, bo
 TEST_CASE("sbp2 on Fig. 2's 100 sin x over 24 seeds: order 2.0 +- 0.25 at every level at the ends, and inside in the largest error, the mean square and the 99th percentile, at jitter 0.3 and 0.45") {
   // One jittered layout per N, its offsets drawn in particle order from the seed's stream (so the
   // layout at 2N repeats those of N near the left end, in units of its own Δx): its worst-placed
-  // particle sets the max error, and the order between two single draws jumps (docs/findings.md,
+  // particle sets the max error, and the order between two single draws jumps (docs/findings-record.md,
   // finding 8). Over 24 draws at each N the ends fall like Δx² level by level, and so do the
   // root mean square and the 99th percentile inside. The largest interior error does too because
   // of sbp2's cap on the third moments (Weights2::cap; without it, 1.65, 1.11, 3.06 per level

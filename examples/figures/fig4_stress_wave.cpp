@@ -222,14 +222,14 @@ void summary(std::FILE* r, const bar::Result& R, const Options& o) {
                "at the fixed end)\n", R.max_probe * 1e-9, std::abs(cfg.p0) * 1e-9, R.max_bar * 1e-9,
                2 * std::abs(cfg.p0) * 1e-9);
   // cspm off the lattice is not summation by parts: it may grow too slowly for the run to stop
-  // (finding 6: 3e-2 to 8e-2 per transit at jitter 0.1). Said, not silent.
+  // (docs/findings-record.md, finding 6: 3e-2 to 8e-2 per transit at jitter 0.1). Said, not silent.
   if (method == "cspm" && !cfg.layout.uniform())
     std::fprintf(r, "  note: cspm on this layout (%s) is not summation by parts: it may grow more slowly than this run "
                  "shows; ./examples/stability --map --n %zu --h-ratios %g --jitter %g --seeds %u gives its growth rate "
                  "(column %s), --method sbp does not grow\n",
                  cfg.layout.describe().c_str(), std::min<std::size_t>(cfg.n, bar::max_exact_n), cfg.h_ratio,
                  cfg.layout.jitter, cfg.layout.seed, cfg.layout.graded ? "graded" : ("j=" + ex::fmt(cfg.layout.jitter, 6)).c_str());
-  if (R.ledger) {  // the energy per unit area of the bar's section [J/m^2] (bar::run, finding 9)
+  if (R.ledger) {  // energy per unit area of the section [J/m^2] (bar::run; docs/findings-record.md, finding 9)
     const double scale = std::max({std::abs(R.work), R.energy_start, R.energy_end});
     std::fprintf(r, "  energy [J/m^2]: %.6g at the start, %.6g at the end; work through the ends %.6g; dissipated "
                  "(work - change) %.6g = %.3g of the work%s\n", R.energy_start, R.energy_end, R.work, R.dissipated,

@@ -23,7 +23,7 @@
 // construction) at about order 1, --method sbp2 (the one exact for quadratics, twice, with a
 // damping of the odd-even modes; it needs --h-ratio 2.5 or so) at order 3 without a mesh, 6–7
 // times below fd at n = 161, once --integrator heun removes forward Euler's own O(dt) error,
-// which is about 1e-5 at n = 161 for every method (docs/findings.md, finding 8).
+// which is about 1e-5 at n = 161 for every method (docs/findings-record.md, finding 8).
 //
 // Build and run:   make && ./examples/fig5_heat
 // Sample runs:     ./examples/fig5_heat --case insulated --boundary paper -o out/fig5_paper.csv

@@ -148,7 +148,7 @@ FAST_INLINE void rates_of(std::size_t n, const double* __restrict FA, const doub
 // order: the same bits as that many calls of step.
 // Unlike fast.hpp's march, the pass has no 256-bit twin for large bars: it is bound by its
 // arithmetic (the limiters), which 512-bit vectors do in half the instructions, and with
-// several steps a sweep it moves a fraction of the march's bytes (docs/findings.md, finding 9).
+// several steps a sweep it moves a fraction of the march's bytes (docs/findings-record.md, finding 9).
 // prim: the slopes of σ and Zv instead of a and b (the comparison of the banner).
 template <Limiter L, bool prim, bool step>
 struct Pass {

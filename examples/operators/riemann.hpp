@@ -36,7 +36,7 @@
 // else (tests/test_riemann.cpp checks the identity). With a reconstruction the faces see
 // smaller jumps, so it dissipates less; the limiter, not that identity, keeps it stable, and on
 // the square pulse every step removes energy on every layout measured, but with superbee
-// (docs/findings.md, finding 9: also where a smooth wave on a graded layout gains 2e-8 of the
+// (docs/findings-record.md, finding 9: also where a smooth wave on a graded layout gains 2e-8 of the
 // work in a step). Why the centres: reconstructed about the particle instead, a cell's
 // reconstruction no longer averages to its value, and on jittered layouts (0.3 and more) a
 // compressive limiter then made steps that gained energy, up to 3e-5 of the work done in one
@@ -68,7 +68,7 @@ inline Limiter limiter_named(const std::string& s) {
 // primitive: limit σ and v themselves instead of a and b (the faces still solve the same Riemann
 // problem) — the wrong variables, kept to show why: a front carries a jump in both σ and v, tied
 // by σ = ∓Zv; limited apart, each slope is cut where the other's is not, and the pair a face sees
-// is no longer one wave (docs/findings.md, finding 9, measures the overshoot that makes).
+// is no longer one wave (docs/findings-record.md, finding 9, measures the overshoot that makes).
 struct Acoustic {
   Vec x, H;            // positions and cells [m]
   double rho, E, Z, c; // density, Young's modulus, impedance ρc, wave speed
@@ -101,7 +101,7 @@ struct Acoustic {
   // reconstruction of the rates with each face's distance from the centre, H/2, shortened by
   // c·Δt/2, and p taken at the half step: second order in space and time from one evaluation of
   // the faces, where a method of lines needs a Runge–Kutta stage per order (SSP-RK3 on the rates:
-  // three times the work, and a larger error on every layout; docs/findings.md, finding 9).
+  // three times the work, and a larger error on every layout; docs/findings-record.md, finding 9).
   // The two end cells are half cells, not reconstructed; at a graded layout's ends c·Δt exceeds
   // them (ν = 1.19 at the default step), past forward Euler's bound for upwinding, so each end
   // cell takes its own outflow implicitly (backward Euler), which is stable and dissipative for

@@ -41,7 +41,7 @@ using sph::Vec;
 //                                         weighed, it comes out 0.16, 0.046, 0.011 (× Δx² in
 //                                         Σ_J D_IJ d³) at h/Δx = 1.2, 1.5, 2 against the central
 //                                         difference's 1: second order, with a small constant.
-//      Why these three (docs/findings.md, finding 6): with the row sums alone (μ = 0), H is
+//      Why these three (docs/findings-record.md, finding 6): with the row sums alone (μ = 0), H is
 //      whatever the correction leaves, as low as 0.23 Δx_I (h/Δx = 1.2, jitter 0.49; 0.19 at
 //      h/Δx = 1: sbp(P, Weights{0, 0, 0, 0}) over 24 seeds at n = 501), and such a "light"
 //      particle rattles as the pulse passes, so a probe next to it reads a larger error (0.37–0.40
@@ -69,7 +69,7 @@ using sph::Vec;
 // exactly the textbook SBP operator: (u_{I+1} − u_{I−1})/(x_{I+1} − x_{I−1}) inside, one-sided
 // at the ends, H = Δx_I. The weights μ (Weights below) were chosen by a sweep of the bar of
 // Fig. 4 at n = 501: 3 kernels, h/Δx 1 … 3, jitter 0 … 0.45, 24 seeds (the numbers are
-// in docs/findings.md, finding 6).
+// in docs/findings-record.md, finding 6).
 // Cost: O(N b⁴) time, b the neighbours on one side (2 at h/Δx = 1.2, 4 at 2); memory O(N b) for
 // the operator and, a long layout being solved in blocks (sbp_build), O(b²) per block particle.
 // Throws std::invalid_argument naming the particles when two consecutive ones are not
@@ -122,7 +122,7 @@ struct Weights {
 // spectral radius and the stable Δt, moderate where a layout is rough: without it the
 // smallest stable c·Δt/Δx of the bar fell to 0.16 at jitter 0.45, h/Δx = 2.5. A support of
 // about five spacings (h/Δx = 2.5 with the cubic spline) leaves the freedom this needs; at the
-// smallest h the stable c·Δt/Δx drops (docs/findings.md, finding 8, has the sweep).
+// smallest h the stable c·Δt/Δx drops (docs/findings-record.md, finding 8, has the sweep).
 //   c. The tail of the third moments cut (cap, step 2b in sbp.cpp). A row's error on a smooth u is
 //      u‴(x_I) m3_I / 6 + O(Δx³), m3_I = Σ_J D_IJ (x_J − x_I)³; the weighed cubic term keeps the
 //      typical |m3_I| small (median 0.3 Δx² at jitter 0.45) but not the rare one (4 to 7 Δx² in a
@@ -132,7 +132,7 @@ struct Weights {
 //      weight multiplied by (|m3_I| / (cap·Δx²))², at most 100 in all, and the problem is solved
 //      again, three more times at most, after which the interior rows stay within 5 % of the cap
 //      on most layouts (tested), within 13 % on all seen (1.69 Δx² at jitter 0.49), and the largest
-//      error falls at order 2 level by level (finding 8). cap = 1.5
+//      error falls at order 2 level by level (docs/findings-record.md, finding 8). cap = 1.5
 //      reweighs 0.07 % of the interior rows at jitter 0.3, 3.6 % at 0.45, 5.7 % at 0.49 (n = 321,
 //      24 seeds) and none on the uniform or graded layout (their largest |m3_I|: 0.28 and 0.06 Δx²);
 //      the smallest H and the stable step hardly move (the rows near the ends, where H is
@@ -140,7 +140,7 @@ struct Weights {
 //      the normal matrix kept unfactored for that, a few MB a thread). cap = 0 leaves it out.
 //      (cap = 1, the three-point central difference's own third moment, also steadies the quintic
 //      at jitter 0.3, whose tail stays below 1.5, but raises the bar's smooth-pulse error on some
-//      layouts: finding 8.)
+//      layouts: docs/findings-record.md, finding 8.)
 struct Weights2 : Weights {
   Weights2() {
     cell = 1e4;
@@ -190,7 +190,7 @@ inline sph::Operator sbp2_dx(const sph::Particles& P) { return sbp2(P).D; }
 // damps it hardly at all. On a uniform layout no error feeds such a mode; on a jittered one the
 // truncation error does, and it stays: Fig. 5 on jitter 0.3 showed an error alternating in sign
 // next to two close particles near the hot end, 7.8e-6 at n = 161 (seed 1, both ends hot),
-// and an order of 1.4 from n = 41 to 161 with the end insulated (docs/findings.md, finding 8).
+// and an order of 1.4 from n = 41 to 161 with the end insulated (docs/findings-record.md, finding 8).
 // The term costs nothing in exactness or stability: t_g vanishes on 1, x, x² on any layout
 // (D2 stays exact for quadratics), Σ t_g t_gᵀ is symmetric positive semi-definite (½ TᵀHT still
 // only decreases, by ε Σ (t_g·T)²/Δx more), and its size on a smooth T is ε Δx³ u''' a row.

@@ -236,7 +236,7 @@ struct Result {
   double l1 = 0, l1_modal = 0;   // Σ|σ − σ_exact| / Σ|σ_exact| over the levels (modal: its own)
   double max_probe = 0;          // largest |σ| at the probe [Pa] (exact: |p0|)
   double max_bar = 0;            // largest |σ| anywhere on the bar [Pa] (exact: 2|p0|, fixed end)
-  // The energy ledger (leapfrog and riemann; docs/findings.md, finding 9), per unit area [J/m²]:
+  // The energy ledger (leapfrog and riemann; docs/findings-record.md, finding 9), per unit area [J/m²]:
   // energy at the start and the end, the work done on the bar through its ends, the energy the
   // scheme removed (work − change), and the least removed in one step (< 0: the step made some).
   bool ledger = false, energy_grew = false;  // energy_grew: stopped by the ledger's guard

@@ -5,9 +5,9 @@
 // Estimates of Figs. 2–3 at the particles, with h = h_ratio · Δx shrinking with Δx:
 //   Fig. 2, u = 100 sin x on [0, π]:  Eq. 6 (sph), Eq. 10 (cspm), the summation-by-parts operator
 //                                     (sbp, methods::sbp_dx: no mirrors, no virtual points), the one
-//                                     exact for quadratics (sbp2, at its own h = 2.5 Δx; and
-//                                     sbp2_uncapped, without the cap on its third moments, whose
-//                                     largest error jumps: finding 8), MSPH, Eq. 10 with virtual points;
+//                                     exact for quadratics (sbp2, at its own h = 2.5 Δx; and sbp2_uncapped,
+//                                     without the cap on its third moments, whose largest error jumps:
+//                                     docs/findings-record.md, finding 8), MSPH, Eq. 10 with virtual points;
 //   Fig. 3, u = (x − 0.5)⁴ on [0, 1]: Eq. 11 (sph), Eq. 12 with |∂w/∂x| (cspm, the paper's) and
 //                                     with w (cspm_kernel), MSPH, Eq. 12 with virtual points.
 // Two regions are reported apart: "ends" (the two end particles) and "interior" (particles
@@ -16,7 +16,7 @@
 // rounding of x_k against κh does), the largest error of each; "interior_rms" is the root mean
 // square over the same particles (and seeds), and "interior_p99" the error 99 % of them stay
 // within: on a jittered layout the largest error is one particle's, and its order jumps from
-// level to level with the draw (docs/findings.md, finding 8); the mean square and the 99th
+// level to level with the draw (docs/findings-record.md, finding 8); the mean square and the 99th
 // percentile are what a refinement shows when that noise is averaged out. Taylor's
 // argument predicts the orders: 2 in the interior for all on a uniform layout (the symmetric
 // sums cancel the odd terms); at the ends, Eq. 10 keeps ½u_xx Σ r²W / Σ r W = O(h) (order 1;

@@ -5,7 +5,7 @@
 // mc, on σ and v apart. Per run: the relative L1 error of σ at mid-bar against the method of
 // images and the largest |σ| there (exact 1 GPa: above it is overshoot, the ringing), for the
 // paper's square pulse and the smooth sin² one (a remedy that smears a smooth wave is no remedy).
-// docs/findings.md, finding 9, reads the table.
+// docs/findings-record.md, finding 9, reads the table.
 // What to look at: viscosity trades overshoot for L1 (a linear dissipation cannot have both:
 // Godunov's theorem); riemann with a limiter on the characteristic variables has neither; limited
 // on σ and v apart it overshoots; superbee is best on the step and worst on the smooth pulse.

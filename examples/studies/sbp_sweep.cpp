@@ -3,7 +3,7 @@
 // both close their own ends) for every kernel on the uniform layout, each jitter with seeds
 // 1..--seeds, and the graded layout. Why: summation by parts keeps the energy ½ Σ H_I (ρv² + σ²/E)
 // on ANY layout, so no eigenvalue leaves the imaginary axis; what a rough layout can still spoil
-// is the norm H (a "light" particle, H_I ≪ Δx_I, rattles as the pulse passes: docs/findings.md,
+// is the norm H (a "light" particle, H_I ≪ Δx_I, rattles as the pulse passes: docs/findings-record.md,
 // finding 6), the largest frequency ω_max (the stable Δt) and the accuracy. Per layout:
 //   H_I/Δx_I, smallest and largest (Δx_I the cell);
 //   max_I |Σ_J D_IJ (x_J − x_I)²| / Σ_J |D_IJ (x_J − x_I)²|, the miss of D x² = 2x relative to its
