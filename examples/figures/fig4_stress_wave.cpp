@@ -209,7 +209,7 @@ std::string why_created(const bar::Config& cfg) {
   return "not expected here";
 }
 
-// The energy ledger (bar::run; docs/findings.md, finding 9) in words: per unit area of the bar's
+// The energy ledger (bar::run; docs/findings-record.md, finding 9) in words: per unit area of the bar's
 // section, the energy the scheme keeps (leapfrog's modified energy), the work its ends did, and
 // what it removed (> 0: viscosity, upwinding) or made (< 0) beyond round-off (1e-12 of the work).
 void energy_summary(std::FILE* r, const bar::Result& R, const Options& o) {
@@ -250,7 +250,7 @@ void summary(std::FILE* r, const bar::Result& R, const Options& o) {
     std::fprintf(r, "  most of that error is ringing behind the fronts: a centred scheme disperses the pulse's jumps "
                  "(docs/findings.md, finding 9; --method riemann does not ring, --pulse smooth shows each method's order)\n");
   // cspm off the lattice is not summation by parts: it may grow too slowly for the run to stop
-  // (finding 6: 3e-2 to 8e-2 per transit at jitter 0.1). Said, not silent.
+  // (docs/findings-record.md, finding 6: 3e-2 to 8e-2 per transit at jitter 0.1). Said, not silent.
   if (method == "cspm" && !cfg.layout.uniform())
     std::fprintf(r, "  note: cspm on this layout (%s) is not summation by parts: it may grow more slowly than this run "
                  "shows; ./examples/stability --map --n %zu --h-ratios %g --jitter %g --seeds %u gives its growth rate "
