@@ -386,9 +386,9 @@ TEST_CASE("artificial viscosity: only removes energy, none at alpha = 0, and the
   Vec v(101);
   for (double& w : v) w = u(gen);
   double before = 0, after = 0;
-  for (std::size_t I = 0; I < 101; ++I) before += S.cells[I] * v[I] * v[I];
+  for (std::size_t I = 0; I < 101; ++I) before += S.norm[I] * v[I] * v[I];
   S.viscous_kick(1e-9, v);
-  for (std::size_t I = 0; I < 101; ++I) after += S.cells[I] * v[I] * v[I];
+  for (std::size_t I = 0; I < 101; ++I) after += S.norm[I] * v[I] * v[I];
   CHECK(after < before);
   bar::Config plain;
   plain.n = 101;
@@ -505,4 +505,53 @@ TEST_CASE("energy ledger: closes to 1e-10 for the schemes skew in their norm ove
   const bar::Result R = bar::run(paper);
   CHECK(R.blew_up);
   CHECK(R.energy_grew);
+}
+
+TEST_CASE("artificial viscosity removes the energy each scheme keeps, in every step, on layouts no one chose") {
+  // The ledger's least dissipation in one step (bar::run: work minus the change of the energy
+  // leapfrog keeps, in the scheme's norm H) must not be negative beyond round-off, 1e-12 of the
+  // work: sbp and sbp2 on jittered and graded layouts (skew in their H), cspm and fd on the
+  // uniform layout (skew in the cells with mirrors). Seeds 501-512 at jitter 0.3 and 0.45.
+  int runs = 0;
+  double least = INFINITY;
+  for (const char* method : {"sbp", "sbp2"})
+    for (double jitter : {0.0, 0.3, 0.45})
+      for (unsigned seed = 501; seed <= (jitter > 0 ? 512u : 502u); ++seed)
+        for (bar::Pulse pulse : {bar::Pulse::square, bar::Pulse::smooth}) {
+          bar::Config cfg;
+          cfg.n = 101;
+          cfg.t_end = 40e-6;
+          cfg.modes = 0;
+          cfg.viscosity = 1;
+          cfg.pulse = pulse;
+          cfg.method = method;
+          cfg.h_ratio = std::string(method) == "sbp2" ? 2.5 : 1.2;
+          cfg.layout.jitter = jitter;
+          cfg.layout.graded = jitter == 0 && seed == 502;  // (uniform, then graded, where jitter is 0)
+          cfg.layout.seed = seed;
+          const bar::Result R = bar::run(cfg);
+          REQUIRE_FALSE(R.blew_up);
+          least = std::min(least, R.least_step / R.work);
+          INFO(std::string(method) << ", jitter " << jitter << ", seed " << seed << (cfg.layout.graded ? ", graded" : ""));
+          CHECK(R.least_step >= -1e-12 * R.work);
+          CHECK(R.dissipated > 0);
+          ++runs;
+        }
+  for (const char* method : {"cspm", "fd"})
+    for (double h : {1.0, 1.2, 1.5, 2.0}) {
+      bar::Config cfg;
+      cfg.n = 101;
+      cfg.t_end = 40e-6;
+      cfg.modes = 0;
+      cfg.viscosity = 1;
+      cfg.method = method;
+      cfg.h_ratio = h;
+      const bar::Result R = bar::run(cfg);
+      least = std::min(least, R.least_step / R.work);
+      INFO(std::string(method) << ", h/dx " << h);
+      CHECK(R.least_step >= -1e-12 * R.work);
+      ++runs;
+    }
+  CHECK(runs == 112);
+  CHECK(least > -1e-15);  // measured: -2e-18 of the work, round-off (with the cells as sbp's volumes: -4.8e-7)
 }

@@ -46,12 +46,24 @@ System::System(const Config& cfg_)
   omega_bound = std::sqrt(g_v * g_sigma);  // ρ(M)² = ρ(M²) ≤ ‖A_v A_σ‖∞ for M = [[0, A_v], [A_σ, 0]]
 }
 
+void System::kick(double t, const Vec& sigma, double a, Vec& v) const {  // v += a·(D_σ σ)/ρ
+  // With viscosity, a whole kick is half the force, the viscous step, the other half
+  // (bar_viscosity.cpp says why); leapfrog's opening and closing half kicks (a = Δt/2) take the
+  // force alone: the opening's velocity at the level is the bar at rest, which a viscous step
+  // leaves as it is, and the closing's would begin a step that is not taken.
+  if (viscous.empty() || a < 0.75 * dt) return A_v.apply_add(sigma, v, a, p(cfg, t), 0);
+  thread_local Vec force;
+  force.assign(v.size(), 0);
+  A_v.apply_add(sigma, force, 1, p(cfg, t), 0);
+  for (std::size_t I = 0; I < v.size(); ++I) v[I] += a / 2 * force[I];
+  v.back() = 0;  // the fixed end, as the viscous step must see it
+  viscous_kick(a, v);
+  for (std::size_t I = 0; I < v.size(); ++I) v[I] += a / 2 * force[I];
+}
+
 sph::TwoFields System::fields() const {
   sph::TwoFields S;
-  S.kick = [this](double t, const Vec& sigma, double a, Vec& v) {  // v += a·(D_σ σ)/ρ
-    if (!viscous.empty()) viscous_kick(a, v);
-    A_v.apply_add(sigma, v, a, p(cfg, t), 0);
-  };
+  S.kick = [this](double t, const Vec& sigma, double a, Vec& v) { kick(t, sigma, a, v); };
   S.drift = [this](double, const Vec& v, double a, Vec& sigma) {  // σ += a·E·(D_v v)
     sigma_max = A_sigma.apply_add_max(v, sigma, a, 0, 0);
   };
@@ -96,8 +108,7 @@ struct Ledger {
   bool on() const { return leapfrog || riemann; }
 
   double energy_leapfrog(const Vec& v_half, const Vec& sig, double t) {  // E^n
-    w = v_half;
-    if (!S.viscous.empty()) S.viscous_kick(S.dt, w);
+    w = v_half;  // v^{n+½} as the kick without viscosity makes it: the energy leapfrog keeps
     S.A_v.apply_add(sig, w, S.dt, p(cfg, t), 0);
     w.back() = 0;
     double e = 0;

@@ -196,7 +196,7 @@ inline std::pair<sph::Operator, sph::Operator> derivatives(const Config& cfg, co
 // Artificial viscosity (--viscosity α; bar_viscosity.cpp): one approaching pair of particles.
 struct ViscousPair {
   std::size_t I, J;
-  double k;  // ν · 2|∂w_IJ/∂x| / r_IJ, times Δx_J for I's rate and Δx_I for J's
+  double k;  // ν · 2|∂w_IJ/∂x| / r_IJ, times H_J for I's rate and H_I for J's (H: System::norm)
 };
 
 // The assembled semi-discrete system of Eq. 13, built once (the particles do not move).
@@ -213,8 +213,7 @@ class System {
   fast::Operator A_v, A_sigma;   // D_σ/ρ and E·D_v: the whole per-step work (not for riemann)
   double omega_bound = 0;        // Gershgorin: every frequency ω ≤ √(‖D_σ/ρ‖∞ ‖E D_v‖∞)
   mutable double sigma_max = 0;  // max |σ| as the last drift left it (nan if any is not finite)
-  std::vector<ViscousPair> viscous;  // --viscosity > 0 only
-  Vec cells;                          // Δx_I (the viscosity's weights)
+  std::vector<ViscousPair> viscous;  // --viscosity > 0 only (its volumes: norm, below)
   std::shared_ptr<riemann::Acoustic> upwind;  // --method riemann (bar_riemann.cpp)
   // The energy ledger (run): the norm of the energy ½ Σ H (ρv² + σ²/E) (sbp's H, the cells
   // otherwise), and how p enters each row of the kick: its coefficient of σ_1 (= p) plus its
@@ -228,8 +227,11 @@ class System {
 
   void build_riemann();  // the faces instead of operators (bar_riemann.cpp)
   void viscous_pairs();  // the approaching pairs' coefficients (--viscosity > 0)
-  // v += a ν v_,xx over the approaching pairs (from the v the kick starts with).
+  // v += a ν v_,xx over the approaching pairs (bar_viscosity.cpp).
   void viscous_kick(double a, Vec& v) const;
+  // The kick of Eq. 13, v += a·σ_,x/ρ with σ(0) = p(t) entering the mirrors; with viscosity, split
+  // in halves around the viscous step (so that it only removes the energy leapfrog keeps).
+  void kick(double t, const Vec& sigma, double a, Vec& v) const;
   // Eq. 13 as sph::march takes it: p = v, q = σ; the kick v += a·σ_,x/ρ with σ(0) = p(t)
   // entering the mirrors, the drift σ += a·E v_,x; the end particles carry the data (Eq. 14–15).
   sph::TwoFields fields() const;
