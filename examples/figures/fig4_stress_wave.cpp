@@ -203,7 +203,9 @@ void write(ex::Output& out, ex::Output* field, const bar::Result& R, const Optio
 
 // Why a scheme made energy, in a few words (finding 9 has the ledger).
 std::string why_created(const bar::Config& cfg) {
-  if (cfg.method == "riemann") return cfg.limiter == "superbee" ? "superbee steepens more than upwinding removes" : "not expected here";
+  if (cfg.method == "riemann")
+    return cfg.limiter == "superbee" ? "superbee is compressive, it steepens more than upwinding removes (finding 9)"
+                                     : "a limited reconstruction can gain a little in a step where the cells vary (finding 9)";
   if (cfg.boundary == bar::Boundary::paper && !bar::own_ends(cfg)) return "the paper's one-sided ends are not summation by parts (finding 4)";
   if (!cfg.layout.uniform() && !bar::own_ends(cfg)) return "off the lattice " + cfg.method + " is not summation by parts (finding 6)";
   return "not expected here";
