@@ -51,7 +51,7 @@ struct Options {
   long n = long(cfg.n), modes = cfg.modes, every = 1, field_every = 0;
   std::string integrator = "leapfrog", boundary = "ghost", method = "cspm", pulse = "square";
   std::string variables = "characteristic", field, output = "out/fig4_stress_wave.csv";
-  bool progress = false;
+  bool progress = false, own_h = false;  // own_h: sbp2's own h/dx, --h-ratio not given
   ex::EstimateFlags est;  // --kernel, --graded, --jitter, --seed
 };
 
@@ -75,7 +75,7 @@ ex::Cli command_line(Options& o) {
   methods.push_back("riemann");
   cli.choice("--method", o.method, methods,
              "derivatives: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, "
-             "sbp2 = the same exact for quadratics (needs --h-ratio 2.5 or so), riemann = the exact acoustic Riemann "
+             "sbp2 = the same exact for quadratics (it takes h = 2.5 dx, 2 dx with the quintic, unless --h-ratio is given), riemann = the exact acoustic Riemann "
              "flux between neighbours on a limited reconstruction (its own one-pass MUSCL-Hancock step; no ringing)");
   cli.choice("--limiter", cfg.limiter, {"minmod", "vanleer", "mc", "superbee", "none"},
              "riemann: the slope limiter of its reconstruction (none: first order)");
@@ -106,6 +106,9 @@ void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
   cfg.boundary = o.boundary == "paper" ? bar::Boundary::paper : bar::Boundary::ghost;
   cfg.method = o.method;
   cfg.kernel = o.est.K();
+  // sbp2 needs three neighbours a side: its own h unless --h-ratio says otherwise (the summary says which)
+  o.own_h = o.method == "sbp2" && !ex::given(argc, argv, "--h-ratio");
+  if (o.own_h) cfg.h_ratio = bar::sbp2_h_ratio(cfg.kernel);
   cfg.layout = o.est.layout(cli);
   cfg.primitive = o.variables == "primitive";
   for (const char* flag : {"--limiter", "--variables"})
@@ -233,9 +236,9 @@ void energy_summary(std::FILE* r, const bar::Result& R, const Options& o) {
 void summary(std::FILE* r, const bar::Result& R, const Options& o) {
   const bar::Config& cfg = o.cfg;
   const std::string& method = o.method;
-  std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx, %s kernel, c*dt/dx = %g "
+  std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx%s, %s kernel, c*dt/dx = %g "
                "(dt = %.4g ns), %s, %s ends, %s\n", cfg.probe, o.pulse.c_str(), cfg.n, cfg.layout.describe().c_str(),
-               cfg.h_ratio, cfg.kernel.name, cfg.cfl, R.dt * 1e9, o.integrator.c_str(),
+               cfg.h_ratio, o.own_h ? " (sbp2's own)" : "", cfg.kernel.name, cfg.cfl, R.dt * 1e9, o.integrator.c_str(),
                bar::own_ends(cfg) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : o.boundary.c_str(),
                (method + (method == "riemann" ? " (" + cfg.limiter + ")" : "") +
                 (method == "riemann" && cfg.primitive ? ", primitive variables" : "") +

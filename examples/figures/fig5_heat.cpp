@@ -21,7 +21,7 @@
 // slope error times O(1/h): docs/findings.md, finding 6); --method fd converges at order 2,
 // --method sbp (the summation-by-parts first derivative twice, energy-decreasing by
 // construction) at about order 1, --method sbp2 (the one exact for quadratics, twice, with a
-// damping of the odd-even modes; it needs --h-ratio 2.5 or so) at order 3 without a mesh, 6–7
+// damping of the odd-even modes; alone it takes its own h, 2.5 dx, and heun) at order 3 without a mesh, 6–7
 // times below fd at n = 161, once --integrator heun removes forward Euler's own O(dt) error,
 // which is about 1e-5 at n = 161 for every method (docs/findings-record.md, finding 8).
 //
@@ -56,7 +56,7 @@ struct Options {
   long n = long(cfg.n);
   std::string integrator = "euler", boundary = "ghost", weight = "absgrad", method = "cspm";
   std::string output = "out/fig5_heat.csv";
-  bool progress = false;
+  bool progress = false, own_h = false, own_integrator = false;  // sbp2's own h and integrator (configure)
   ex::EstimateFlags est;  // --kernel, --graded, --jitter, --seed
   std::vector<std::pair<std::string, rod::Case>> cases;
   sph::Vec times;  // the distinct output times, sorted
@@ -81,7 +81,8 @@ ex::Cli command_line(Options& o) {
   cli.choice("--weight", o.weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
   cli.choice("--method", o.method, rod::method_names(),
              "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp (sbp2) = the summation-by-parts "
-             "first derivative applied twice (sbp2: the one exact for quadratics, damped; needs --h-ratio 2.5 or so)");
+             "first derivative applied twice (sbp2: the one exact for quadratics, damped; it takes h = 2.5 dx, 2 dx with the "
+             "quintic, and heun unless --h-ratio, --integrator are given)");
   o.est.add(cli);
   cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
   cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
@@ -89,8 +90,16 @@ ex::Cli command_line(Options& o) {
 }
 
 // The flags into the scene's Config, and the cases and distinct output times to run.
-void configure(Options& o, const ex::Cli& cli) {
+void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
   rod::Config& cfg = o.cfg;
+  // sbp2 is what the docs say it is (order 3 in space, 1e-6 at n = 161 on jittered layouts) at
+  // its own h (three neighbours a side) and with heun (forward Euler's own O(dt) error is 1e-5
+  // at n = 161): those, unless --h-ratio or --integrator say otherwise. The summary says which.
+  if (o.method == "sbp2") {
+    o.own_h = !ex::given(argc, argv, "--h-ratio");
+    o.own_integrator = !ex::given(argc, argv, "--integrator");
+    if (o.own_integrator) o.integrator = "heun";
+  }
   cfg.n = std::size_t(o.n);
   cfg.integrator = o.integrator == "heun"         ? sph::Integrator::heun
                    : o.integrator == "leapfrog"   ? sph::Integrator::leapfrog
@@ -101,6 +110,7 @@ void configure(Options& o, const ex::Cli& cli) {
   cfg.method = o.method;
   cfg.kernel = o.est.K();
   cfg.layout = o.est.layout(cli);
+  if (o.own_h) cfg.h_ratio = rod::sbp2_h_ratio(cfg.kernel);
   if (o.which != "insulated") o.cases.push_back({"both-hot", rod::Case::both_hot});
   if (o.which != "both-hot") o.cases.push_back({"insulated", rod::Case::insulated});
   o.times = cfg.times;
@@ -223,9 +233,10 @@ std::vector<rod::Result> march(Options& o, const std::vector<std::unique_ptr<rod
 // The largest error against the exact solution at each output time.
 void summary(std::FILE* r, const std::vector<rod::Result>& results, const Options& o) {
   const rod::Config& cfg = o.cfg;
-  std::fprintf(r, "Fig. 5: %zu particles (%s), h = %g dx, %s kernel, %s weight, %s ends, %s, %s\n", cfg.n,
-               cfg.layout.describe().c_str(), cfg.h_ratio, cfg.kernel.name, o.weight.c_str(),
-               rod::own_ends(cfg) ? "summation-by-parts" : o.boundary.c_str(), o.integrator.c_str(), o.method.c_str());
+  std::fprintf(r, "Fig. 5: %zu particles (%s), h = %g dx%s, %s kernel, %s weight, %s ends, %s%s, %s\n", cfg.n,
+               cfg.layout.describe().c_str(), cfg.h_ratio, o.own_h ? " (sbp2's own)" : "", cfg.kernel.name,
+               o.weight.c_str(), rod::own_ends(cfg) ? "summation-by-parts" : o.boundary.c_str(), o.integrator.c_str(),
+               o.own_integrator ? " (sbp2's own)" : "", o.method.c_str());
   for (std::size_t k = 0; k < o.cases.size(); ++k) {
     const rod::Result& R = results[k];
     std::fprintf(r, "  %s: dt = %.4g s = %g x the stable step 2/rho(kappa D2) = %.4g s; %zu steps\n",
@@ -250,7 +261,7 @@ int main(int argc, char** argv) {
     Options o;
     ex::Cli cli = command_line(o);
     cli.parse(argc, argv);
-    configure(o, cli);
+    configure(o, cli, argc, argv);
     ex::Output out(o.output);  // opened now: a path that cannot be written fails before the work
 
     // 2. The systems (Eq. 12 assembled once per case), and the work, estimated before any step.

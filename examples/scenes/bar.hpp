@@ -188,6 +188,9 @@ sph::Operator derivative(const Config& cfg, const Vec& x, Field f, Vec* norm = n
 // fd, sbp and sbp2 (bar_methods.cpp); the method names the programs offer
 sph::Operator derivative_beyond(const Config& cfg, const Vec& x, Field f, Vec* norm);
 const std::vector<std::string>& method_names();  // cspm, fd, sbp, sbp2
+// sbp2's own smoothing length h/Δx (three neighbours a side: 2.5 for a support of 2h, 2 for 3h),
+// what --method sbp2 takes unless --h-ratio is given
+double sbp2_h_ratio(const sph::Kernel& K);
 inline std::pair<sph::Operator, sph::Operator> derivatives(const Config& cfg, const Vec& x) {
   sph::Operator D_sigma = derivative(cfg, x, Field::sigma);
   return {D_sigma, one_operator(cfg) ? D_sigma : derivative(cfg, x, Field::v)};

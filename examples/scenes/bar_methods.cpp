@@ -25,5 +25,6 @@ sph::Operator derivative_beyond(const Config& cfg, const Vec& x, Field f, Vec* n
 }
 
 const std::vector<std::string>& method_names() { return methods::dx_names(); }
+double sbp2_h_ratio(const sph::Kernel& K) { return methods::sbp2_h_ratio(K); }
 
 }  // namespace bar

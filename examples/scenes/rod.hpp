@@ -123,6 +123,7 @@ inline double T_exact(const Config& cfg, double x, double t) {
 sph::Operator second_derivative_beyond(const Config& cfg, const Vec& x);
 inline bool own_ends(const Config& cfg) { return cfg.method == "sbp" || cfg.method == "sbp2"; }
 const std::vector<std::string>& method_names();  // cspm, fd, sbp, sbp2
+double sbp2_h_ratio(const sph::Kernel& K);        // sbp2's own h/Δx (the bar's: bar.hpp)
 inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
   if (cfg.method != "cspm") return second_derivative_beyond(cfg, x);
   const bool insulated = cfg.ends == Case::insulated;

@@ -20,5 +20,6 @@ sph::Operator second_derivative_beyond(const Config& cfg, const Vec& x) {
 }
 
 const std::vector<std::string>& method_names() { return methods::dxx_names(); }
+double sbp2_h_ratio(const sph::Kernel& K) { return methods::sbp2_h_ratio(K); }
 
 }  // namespace rod
