@@ -1,6 +1,7 @@
 // output.cpp — how Output (output.hpp) keeps its promises.
 #include "output.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -10,25 +11,21 @@
 #include <stdexcept>
 #include <sys/ioctl.h>
 #include <unistd.h>
-#include <algorithm>
 
 namespace ex {
 
 namespace {
 
-// What a signal handler must remove, in memory it may touch: one slot per live Output.
+// What a signal handler must remove, in memory it may touch: one slot per live Output that
+// writes a temporary.
 constexpr std::size_t max_slots = 32, path_max = 4096, max_levels = 128;
 struct Slot {
-  volatile std::sig_atomic_t used;
-  char tmp[path_max];           // the temporary ("" when none)
-  char dirs[path_max];          // the deepest directory path this Output may have created
-  std::size_t cut[max_levels];  // lengths of the prefixes of dirs it created
-  volatile std::sig_atomic_t ncut;
+  volatile std::sig_atomic_t used, ncut;  // ncut: how many of cut[] are set
+  char tmp[path_max];                     // the temporary ("" when none)
+  char dirs[path_max];                    // the deepest directory path this Output may have created
+  std::size_t cut[max_levels];            // lengths of the prefixes of dirs it created
 };
-Slot* slots() {
-  static Slot s[max_slots];
-  return s;
-}
+Slot slots[max_slots];
 std::vector<Output*>& live() {  // the Outputs not yet destroyed (enlist refuses two of one file)
   static std::vector<Output*> v;
   return v;
@@ -36,19 +33,26 @@ std::vector<Output*>& live() {  // the Outputs not yet destroyed (enlist refuses
 constexpr int signals[] = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU, SIGALRM,
                            SIGUSR1, SIGUSR2, SIGSEGV, SIGABRT, SIGFPE,  SIGBUS,  SIGILL,  SIGSYS};
 constexpr std::size_t nsignals = sizeof signals / sizeof signals[0];
-struct sigaction* previous() {  // the actions the handler replaced, put back before it re-raises
-  static struct sigaction p[nsignals];
-  return p;
-}
+struct sigaction previous[nsignals];  // the actions the handler replaced, put back before it re-raises
+
+std::string identity(const struct stat& st) { return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino); }
 
 bool same_file(int fd, const struct stat& st) {
   struct stat fs;
   return ::fstat(fd, &fs) == 0 && fs.st_dev == st.st_dev && fs.st_ino == st.st_ino;
 }
 
+std::string real_path(const std::string& p) {  // "" when there is none (errno says why)
+  char* r = ::realpath(p.c_str(), nullptr);
+  if (!r) return "";
+  const std::string s = r;
+  std::free(r);
+  return s;
+}
+
 std::size_t take_slot() {
   for (std::size_t k = 0; k < max_slots; ++k) {
-    Slot& s = slots()[k];
+    Slot& s = slots[k];
     if (s.used) continue;
     s.tmp[0] = 0;
     s.dirs[0] = 0;
@@ -63,7 +67,7 @@ void on_signal(int sig) {
   const int saved = errno;
   Output::remove_all_temporaries();
   for (std::size_t i = 0; i < nsignals; ++i)
-    if (signals[i] == sig) ::sigaction(sig, &previous()[i], nullptr);
+    if (signals[i] == sig) ::sigaction(sig, &previous[i], nullptr);
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, sig);
@@ -77,9 +81,8 @@ void install_handlers() {
   if (installed) return;
   installed = true;
   for (std::size_t i = 0; i < nsignals; ++i) {
-    struct sigaction old {};
-    if (::sigaction(signals[i], nullptr, &old) != 0) continue;
-    previous()[i] = old;
+    if (::sigaction(signals[i], nullptr, &previous[i]) != 0) continue;
+    const struct sigaction& old = previous[i];
     if (!(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) continue;  // nohup: stays ignored
     struct sigaction sa {};
     sa.sa_handler = on_signal;
@@ -111,69 +114,53 @@ void Output::row(const std::vector<double>& values, const std::string& prefix) {
 }
 
 std::string Output::commit() {
-  if (committed_) return mode_ == Mode::standard_output ? "-" : path_;
+  const std::string written = is_stdout() ? "-" : path_;
+  if (committed_) return written;
   if (!file_) throw std::logic_error("ex::Output: commit() of '" + path_ + "' after a failed commit()");
   errno = 0;
   if (std::fflush(file_) != 0 || std::ferror(file_)) fail(errno ? errno : EIO);
-  if (mode_ == Mode::standard_output) {
-    committed_ = true;
-    return "-";
+  if (mode_ == Mode::temporary || mode_ == Mode::direct) {  // a file of its own (a temporary: synced first)
+    if (mode_ == Mode::temporary && ::fsync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS &&
+        errno != ENOTSUP)
+      fail(errno);
+    const bool closed = std::fclose(file_) == 0;
+    const int err = errno;
+    file_ = nullptr;
+    if (!closed) fail(err);
   }
-  if (mode_ == Mode::standard_error) {
-    committed_ = true;
-    return path_;
-  }
-  if (mode_ == Mode::temporary && ::fsync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS &&
-      errno != ENOTSUP)
-    fail(errno);
-  const bool closed = std::fclose(file_) == 0;
-  const int err = errno;
-  file_ = nullptr;
-  if (!closed) fail(err);
   if (mode_ == Mode::temporary) {
     if (std::rename(tmp_.c_str(), target_.c_str()) != 0) fail(errno);
-    Slot& s = slots()[slot_];
-    // renamed: nothing to remove any more, the directories stay
-    s.tmp[0] = 0;
-    s.ncut = 0;
+    slots[slot_].tmp[0] = 0;  // renamed: nothing to remove any more, the directories stay
+    slots[slot_].ncut = 0;
     tmp_.clear();
     created_.clear();
   }
   committed_ = true;
-  return path_;
+  return written;
 }
 
 bool Output::same_target(const Output& o) const {
-  if (mode_ == Mode::standard_output || o.mode_ == Mode::standard_output) return mode_ == o.mode_;
+  if (is_stdout() || o.is_stdout()) return mode_ == o.mode_;
   if (chr_ || o.chr_) return false;
-  if (key_.has_ino && o.key_.has_ino && key_.dev == o.key_.dev && key_.ino == o.key_.ino) return true;
-  return key_.has_dir && o.key_.has_dir && key_.dir_dev == o.key_.dir_dev && key_.dir_ino == o.key_.dir_ino &&
-         key_.name == o.key_.name;
+  return (!id_.empty() && id_ == o.id_) || (!dir_id_.empty() && dir_id_ == o.dir_id_);
 }
 
-
-
-
 void Output::fail(int err) const {
-  if (mode_ == Mode::standard_output)
-    throw std::runtime_error(std::string("cannot write standard output: ") + std::strerror(err));
-  if (mode_ == Mode::standard_error)
-    throw std::runtime_error(std::string("cannot write standard error: ") + std::strerror(err));
-  throw std::runtime_error("cannot write the output file '" + path_ + "': " + std::strerror(err));
+  if (mode_ == Mode::standard_output || mode_ == Mode::standard_error)
+    throw std::runtime_error(std::string("cannot write standard ") + (is_stdout() ? "output: " : "error: ") +
+                             std::strerror(err));
+  fail(std::strerror(err));
 }
 
 void Output::fail(const std::string& why) const {
   throw std::runtime_error("cannot write the output file '" + path_ + "': " + why);
 }
 
-void Output::is_directory() const {
-  throw std::runtime_error((flag_.empty() ? "" : flag_ + " ") + "'" + path_ + "' is a directory; give a file name");
-}
-
 void Output::open() {
   install_handlers();
+  const auto is_directory = [this] { throw std::runtime_error(quoted() + " is a directory; give a file name"); };
   if (path_ == "-") return use_standard(Mode::standard_output);
-  if (path_.empty()) fail(std::string("empty file name"));
+  if (path_.empty()) fail("empty file name");
   if (path_.back() == '/') is_directory();
   const std::string p = follow(path_);
   if (p.back() == '/') is_directory();
@@ -182,66 +169,37 @@ void Output::open() {
   const std::string name = slash == std::string::npos ? p : p.substr(slash + 1);
   if (name == "." || name == "..") is_directory();
   struct stat st;
-  mode_t bits = 0;
-  bool exists = false;
-  if (::stat(p.c_str(), &st) == 0) {
+  const bool exists = ::stat(p.c_str(), &st) == 0;
+  if (!exists && errno != ENOENT) fail(errno);
+  if (exists) {
     if (S_ISDIR(st.st_mode)) is_directory();
-    exists = true;
     chr_ = S_ISCHR(st.st_mode);
-    key_.has_ino = true;
-    key_.dev = st.st_dev;
-    key_.ino = st.st_ino;
+    id_ = identity(st);
     if (!chr_ && same_file(1, st)) return use_standard(Mode::standard_output);
     if (!chr_ && same_file(2, st)) return use_standard(Mode::standard_error);
-    if (!S_ISREG(st.st_mode)) {  // a device, a fifo, a socket: written through, never replaced
-      mode_ = Mode::direct;
-      target_ = p;
-      enlist();
-      // A fifo is opened without blocking: with no reader, opening it would wait for one
-      // forever before any work; it fails at once instead (ENXIO, said as such below).
-      const bool fifo = S_ISFIFO(st.st_mode);
-      const int fd = ::open(p.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
-      if (fd < 0 && fifo && errno == ENXIO)
-        fail(std::string("it is a fifo that no process reads (start its reader first)"));
-      if (fd < 0) fail(errno);
-      if (fifo) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // then written as any file
-      if (!(file_ = ::fdopen(fd, "w"))) {
-        const int err = errno;
-        ::close(fd);
-        fail(err);
-      }
-      return;
-    }
-    bits = st.st_mode & 07777;
+    if (!S_ISREG(st.st_mode)) return open_direct(p, S_ISFIFO(st.st_mode));
     // An immutable or append-only file (chattr +i, +a) cannot be replaced: the rename at the
     // end would fail after all the work. Its inode flags say so now (Linux; elsewhere, or on
     // a file system without flags, the rename stays the check).
-    const int probe = ::open(p.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
     int flags = 0;
-    if (probe >= 0) {
+    if (const int probe = ::open(p.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK); probe >= 0) {
       if (::ioctl(probe, FS_IOC_GETFLAGS, &flags) != 0) flags = 0;
       ::close(probe);
     }
     if (flags & (FS_IMMUTABLE_FL | FS_APPEND_FL))
       fail(std::string("it is ") + (flags & FS_IMMUTABLE_FL ? "immutable (chattr +i)" : "append-only (chattr +a)") +
            " and cannot be replaced; choose another file or clear the flag");
-  } else if (errno != ENOENT) {
-    fail(errno);
   }
   slot_ = take_slot();
   if (!exists) make_directories(dir);
-  char* real = ::realpath(dir.c_str(), nullptr);
-  if (!real) fail(errno);
-  target_ = std::string(real) + (std::strcmp(real, "/") == 0 ? "" : "/") + name;
-  std::free(real);
+  const std::string real = real_path(dir);
+  if (real.empty()) fail(errno);
+  target_ = real + (real == "/" ? "" : "/") + name;
   struct stat ds;
   if (::stat(dir.c_str(), &ds) != 0) fail(errno);
-  key_.has_dir = true;
-  key_.dir_dev = ds.st_dev;
-  key_.dir_ino = ds.st_ino;
-  key_.name = name;
+  dir_id_ = identity(ds) + "/" + name;
   enlist();
-  create_temporary(exists, bits);
+  create_temporary(exists ? &st : nullptr);
 }
 
 void Output::use_standard(Mode m) {
@@ -250,23 +208,32 @@ void Output::use_standard(Mode m) {
   enlist();
 }
 
+// A device, a fifo, a socket: written through, never replaced. A fifo is opened without
+// blocking: with no reader, opening it would wait for one forever before any work; it fails at
+// once instead (ENXIO, said as such).
+void Output::open_direct(const std::string& p, bool fifo) {
+  mode_ = Mode::direct;
+  enlist();
+  const int fd = ::open(p.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
+  if (fd < 0 && fifo && errno == ENXIO) fail("it is a fifo that no process reads (start its reader first)");
+  if (fd < 0) fail(errno);
+  if (fifo) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // then written as any file
+  attach(fd);
+}
 
 std::string Output::follow(std::string p) const {
   for (int hops = 0;; ++hops) {
-    struct stat ls, st;
-    if (::lstat(p.c_str(), &ls) != 0 || !S_ISLNK(ls.st_mode)) return p;
+    struct stat st;
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
     if (::stat(p.c_str(), &st) == 0) {  // resolves: its real path (a /proc/self/fd/1 pipe has none: p)
-      char* real = ::realpath(p.c_str(), nullptr);
-      if (!real) return p;
-      const std::string r = real;
-      std::free(real);
-      return r;
+      const std::string real = real_path(p);
+      return real.empty() ? p : real;
     }
     if (hops == 40) fail(std::strerror(ELOOP));
-    std::vector<char> buf(path_max);
-    const ssize_t n = ::readlink(p.c_str(), buf.data(), buf.size());
-    if (n <= 0 || std::size_t(n) >= buf.size()) fail(n < 0 ? std::strerror(errno) : "unreadable symbolic link");
-    std::string t(buf.data(), std::size_t(n));
+    char buf[path_max];
+    const ssize_t n = ::readlink(p.c_str(), buf, sizeof buf);
+    if (n <= 0 || std::size_t(n) >= sizeof buf) fail(n < 0 ? std::strerror(errno) : "unreadable symbolic link");
+    std::string t(buf, std::size_t(n));
     if (t[0] != '/') {
       const auto slash = p.rfind('/');
       if (slash != std::string::npos) t = p.substr(0, slash + 1) + t;
@@ -276,38 +243,30 @@ std::string Output::follow(std::string p) const {
 }
 
 void Output::enlist() {
+  const auto named = [](const Output& o) { return o.flag_.empty() ? "'" + o.path_ + "'" : o.flag_ + " " + o.path_; };
   for (const Output* o : live()) {
     if (!same_target(*o)) continue;
-    if (mode_ == Mode::standard_output)
-      throw std::runtime_error((flag_.empty() ? "'" + path_ + "'" : flag_ + " " + path_) + " and " +
-                               (o->flag_.empty() ? "'" + o->path_ + "'" : o->flag_ + " " + o->path_) +
-                               " both write standard output");
+    if (is_stdout()) throw std::runtime_error(named(*this) + " and " + named(*o) + " both write standard output");
     throw std::runtime_error(quoted() + " and " + o->quoted() + " are the same file");
   }
   live().push_back(this);
-  registered_ = true;
 }
 
-
 void Output::make_directories(const std::string& dir) {
-  Slot& s = slots()[slot_];
+  Slot& s = slots[slot_];
   if (dir.size() >= path_max) fail(std::strerror(ENAMETOOLONG));
   std::snprintf(s.dirs, path_max, "%s", dir.c_str());
-  std::size_t pos = dir[0] == '/' ? 1 : 0;
-  while (pos < dir.size()) {
-    std::size_t end = dir.find('/', pos);
-    if (end == std::string::npos) end = dir.size();
+  for (std::size_t pos = dir[0] == '/' ? 1 : 0, end = 0; pos < dir.size(); pos = end + 1) {
+    end = std::min(dir.find('/', pos), dir.size());
     const std::string part = dir.substr(pos, end - pos), prefix = dir.substr(0, end);
-    pos = end + 1;
     if (part.empty() || part == ".") continue;
     struct stat st;
-    if (::stat(prefix.c_str(), &st) == 0) {
-      if (!S_ISDIR(st.st_mode)) fail("'" + prefix + "' is not a directory");
-      continue;
-    }
+    const bool there = ::stat(prefix.c_str(), &st) == 0;
+    if (there && !S_ISDIR(st.st_mode)) fail("'" + prefix + "' is not a directory");
+    if (there) continue;
     if (errno != ENOENT) fail("'" + prefix + "': " + std::strerror(errno));
     if (std::size_t(s.ncut) >= max_levels) fail(std::strerror(ENAMETOOLONG));
-    s.cut[s.ncut] = end;
+    s.cut[s.ncut] = end;  // before it exists: a signal removes it
     s.ncut = s.ncut + 1;
     if (::mkdir(prefix.c_str(), 0777) == 0) {
       created_.push_back(prefix);
@@ -320,9 +279,9 @@ void Output::make_directories(const std::string& dir) {
   }
 }
 
-void Output::create_temporary(bool exists, mode_t bits) {
+void Output::create_temporary(const struct stat* replaced) {
   static unsigned long counter = 0;  // per process: every Output has its own temporary
-  Slot& s = slots()[slot_];
+  Slot& s = slots[slot_];
   int fd = -1;
   while (fd < 0) {
     tmp_ = target_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
@@ -337,56 +296,47 @@ void Output::create_temporary(bool exists, mode_t bits) {
         fail(std::string(std::strerror(err)) + " (a temporary file is written next to it, then renamed)");
     }
   }
-  if (exists) (void)::fchmod(fd, bits);  // the replacement keeps the permissions of the file it replaces
-  if (!(file_ = ::fdopen(fd, "w"))) {
-    const int err = errno;
-    ::close(fd);
-    fail(err);
-  }
+  if (replaced) (void)::fchmod(fd, replaced->st_mode & 07777);  // the permissions of the file it replaces
+  attach(fd);
+}
+
+void Output::attach(int fd) {
+  if ((file_ = ::fdopen(fd, "w"))) return;
+  const int err = errno;
+  ::close(fd);
+  fail(err);
 }
 
 void Output::abandon() {
   if (file_ && file_ != stdout && file_ != stderr) std::fclose(file_);
   file_ = nullptr;
-  if (slot_ < max_slots) {
-    Slot& s = slots()[slot_];
-    s.used = 0;
-    s.tmp[0] = 0;
-    s.ncut = 0;
-    slot_ = max_slots;
-  }
   if (!tmp_.empty()) ::unlink(tmp_.c_str());
   tmp_.clear();
   for (auto d = created_.rbegin(); d != created_.rend(); ++d) ::rmdir(d->c_str());
   created_.clear();
-  if (registered_) live().erase(std::find(live().begin(), live().end(), this));
-  registered_ = false;
+  if (slot_ < max_slots) slots[slot_].used = 0;  // after the removals: a signal meanwhile repeats them
+  slot_ = max_slots;
+  live().erase(std::remove(live().begin(), live().end(), this), live().end());
 }
-
 
 // Every temporary goes before any directory (one output's new directory may hold another's
 // temporary), and the directories are tried twice (two outputs' new directories may nest: d1/d2
 // and d1/d3, where d1 empties only once the other's d1/d3 is gone). Truncating a path at its cuts
 // is what rmdir's each prefix; on the second pass the path is its shortest prefix already.
 void Output::remove_all_temporaries() {
-  for (std::size_t k = 0; k < max_slots; ++k) {
-    Slot& s = slots()[k];
+  for (Slot& s : slots)
     if (s.used && s.tmp[0]) {
       ::unlink(s.tmp);
       s.tmp[0] = 0;
     }
-  }
   for (int pass = 0; pass < 2; ++pass)
-    for (std::size_t k = 0; k < max_slots; ++k) {
-      Slot& s = slots()[k];
-      if (!s.used) continue;
-      for (std::size_t i = std::size_t(s.ncut); i-- > 0;) {
-        s.dirs[s.cut[i]] = 0;
-        ::rmdir(s.dirs);
-      }
-    }
-  for (std::size_t k = 0; k < max_slots; ++k) slots()[k].ncut = 0;
+    for (Slot& s : slots)
+      if (s.used)
+        for (std::size_t i = std::size_t(s.ncut); i-- > 0;) {
+          s.dirs[s.cut[i]] = 0;
+          ::rmdir(s.dirs);
+        }
+  for (Slot& s : slots) s.ncut = 0;
 }
-
 
 }  // namespace ex
