@@ -1,6 +1,7 @@
-// cli.cpp — the command line (cli.hpp): flags, the layouts of --layouts, main()'s frame.
+// cli.cpp — the command line (cli.hpp): flags, main()'s frame.
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -12,91 +13,92 @@
 
 namespace ex {
 
-void Cli::flag(const std::string& name, bool& v, const std::string& help) {
-  add(name, "", help, "", [&v](const std::string&) { v = true; return true; }, false);
+namespace {
+
+std::vector<std::string>& defined() {  // the flags every Cli of the program defines
+  static std::vector<std::string> v;
+  return v;
 }
 
-void Cli::integer(const std::string& name, long& v, long lo, long hi, const std::string& help) {
-  const std::string accepts = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
-  add(name, "N", help, std::to_string(v), [&v, lo, hi](const std::string& s) {
-    long x;
-    if (!to_integer(s, x) || x < lo || x > hi) return false;
-    v = x;
-    return true;
-  }, true, accepts);
-}
-
-bool Cli::to_integer(const std::string& s, long& x) {
-  if (!decimal(s)) return false;  // the one number rule (to_real's): no spaces, no hex
-  char* end = nullptr;
-  errno = 0;
-  const long i = std::strtol(s.c_str(), &end, 10);
-  if (!*end) {
-    if (errno != 0) return false;
-    x = i;
-    return true;
-  }
-  if (s.find_first_not_of("+-0123456789.eE") != std::string::npos) return false;  // no hex, inf, nan
+// Read as a double: exact to 2^53, beyond the range of every integer flag.
+bool to_integer(const std::string& s, long& x) {
   double d;
-  if (!to_real(s, d) || d != std::floor(d) || std::abs(d) > 9e18) return false;
+  if (!Cli::to_real(s, d) || d != std::floor(d) || std::abs(d) > 9e18) return false;
   x = long(d);
   return true;
 }
 
-void Cli::real(const std::string& name, double& v, double lo, double hi, const std::string& help,
-               bool lo_open, bool hi_open) {
-  const std::string accepts = "a number in " + std::string(lo_open ? "(" : "[") + fmt(lo, 6) + ", " + fmt(hi, 6) +
-                              (hi_open ? ")" : "]");
-  add(name, "X", help, fmt(v, 6), [&v, lo, hi, lo_open, hi_open](const std::string& s) {
-    double x;
-    if (!to_real(s, x) || x < lo || x > hi || (lo_open && x == lo) || (hi_open && x == hi)) return false;
+bool in_range(double x, double lo, double hi, bool lo_open, bool hi_open) {
+  return x >= lo && x <= hi && !(lo_open && x == lo) && !(hi_open && x == hi);
+}
+
+std::string interval(double lo, double hi, bool lo_open, bool hi_open) {  // "[0, 0.5)"
+  return (lo_open ? "(" : "[") + fmt(lo, 6) + ", " + fmt(hi, 6) + (hi_open ? ")" : "]");
+}
+
+// A flag's setter: read(s, x) parses and checks the value; v takes it only if it passes.
+template <class T, class Read>
+std::function<bool(const std::string&)> setter(T& v, Read read) {
+  return [&v, read](const std::string& s) {
+    T x;
+    if (!read(s, x)) return false;
     v = x;
     return true;
-  }, true, accepts);
+  };
+}
+
+}  // namespace
+
+void Cli::flag(const std::string& name, bool& v, const std::string& help) {
+  add({name, "", "", help, "", "", [&v](const std::string&) { return v = true; }, false});
+}
+
+void Cli::integer(const std::string& name, long& v, long lo, long hi, const std::string& help) {
+  add({name, "", "N", help, std::to_string(v), "an integer from " + std::to_string(lo) + " to " + std::to_string(hi),
+       setter(v, [=](const std::string& s, long& x) { return to_integer(s, x) && x >= lo && x <= hi; }), true});
+}
+
+void Cli::real(const std::string& name, double& v, double lo, double hi, const std::string& help,
+               bool lo_open, bool hi_open) {
+  add({name, "", "X", help, fmt(v, 6), "a number in " + interval(lo, hi, lo_open, hi_open),
+       setter(v, [=](const std::string& s, double& x) { return to_real(s, x) && in_range(x, lo, hi, lo_open, hi_open); }),
+       true});
 }
 
 void Cli::reals(const std::string& name, std::vector<double>& v, double lo, double hi,
                 const std::string& help, bool lo_open) {
-  const std::string accepts = "a comma-separated list of numbers in " + std::string(lo_open ? "(" : "[") +
-                              fmt(lo, 6) + ", " + fmt(hi, 6) + "]";
   std::string def;
   for (double x : v) def += (def.empty() ? "" : ",") + fmt(x, 6);
-  add(name, "LIST", help, def, [&v, lo, hi, lo_open](const std::string& s) {
+  const auto read = [=](const std::string& s, std::vector<double>& out) {
     std::vector<std::string> items;
     if (!list_items(s, items)) return false;
-    std::vector<double> out;
     for (const std::string& item : items) {
       double x;
-      if (!to_real(item, x) || x < lo || x > hi || (lo_open && x == lo)) return false;
+      if (!to_real(item, x) || !in_range(x, lo, hi, lo_open, false)) return false;
       if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);  // 1 and 1.0: once
     }
-    v = out;
     return true;
-  }, true, accepts);
+  };
+  add({name, "", "LIST", help, def, "a comma-separated list of numbers in " + interval(lo, hi, lo_open, false),
+       setter(v, read), true});
 }
 
 void Cli::choice(const std::string& name, std::string& v, const std::vector<std::string>& allowed,
                  const std::string& help) {
-  std::string accepts;
-  for (const auto& a : allowed) accepts += (accepts.empty() ? "" : "|") + a;
-  add(name, "WORD", help, v, [&v, allowed](const std::string& s) {
-    for (const auto& a : allowed)
-      if (s == a) {
-        v = s;
-        return true;
-      }
-    return false;
-  }, true, "one of " + accepts);
-  opts_.back().choices = accepts;  // --help lists them
+  std::string words;
+  for (const auto& a : allowed) words += (words.empty() ? "" : "|") + a;
+  add({name, "", "WORD", help, v, "one of " + words, setter(v, [allowed](const std::string& s, std::string& x) {
+         x = s;
+         return std::find(allowed.begin(), allowed.end(), s) != allowed.end();
+       }), true});
 }
 
 void Cli::text(const std::string& name, std::string& v, const std::string& meta,
                const std::string& help, const std::string& alias) {
-  add(name, meta, help, v, [&v](const std::string& s) {
-    if (s.empty()) return false;
-    v = s;
-    return true;
-  }, true, "a non-empty " + meta, alias);
+  add({name, alias, meta, help, v, "a non-empty " + meta, setter(v, [](const std::string& s, std::string& x) {
+         x = s;
+         return !s.empty();
+       }), true});
 }
 
 void Cli::parse(int argc, char** argv) {
@@ -136,33 +138,10 @@ void Cli::error(const std::string& what) const {
   throw Exit{2};
 }
 
-bool Cli::decimal(const std::string& s) {
-  std::size_t i = 0, digits = 0;
-  const auto run = [&] {  // past the digits at i; how many
-    std::size_t k = 0;
-    while (i < s.size() && s[i] >= '0' && s[i] <= '9') {
-      ++i;
-      ++k;
-    }
-    return k;
-  };
-  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-  digits += run();
-  if (i < s.size() && s[i] == '.') {
-    ++i;
-    digits += run();
-  }
-  if (digits == 0) return false;
-  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
-    ++i;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-    if (run() == 0) return false;
-  }
-  return i == s.size();
-}
-
 bool Cli::to_real(const std::string& s, double& x) {
-  if (!decimal(s)) return false;
+  // Only the characters of a decimal number: what strtod then reads whole is one (no hex, no
+  // inf or nan, no spaces).
+  if (s.empty() || s.find_first_not_of("+-.0123456789eE") != std::string::npos) return false;
   char* end = nullptr;
   errno = 0;
   x = std::strtod(s.c_str(), &end);
@@ -180,16 +159,9 @@ bool Cli::list_items(const std::string& s, std::vector<std::string>& items) {
   return !items.empty();
 }
 
-void Cli::add(const std::string& name, const std::string& meta, const std::string& help,
-              const std::string& def, std::function<bool(const std::string&)> set, bool takes_value,
-              const std::string& accepts, const std::string& alias) {
-  opts_.push_back({name, alias, meta, help, def, accepts, std::move(set), takes_value, ""});
-  defined().push_back(name);
-}
-
-std::vector<std::string>& Cli::defined() {
-  static std::vector<std::string> v;
-  return v;
+void Cli::add(Opt o) {
+  defined().push_back(o.name);
+  opts_.push_back(std::move(o));
 }
 
 const Cli::Opt* Cli::find(const std::string& a) const {
@@ -205,7 +177,8 @@ void Cli::help() const {
     if (left.size() < 28) left.resize(28, ' ');
     else left += "\n" + std::string(28, ' ');
     std::cout << left << o.help;
-    if (!o.choices.empty()) std::cout << " (one of " << o.choices << (o.def.empty() ? "" : "; default " + o.def) << ")";
+    if (o.accepts.rfind("one of ", 0) == 0)  // a choice: its words
+      std::cout << " (" << o.accepts << (o.def.empty() ? "" : "; default " + o.def) << ")";
     else if (!o.def.empty()) std::cout << " (default " << o.def << ")";
     std::cout << "\n";
   }

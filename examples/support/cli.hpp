@@ -22,8 +22,8 @@ struct Exit {
   int status;
 };
 
-
-
+// The flags of a program: each sets its variable when given, and the variable's value before
+// parse() is the default --help shows.
 class Cli {
  public:
   Cli(std::string program, std::string usage) : program_(std::move(program)), usage_(std::move(usage)) {}
@@ -32,8 +32,8 @@ class Cli {
   // An integer in [lo, hi], written as one ("1000000") or as a real that is exactly one
   // ("1e6", "2.0e3"); "3.7" and values out of range are refused.
   void integer(const std::string& name, long& v, long lo, long hi, const std::string& help);
-  static bool to_integer(const std::string& s, long& x);
-  // A real number in [lo, hi]; lo_open / hi_open exclude that end.
+  // A real number in [lo, hi]; lo_open / hi_open exclude that end. reals: a list of them
+  // (list_items), each value once.
   void real(const std::string& name, double& v, double lo, double hi, const std::string& help,
             bool lo_open = false, bool hi_open = false);
   void reals(const std::string& name, std::vector<double>& v, double lo, double hi,
@@ -49,30 +49,24 @@ class Cli {
   static bool defines(const std::string& name);
   [[noreturn]] void error(const std::string& what) const;
 
- private:
-  struct Opt {
-    std::string name, alias, meta, help, def, accepts;
-    std::function<bool(const std::string&)> set;
-    bool takes_value;
-    std::string choices;  // choice(): "a|b|c"
-  };
-  std::string program_, usage_;
-  std::vector<Opt> opts_;
-
- public:
   // One rule for every number of every flag: decimal, [+-]digits[.digits][e[+-]digits], no
   // spaces, no hex (strtod alone would take "0x1.8p0" and " 1.5"), finite.
-  static bool decimal(const std::string& s);
   static bool to_real(const std::string& s, double& x);
   // A comma-separated list: no empty item (a trailing comma is a mistake), each item once, in
   // the order given (a repeated value would run twice and be counted twice).
   static bool list_items(const std::string& s, std::vector<std::string>& items);
 
  private:
-  void add(const std::string& name, const std::string& meta, const std::string& help, const std::string& def,
-           std::function<bool(const std::string&)> set, bool takes_value, const std::string& accepts = "",
-           const std::string& alias = "");
-  static std::vector<std::string>& defined();
+  struct Opt {
+    std::string name, alias, meta, help, def;
+    std::string accepts;                          // "an integer from 3 to 100", "one of a|b|c"
+    std::function<bool(const std::string&)> set;  // false: the value is refused
+    bool takes_value;
+  };
+  std::string program_, usage_;
+  std::vector<Opt> opts_;
+
+  void add(Opt o);
   const Opt* find(const std::string& a) const;
   void help() const;
 };
@@ -97,11 +91,7 @@ struct EstimateFlags {
   const sph::Kernel& K() const { return sph::kernel_named(kernel); }
   methods::Layout layout(const Cli& cli) const {
     if (graded && jitter > 0) cli.error("--graded and --jitter cannot be combined (choose one layout)");
-    methods::Layout L;
-    L.graded = graded;
-    L.jitter = jitter;
-    L.seed = unsigned(seed);
-    return L;
+    return {graded, jitter, unsigned(seed)};
   }
 };
 
