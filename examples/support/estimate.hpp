@@ -15,6 +15,7 @@
 // or the cgroup limit when lower), the free space of the output's file system. Estimates are
 // estimates: a check refuses only what certainly cannot fit.
 #pragma once
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -22,15 +23,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <sys/stat.h>
 #include <utility>
 #include <vector>
 
+#include "output.hpp"
 
 namespace ex {
 
@@ -79,11 +78,7 @@ constexpr double max_steps = 1e12;
 // naming flags (the flags that set t_end and dt, as "--t-end / --cfl") when t_end / dt is not
 // finite, above max_steps, or below one step.
 inline std::size_t step_count(double t_end, double dt, const std::string& flags) {
-  auto g = [](double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return std::string(buf);
-  };
+  const auto g = [](double v) { return fmt(v, 6); };
   const std::string first = flags.substr(0, flags.find(' '));  // the flag of t_end
   if (!(dt > 0) || !std::isfinite(dt) || !(t_end >= 0) || !std::isfinite(t_end))
     throw std::runtime_error(flags + ": no step count for t_end = " + g(t_end) + " with dt = " + g(dt));
@@ -101,20 +96,11 @@ inline std::size_t step_count(double t_end, double dt, const std::string& flags)
 // free physical pages (sysconf) where that is missing, lowered to the cgroup v2 limit
 // (memory.max − memory.current) when there is one. 0 if nothing can be read.
 inline double available_memory() {
-  double avail = 0;
-  {
-    std::ifstream in("/proc/meminfo");
-    std::string key;
-    double kb;
-    std::string unit;
-    while (in >> key >> kb) {
-      std::getline(in, unit);
-      if (key == "MemAvailable:") {
-        avail = kb * 1024;
-        break;
-      }
-    }
-  }
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key, rest;
+  double kb = 0, avail = 0;
+  while (meminfo >> key >> kb && key != "MemAvailable:") std::getline(meminfo, rest);  // rest: " kB"
+  if (key == "MemAvailable:") avail = kb * 1024;
   if (avail <= 0) {
     const long pages = ::sysconf(_SC_AVPHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
     if (pages > 0 && size > 0) avail = double(pages) * double(size);
@@ -138,28 +124,23 @@ inline double free_bytes(const std::string& path) {
   }
 }
 
-// A run's estimated cost. All in plain units: particle_steps (particles × steps, or the
-// equivalent count of kernel sums: unit names it in the message), rows of CSV, bytes of CSV,
-// bytes of memory held at once. ns is the cost of one unit in nanoseconds (about 10 for the
-// CSPM march on one core of a 2020s machine); writing costs about ns_per_byte more per byte
-// of CSV (17-digit numbers through printf). note, when set, is added to the announcement (what
-// the estimate assumes, e.g. that a step count is an upper bound).
+// A run's estimated cost, in plain units: particle_steps (particles × steps, or another count
+// such as kernel sums: unit names it in the message), the CSV's rows and bytes, the bytes of
+// memory held at once, and the other files of the run with their bytes. A unit costs ns
+// nanoseconds (about 10 for the CSPM march on one core of a 2020s machine), a byte of CSV
+// ns_per_byte more (17-digit numbers through printf). A program states it in one statement (as
+// at the top of this file): the constructor takes what every estimate has (the cost, the CSV's
+// rows and the numbers in a row, the memory in bytes), the setters below the rest where a program
+// needs it, and check() ends it: ex::Work(...).counted_in("kernel terms").check(program, output).
 struct Work {
   double particle_steps = 0, rows = 0, bytes = 0, memory = 0;
-  // Other outputs of the run (a second file), each with its estimated bytes, checked against the
-  // free space of its own file system; their bytes count in the time as well.
-  std::vector<std::pair<std::string, double>> other_outputs;
+  std::vector<std::pair<std::string, double>> other_outputs;  // path and bytes (also_writing)
   const char* unit = "particle-steps";
   double ns = 10;
   static constexpr double ns_per_byte = 20;
-  std::string note;
+  std::string note;                          // added to the announcement: what the estimate assumes
   std::string progress_flag = "--progress";  // named in the announcement; "" for a program without one
 
-  // A program's estimate in one statement: the constructor takes the four numbers every
-  // estimate has (the cost in particle-steps, the CSV's rows and the numbers in a row, the
-  // memory in bytes); the setters below set the rest where a program needs it, each returning
-  // the Work; check() ends the statement:
-  //   ex::Work(rows * 20, rows, 5, 1e6).counted_in("kernel terms").check("fig1_interpolation", output);
   Work() = default;
   Work(double cost, double csv_rows, double columns, double memory_bytes)
       : particle_steps(cost), rows(csv_rows), bytes(csv_bytes(csv_rows, columns)), memory(memory_bytes) {}
@@ -171,7 +152,7 @@ struct Work {
     ns = ns_per_unit;
     return *this;
   }
-  Work& noting(const std::string& what) {  // what the estimate assumes
+  Work& noting(const std::string& what) {  // e.g. that a step count is an upper bound
     note = what;
     return *this;
   }
@@ -179,20 +160,19 @@ struct Work {
     progress_flag = "";
     return *this;
   }
-  // A second file (path "" for none): its rows count with the others, its bytes against its
-  // own file system.
+  // A second file (path "" for none): its rows count with the others, its bytes in the time and
+  // against the free space of its own file system.
   Work& also_writing(const std::string& path, double csv_rows, double columns) {
     rows += csv_rows;
     if (!path.empty()) other_outputs.push_back({path, csv_bytes(csv_rows, columns)});
     return *this;
   }
 
-  // Estimated wall time: the units at ns each (or at ns_per_particle_step), plus the writing.
-  double seconds() const { return seconds(ns); }
-  double seconds(double ns_per_particle_step) const {
+  // Estimated wall time: the units at ns each, plus the writing.
+  double seconds() const {
     double all = bytes;
     for (const auto& o : other_outputs) all += o.second;
-    return (particle_steps * ns_per_particle_step + all * ns_per_byte) * 1e-9;
+    return (particle_steps * ns + all * ns_per_byte) * 1e-9;
   }
 
   // Bytes of a CSV of rows × columns numbers at 17 significant digits (about 24 characters each).
@@ -200,10 +180,10 @@ struct Work {
 
   // Before computing: throws std::runtime_error (run() prints it, status 2) when the memory
   // estimate exceeds available_memory(), or when an output certainly cannot fit in the free
-  // space of its file system: the estimate (24 characters a number) can be 3 times the real
-  // size, so only its floor, 2 characters a number (a digit and a comma: bytes / 12), is held
-  // against the space (not when the path is "-" or an existing device, fifo or socket); prints
-  // one line to stderr when the estimated time is above 10 s:
+  // space of its file system: only the floor of its size, 2 characters a number (a digit and a
+  // comma: bytes / 12, where the estimate counts 24), is held against the space (not for "-" or
+  // an existing device, fifo or socket). Prints one line to stderr when the estimated time is
+  // above 10 s:
   //   "program: about 25 s of work (2.5e+09 particle-steps, 1000 rows, 0.1 MB); --progress shows progress"
   // (with the unit, the note and the progress flag of this Work).
   void check(const std::string& program, const std::string& output_path) const {
@@ -264,14 +244,10 @@ class Progress {
     const double f = total_ > 0 ? std::min(1.0, done / total_) : 1;
     std::string s = "  " + std::to_string(int(std::floor(f * 100))) + "% done, " + human_seconds(elapsed) + " elapsed";
     if (!last && f > 0) s += ", " + human_seconds(elapsed * (1 - f) / f) + " left";
-    if (tty_) {
-      const std::size_t w = s.size();
-      if (s.size() < width_) s.append(width_ - s.size(), ' ');  // erase the longer line before
-      width_ = w;
-      std::fprintf(to_, "\r%s%s", s.c_str(), last ? "\n" : "");
-    } else {
-      std::fprintf(to_, "%s\n", s.c_str());
-    }
+    const std::size_t w = s.size();
+    if (tty_ && w < width_) s.append(width_ - w, ' ');  // erase the longer line before
+    width_ = w;
+    std::fprintf(to_, tty_ ? "\r%s%s" : "%s%s", s.c_str(), last || !tty_ ? "\n" : "");  // a log: a line each
     std::fflush(to_);
     shown_ = true;
     printed_at_ = elapsed;
@@ -282,12 +258,10 @@ class Progress {
   using clock = std::chrono::steady_clock;
   double total_;
   std::FILE* to_;
-  bool tty_, on_;
-  double quiet_for_;
+  bool tty_, on_, shown_ = false, ended_ = false;
+  double quiet_for_, printed_at_ = -1;
   clock::time_point start_;
   unsigned long calls_ = 0;
-  double printed_at_ = -1;
-  bool shown_ = false, ended_ = false;
   std::size_t width_ = 0;
 };
 
