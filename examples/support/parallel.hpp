@@ -11,11 +11,13 @@
 
 namespace methods {
 
-// Runs job(i) for i in [0, count) on every core (independent jobs: the blocks of sbp_build, the rows of a sweep); rethrows the
-// first error (in the order of the threads) after all threads have stopped. done(k), when
-// given, is called on the calling thread only (a progress display need not be thread-safe),
-// after each of its jobs, with k the jobs finished by all threads so far.
+// The threads parallel_for runs: one a core (at least one, at most 16).
 inline std::size_t worker_threads() { return std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)); }
+
+// Runs job(i) for i in [0, count) on worker_threads() threads; rethrows the first error (in the
+// order of the threads) after all threads have stopped. done(k), when given, is called on the
+// calling thread only (a progress display need not be thread-safe), after each of its jobs, with
+// k the jobs finished by all threads so far.
 inline void parallel_for(std::size_t count, const std::function<void(std::size_t)>& job,
                          const std::function<void(std::size_t)>& done = {}) {
   const std::size_t threads = worker_threads();
