@@ -43,20 +43,13 @@
 // runs; a run longer than --long seconds is timed once (the CSV's repeats column says how often).
 // ns_per_particle_step = wall / (n·steps).
 //
-// What to look at: the per-layout table. On the uniform layout at h/Δx = 1 Eq. 10 and Eq. 12
-// become the central differences (cspm and fd give the same errors: the summary checks it), and
-// a larger h only smooths the bar's discontinuous pulse more, so the cheapest run at each target
-// is fd or cspm at h = Δx. On graded and jittered layouts look at the "grew" column: a method
-// whose operator loses summation by parts there has eigenvalues with positive real part, so its
-// runs grow once n (or the window) is large enough, and the target is reached, if at all, only
-// by a method that stays bounded. The literal line at the end shows what the operator saves.
+// What to look at (docs/results.md, "Work–precision and speed", reads the full sweep): per layout,
+// the cheapest method at each target, and the "grew" column: a method whose operator loses
+// summation by parts on a graded or jittered layout grows once n (or the window) is large enough.
+// On the uniform layout at h/Δx = 1 Eq. 10 and Eq. 12 are the central differences (cspm = fd:
+// the summary checks it). The literal line at the end shows what the operator saves.
 // The machine is shared: compare times within one sweep, as ratios, not across sweeps.
-//
-// The whole grid is planned before the first run: its work (particle-steps summed over the
-// sweep, the steps counted from the windows and Δt, the CSV, the memory of the largest n) is
-// estimated and checked first (examples/support/estimate.hpp: refused when it cannot fit,
-// announced above ~10 s), and --progress counts that work off as the runs finish. The tables go
-// to standard output, or to standard error with -o - (standard output is then the CSV alone).
+// The whole grid, and its work, is planned and checked before the first run (check_work).
 //
 // Build and run:   make && ./examples/tradeoff          (the full sweep; it prints its duration)
 // Sample runs:     ./examples/tradeoff --quick -o -     (a few seconds: the smoke test)
@@ -70,7 +63,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -162,10 +154,10 @@ class LiteralSums {
   }
 };
 
-// The bar of Eq. 13 marched with the literal sums: bar::run's march (sph::march) and its
-// bookkeeping (the probe, the L1 error, the blow-up tests), its right-hand side the sums above
-// instead of bar::System's operators. Kept in step with bar::run: the summary checks that both
-// give the same error. `steps` steps (counted by the caller from t_end and Δt).
+// The bar of Eq. 13 marched with the literal sums: bar::run's march (sph::march) and what the
+// sweep reads of its bookkeeping (the blow-up tests, the L1 error at the probe), its right-hand
+// side the sums above instead of bar::System's operators. Kept in step with bar::run: the summary
+// checks that both give the same error. `steps` steps (counted by the caller from t_end and Δt).
 bar::Result literal_bar(const bar::Config& cfg, std::size_t steps) {
   const Vec x = cfg.layout.on(0, cfg.L, cfg.n);
   const double h = cfg.h_ratio * bar::spacing(cfg), dt = bar::time_step(cfg);
@@ -189,7 +181,6 @@ bar::Result literal_bar(const bar::Config& cfg, std::size_t steps) {
   Vec v(N, 0), sigma(N, 0);
   sigma[0] = bar::p(cfg, 0);
   bar::Result R;
-  R.x = x;
   R.dt = dt;
   const std::size_t i = std::min(std::size_t(std::upper_bound(x.begin(), x.end(), cfg.probe) - x.begin()), N - 1) - 1;
   const double theta = (cfg.probe - x[i]) / (x[i + 1] - x[i]);
@@ -211,16 +202,9 @@ bar::Result literal_bar(const bar::Config& cfg, std::size_t steps) {
     }
     if (grown) {
       R.blew_up = true;
-      R.blowup_step = n;
-      R.blowup_time = t;
       return false;
     }
-    R.max_bar = std::max(R.max_bar, largest);
     const double s = (1 - theta) * sigma_[i] + theta * sigma_[i + 1], s_exact = bar::sigma_images(cfg, cfg.probe, t);
-    R.t.push_back(t);
-    R.sigma.push_back(s);
-    R.sigma_exact.push_back(s_exact);
-    R.max_probe = std::max(R.max_probe, std::abs(s));
     err += std::abs(s - s_exact);
     norm += std::abs(s_exact);
     R.steps = n;
@@ -231,8 +215,9 @@ bar::Result literal_bar(const bar::Config& cfg, std::size_t steps) {
   return R;
 }
 
-// The rod of Eq. 16 marched with the literal sums: rod::run's march (the same Δt: 0.5 × the
-// stable step of the cspm operator, which has the same numbers), its right-hand side Eq. 12 above.
+// The rod of Eq. 16 marched with the literal sums to the sweep's one output time as rod::run
+// marches (the same Δt: 0.5 × the stable step of the cspm operator, which has the same numbers;
+// the last step lands on the time), its right-hand side Eq. 12 above.
 rod::Result literal_rod(const rod::Config& cfg) {
   rod::Config c = cfg;
   c.method = "cspm";  // the operator whose spectral radius fixes Δt: the same numbers as the sums
@@ -254,42 +239,27 @@ rod::Result literal_rod(const rod::Config& cfg) {
     if (!insulated) T.back() = cfg.T_hot;
   };
   rod::Result R;
-  R.x = x;
-  R.dt_stable = rod::dt_stable(c);
-  R.dt = cfg.dt_factor * R.dt_stable;
+  R.dt = cfg.dt_factor * rod::dt_stable(c);
   Vec T(cfg.n, 0), T_prev;
   F.fix(0, T);
-  Vec times = cfg.times;
-  std::sort(times.begin(), times.end());
+  const double t_out = cfg.times.back(), limit = cfg.blowup * std::abs(cfg.T_hot);
   double t = 0;
-  const double limit = cfg.blowup * std::abs(cfg.T_hot);
-  for (double t_out : times) {  // as rod::run: the last step before each output time lands on it
-    while (t < t_out) {
-      double dt = R.dt;
-      const bool last = t_out - t <= dt * (1 + 1e-9);
-      if (last) {
-        dt = t_out - t;
-        if (dt != R.dt) T_prev.clear();
-      }
-      sph::step(cfg.integrator, F, t, dt, T, T_prev);
-      t = last ? t_out : t + dt;
-      ++R.steps;
-      bool grown = false;
-      for (double u : T) grown |= !(std::abs(u) <= limit);
-      if (grown) {
-        R.blew_up = true;
-        R.blowup_step = R.steps;
-        R.blowup_time = t;
-        return R;
-      }
+  while (t < t_out) {
+    double dt = R.dt;
+    const bool last = t_out - t <= dt * (1 + 1e-9);
+    if (last) {
+      dt = t_out - t;
+      if (dt != R.dt) T_prev.clear();
     }
-    rod::Profile Pr{t, T, Vec(cfg.n), 0};
-    for (std::size_t I = 0; I < cfg.n; ++I) {
-      Pr.T_exact[I] = rod::T_exact(cfg, x[I], t);
-      Pr.max_error = std::max(Pr.max_error, std::abs(T[I] - Pr.T_exact[I]));
-    }
-    R.profiles.push_back(std::move(Pr));
+    sph::step(cfg.integrator, F, t, dt, T, T_prev);
+    t = last ? t_out : t + dt;
+    ++R.steps;
+    for (double u : T) R.blew_up |= !(std::abs(u) <= limit);
+    if (R.blew_up) return R;
   }
+  double max_error = 0;
+  for (std::size_t I = 0; I < cfg.n; ++I) max_error = std::max(max_error, std::abs(T[I] - rod::T_exact(cfg, x[I], t)));
+  R.profiles.push_back({t, T, {}, max_error});
   return R;
 }
 
@@ -326,10 +296,8 @@ Result timed(const Run& run, int repeats, double long_s, double& wall, int& done
 }
 
 const char* name(sph::Integrator i) {
-  return i == sph::Integrator::euler        ? "euler"
-         : i == sph::Integrator::symplectic ? "symplectic"
-         : i == sph::Integrator::heun       ? "heun"
-                                            : "leapfrog";
+  static const char* const names[] = {"euler", "symplectic", "leapfrog", "heun"};  // sph::Integrator's order
+  return names[int(i)];
 }
 
 // A word list of a flag, by the programs' one rule (ex::Cli::list_items: no empty item, each once).
@@ -363,16 +331,6 @@ std::vector<sph::Integrator> integrators(const ex::Cli& cli, const std::string& 
   }
   if (out.empty()) cli.error(flag + " needs at least one integrator");
   return out;
-}
-
-// The cheapest (least wall time) run of scene/layout/method with error ≤ target, or nullptr.
-const Row* cheapest(const std::vector<Row>& rows, const std::string& scene, const std::string& layout,
-                    const std::string& method, double target) {
-  const Row* best = nullptr;
-  for (const Row& r : rows)
-    if (r.scene == scene && r.layout == layout && r.method == method && !r.blew_up && r.error <= target)
-      if (!best || r.wall_s < best->wall_s) best = &r;
-  return best;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -477,14 +435,11 @@ void lists(const ex::Cli& cli, Options& opt) {
   // cspm and sbp with the artificial viscosity at their best α for L1 on the square pulse
   // (0.5 and 0.25 on the uniform layout: ./examples/fronts).
   opt.bar_methods = methods::dx_names();
-  opt.rod_methods = {"cspm", "fd", "sbp", "sbp2"};
-  for (const char* m : {"riemann", "cspm+v0.5", "sbp+v0.25"}) opt.bar_methods.push_back(m);
-  opt.bar_methods.push_back("literal");
-  opt.rod_methods.push_back("literal");
+  opt.bar_methods.insert(opt.bar_methods.end(), {"riemann", "cspm+v0.5", "sbp+v0.25", "literal"});
+  opt.rod_methods = {"cspm", "fd", "sbp", "sbp2", "literal"};
 }
 
-// fd has no h; sbp2 needs three neighbours a side: its own h (methods::sbp2_h_ratio), and
-// those of --h-ratios above it.
+// The h/Δx of a method's runs (the banner): none for fd and riemann; sbp2 its own and those above.
 std::vector<double> h_ratios(const std::string& method, const std::vector<double>& hs, const sph::Kernel& kernel) {
   if (method == "fd" || method == "riemann") return std::vector<double>{NAN};
   if (method != "sbp2") return hs;
@@ -658,28 +613,32 @@ std::string write_csv(ex::Output& out, const std::vector<Row>& rows) {
 //    the cheapest of all methods so far), and the n at which its runs grew.
 void print_method(std::FILE* o, const std::vector<Row>& rows, const std::string& sc, const std::string& layout,
                   const std::string& m, const std::vector<double>& targets, std::vector<const Row*>& best) {
-  std::fprintf(o, "    %-9s", m.c_str());
-  for (std::size_t k = 0; k < targets.size(); ++k) {
-    const Row* c = cheapest(rows, sc, layout, m, targets[k]);
-    if (c) {
-      if (!best[k] || c->wall_s < best[k]->wall_s) best[k] = c;
-      std::fprintf(o, " | %18s %5zu %4s %9.3g %8.3g", "", c->n, std::isnan(c->h_ratio) ? "-" : ex::fmt(c->h_ratio, 3).c_str(),
-                   c->wall_s, c->error);
-    } else {
-      double smallest = inf;
-      for (const Row& r : rows)
-        if (r.scene == sc && r.layout == layout && r.method == m && !r.blew_up) smallest = std::min(smallest, r.error);
-      std::fprintf(o, " | %18s %5s %4s %9s %8.3g", "", "-", "", "", smallest);
-    }
-  }
+  std::vector<const Row*> cheapest(targets.size(), nullptr);  // the least wall time reaching each target
+  double smallest = inf;  // its smallest finite error, shown where a target is not reached
   std::vector<std::size_t> grew;
   std::size_t blown = 0, runs = 0;
   for (const Row& r : rows)
     if (r.scene == sc && r.layout == layout && r.method == m) {
       ++runs;
       blown += r.blew_up;
-      if (r.blew_up && std::find(grew.begin(), grew.end(), r.n) == grew.end()) grew.push_back(r.n);
+      if (r.blew_up) {
+        if (std::find(grew.begin(), grew.end(), r.n) == grew.end()) grew.push_back(r.n);
+        continue;
+      }
+      smallest = std::min(smallest, r.error);
+      for (std::size_t k = 0; k < targets.size(); ++k)
+        if (r.error <= targets[k] && (!cheapest[k] || r.wall_s < cheapest[k]->wall_s)) cheapest[k] = &r;
     }
+  std::fprintf(o, "    %-9s", m.c_str());
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    if (const Row* c = cheapest[k]) {
+      if (!best[k] || c->wall_s < best[k]->wall_s) best[k] = c;
+      std::fprintf(o, " | %18s %5zu %4s %9.3g %8.3g", "", c->n, std::isnan(c->h_ratio) ? "-" : ex::fmt(c->h_ratio, 3).c_str(),
+                   c->wall_s, c->error);
+    } else {
+      std::fprintf(o, " | %18s %5s %4s %9s %8.3g", "", "-", "", "", smallest);
+    }
+  }
   std::string g;
   for (std::size_t n : grew) g += (g.empty() ? "n = " : ", ") + std::to_string(n);
   std::fprintf(o, " | %s (%zu/%zu)\n", g.empty() ? "none" : g.c_str(), blown, runs);
@@ -710,43 +669,49 @@ void print_table(std::FILE* o, const std::vector<Row>& rows, const std::vector<e
   }
 }
 
+// Over the pairs (a, b) of runs that did not grow, of one scene, layout, boundary, integrator
+// and n, for which match(a, b) holds: how many, and the largest |a.error − b.error|, that over
+// b.error, and a's wall time over b's.
+struct Agreement {
+  std::size_t pairs = 0;
+  double abs = 0, rel = 0, slower = 0;
+};
+template <class Match>
+Agreement agreement(const std::vector<Row>& rows, const Match& match) {
+  Agreement g;
+  for (const Row& a : rows)
+    for (const Row& b : rows)
+      if (match(a, b) && a.scene == b.scene && a.layout == b.layout && a.boundary == b.boundary &&
+          a.integrator == b.integrator && a.n == b.n && !a.blew_up && !b.blew_up) {
+        ++g.pairs;
+        g.abs = std::max(g.abs, std::abs(a.error - b.error));
+        g.rel = std::max(g.rel, std::abs(a.error - b.error) / b.error);
+        g.slower = std::max(g.slower, a.wall_s / b.wall_s);
+      }
+  return g;
+}
+
 // literal and cspm compute the same sums: their errors agree to round-off, and literal's cost
 // per particle-step grows with n.
 void check_literal(std::FILE* o, const std::vector<Row>& rows) {
-  double worst = 0, slow = 0;
-  std::size_t pairs = 0;
-  for (const Row& l : rows)
-    if (l.method == "literal" && !l.blew_up)
-      for (const Row& c : rows)
-        if (c.method == "cspm" && c.scene == l.scene && c.layout == l.layout && c.boundary == l.boundary &&
-            c.integrator == l.integrator && c.n == l.n && c.h_ratio == l.h_ratio && !c.blew_up) {
-          worst = std::max(worst, std::abs(l.error - c.error) / c.error);
-          ++pairs;
-          slow = std::max(slow, l.wall_s / c.wall_s);
-        }
-  if (pairs)
+  const Agreement g = agreement(rows, [](const Row& l, const Row& c) {
+    return l.method == "literal" && c.method == "cspm" && c.h_ratio == l.h_ratio;
+  });
+  if (g.pairs)
     std::fprintf(o, "\nliteral vs cspm over %zu matching runs: largest relative difference of the error %.2g "
-                 "(round-off, grown over the steps); literal up to %.0fx slower\n", pairs, worst, slow);
+                 "(round-off, grown over the steps); literal up to %.0fx slower\n", g.pairs, g.rel, g.slower);
 }
 
 // At h = Δx on the uniform layout the CSPM rows are the central differences: cspm reproduces fd.
 // (The error is a difference of nearby numbers: on the rod at n = 401 it is 1e-6 of T, so a
 // round-off of 1e-13 in T after 10⁵ steps shows as 1e-7 of it; hence the absolute figure too.)
 void check_cspm_is_fd(std::FILE* o, const std::vector<Row>& rows, const sph::Kernel& kernel) {
-  double worst_abs = 0, worst = 0;
-  std::size_t pairs = 0;
-  for (const Row& f : rows)
-    if (f.method == "fd" && f.boundary == "ghost" && f.layout == "uniform" && !f.blew_up)
-      for (const Row& c : rows)
-        if (c.method == "cspm" && c.h_ratio == 1 && c.scene == f.scene && c.layout == f.layout &&
-            c.boundary == f.boundary && c.integrator == f.integrator && c.n == f.n && !c.blew_up) {
-          worst = std::max(worst, std::abs(c.error - f.error) / f.error);
-          ++pairs;
-          worst_abs = std::max(worst_abs, std::abs(c.error - f.error));
-        }
-  if (pairs && kernel.support == 2)
+  const Agreement g = agreement(rows, [](const Row& c, const Row& f) {
+    return c.method == "cspm" && c.h_ratio == 1 && f.method == "fd" && f.boundary == "ghost" && f.layout == "uniform";
+  });
+  if (g.pairs && kernel.support == 2)
     std::fprintf(o, "cspm at h/dx = 1 vs fd, uniform layout, ghost ends, over %zu matching runs: the errors differ by "
-                 "at most %.2g (%.2g of the error): the same scheme\n", pairs, worst_abs, worst);
+                 "at most %.2g (%.2g of the error): the same scheme\n", g.pairs, g.abs, g.rel);
 }
 
 // Per scene and layout: each method's cheapest run reaching each target, the n at which its runs
