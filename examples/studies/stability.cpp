@@ -1,63 +1,41 @@
-// stability — when the two dynamic scenes of Sec. 5 stay bounded. Two studies, one program:
+// stability — when the two dynamic scenes of Sec. 5 stay bounded. Two studies, one program;
+// docs/stability.md explains both and how to read them.
 //
 // 1. Limits (the default): the largest stable time step of the bar and the rod, predicted from
-//    the assembled operator and measured on the real run, side by side for h/Δx from 1 to 2.
-//    Why: an explicit update is stable while Δt·λ lies in the integrator's stability region for
-//    every eigenvalue λ of the semi-discrete operator. fig4_stress_wave and fig5_heat take their
-//    limit from methods::spectral_radius of that operator (power iteration); this checks the
-//    prediction against bisection on the run itself.
-//      bar (Eq. 13 with Eq. 10, examples/scenes/bar.hpp): with mirror particles the eigenvalues are ±iω;
-//        symplectic Euler and leapfrog are bounded while Δt·ω_max ≤ 2, so the predicted limit is
-//        c·Δt/Δx = bar::stable_cfl = 2c/(ω_max Δx). Forward Euler's region misses the imaginary
-//        axis: no Δt is stable (predicted 0). The paper's one-sided ends give eigenvalues with
-//        Re λ > 0 for h/Δx > 1 (bar::max_growth_rate, the last column, per transit L/c): a
-//        growth no Δt removes (predicted 0).
-//      rod (Eq. 16 with Eq. 12, |∂w/∂x| weight, examples/scenes/rod.hpp): eigenvalues real and ≤ 0 with
-//        mirror particles; forward Euler is stable while Δt·ρ(κ D2) ≤ 2, predicted κ·Δt/Δx² =
-//        2κ/(ρ Δx²) from rod::dt_stable (1/2 at h = Δx: the textbook three-point Laplacian).
+//    the assembled operator and measured on the real run, side by side for h/Δx from 1 to 2
+//    (fig4_stress_wave and fig5_heat take their limit from the prediction):
+//      bar (Eq. 13 with Eq. 10, examples/scenes/bar.hpp): symplectic Euler and leapfrog are bounded
+//        while Δt·ω_max ≤ 2, predicted c·Δt/Δx = bar::stable_cfl = 2c/(ω_max Δx); forward Euler
+//        never (predicted 0), nor the paper's one-sided ends for h/Δx > 1, whose max Re λ > 0 (the
+//        last column, per transit L/c) is a growth no Δt removes (predicted 0);
+//      rod (Eq. 16 with Eq. 12, |∂w/∂x| weight, examples/scenes/rod.hpp): forward Euler is stable
+//        while Δt·ρ(κ D2) ≤ 2, predicted κ·Δt/Δx² = 2κ/(ρ Δx²) (rod::dt_stable; 1/2 at h = Δx).
 //    Measured: the largest Δt whose run from the scene's own initial state stays bounded —
 //    |σ| ≤ 10|p0| (bar::run's test) for --transits times L/c, |T| ≤ 10 (rod::run's) to --t-end —
-//    by bisection to the relative tolerance --tol. A mode must be excited for the run to see it:
-//    the bar's discontinuous pulse is broadband; the rod runs Fig. 5b (insulated at x = L) by
-//    default, because with both ends hot the initial state is symmetric about mid-rod and the
-//    modes odd about it start from round-off only (--case both-hot shows what a finite run then
-//    measures). A row predicted 0 is run once at a tenth of the mirror-particle limit, the
-//    smallest Δt tried: measured 0 when that run grows (then column steps is the step where it
-//    grew; otherwise the steps of the bounded run).
-//    What to read (ratio = predicted/measured; above 1, the prediction is too large):
-//      * ratio slightly above 1: power iteration approaches ρ from below (it gains on the second
-//        largest |λ| by their ratio per step, and near the top of these spectra the gap is
-//        O(1/N²)), so the predicted Δt comes out high. Column converged repeats the prediction
-//        with 50 times the iterations: converged/measured is the agreement of the theory itself.
-//      * the rod's measured limit lies a little ABOVE the true one: at (1 + δ) times the limit the
-//        top mode grows by 1 + 2δ per step, and a run too short to pass 10 counts as bounded;
-//        a longer --t-end shrinks the excess.
-//      * the bar's measured limit lies a little BELOW the true one: a mode's two eigenvalues leave
-//        the unit circle as a square root, |ζ| ≈ 1 + √(8δ), and just below the limit the orbit of
-//        the top mode stretches (amplitude ∝ δ^(−1/2)) and can pass 10|p0| first.
-//      * rows predicted 0 grow at the smallest Δt tried, whatever Δt is.
+//    by bisection to the relative tolerance --tol. The rod runs Fig. 5b (insulated at x = L) by
+//    default: with both ends hot the modes odd about mid-rod start from round-off only. A row
+//    predicted 0 is run once at a tenth of the mirror-particle limit, the smallest Δt tried:
+//    measured 0 when that run grows (column steps: the step where it grew).
+//    What to read (ratio = predicted/measured; column converged repeats the prediction with 50
+//    times the iterations): power iteration approaches ρ from below, so ratio comes out slightly
+//    above 1; the rod's measured limit lies a little above the true one, the bar's a little below
+//    (docs/stability.md, "Measuring the limit", says why).
 //
 // 2. The map (--map): the bar's largest growth rate max Re λ, in units c/L (growth per transit),
 //    against the disorder of the layout (--jitter, --seeds) and h/Δx, for every derivative method
-//    of methods::dx_names() and both ends (paper, ghost), plus the graded layout.
-//    Why: with mirror particles on a uniform layout Eq. 10's rows obey summation by parts and the
-//    wave energy is conserved (bar.hpp): every λ is imaginary, the reference zero. An irregular
-//    layout can break that, and a positive max Re λ is a growth no Δt removes.
-//    Measured: bar::max_growth_rate, power iteration on leapfrog's one-step map for --transits
-//    L/c. Its error falls ~1/transits: what the uniform-layout cspm rows with mirrors show is
-//    that noise, printed as the noise floor. Rows above 10 times the floor are marked; on an
-//    irregular layout the operator is not normal, and the power iterate can swell and shrink by
-//    a bounded factor without any growing mode, which also reads as a rate ~1/transits (larger
-//    than the uniform floor). So each marked row whose amplitude did not already grow by e³ over
-//    the second half of the run is measured again over 4 × --transits: it is confirmed growth
-//    ('+') only when the longer run grew by e³ more than the shorter one; otherwise '?' (not a
-//    growth at this resolution: a longer --transits decides).
+//    of methods::dx_names() and both ends (paper, ghost), plus the graded layout: with mirrors on
+//    a uniform layout every λ is imaginary (summation by parts, bar.hpp), and a positive max Re λ
+//    elsewhere is a growth no Δt removes.
+//    Measured (docs/stability.md, "The stability map"): from every eigenvalue of the 2n × 2n
+//    operator (bar::max_growth_rate_exact, up to n = bar::max_exact_n), or with --rates power by
+//    power iteration on leapfrog's step over --transits L/c (bar::max_growth_rate). What cspm with
+//    mirrors shows on the uniform layout, zero in theory, is the noise floor; a row above 10 times
+//    it is marked '+', growth, or with power iteration '?' when a run 4 × as long did not confirm it.
 //    What to look at: cspm with mirrors, at the floor at jitter 0, and the jitter at which it
-//    leaves it for each h/Δx; fd (three-point differences: h enters only through the
-//    mirror count) against cspm; the paper's ends, positive already at jitter 0 for h/Δx > 1;
-//    the graded layout. The jitter-0 layout is uniform and does not depend on the seed: it is
-//    computed once (seed empty in the CSV). The rows are independent and run on every core; the
-//    numbers do not depend on how many.
+//    leaves it for each h/Δx; fd (three-point differences: h enters only through the mirror
+//    count) against cspm; the paper's ends, positive already at jitter 0 for h/Δx > 1; the graded
+//    layout. The jitter-0 layout does not depend on the seed: it is computed once (seed empty in
+//    the CSV). The rows run on every core; the numbers do not depend on how many.
 //
 // Build and run:   make examples/stability && ./examples/stability
 // Sample runs:     ./examples/stability --scene bar --h-ratios 1.2,1.5 -o -
@@ -65,7 +43,7 @@
 //                  ./examples/stability --h-ratios 1.2,2 --n 21 --tol 1e-3 --transits 10 --t-end 0.01
 //                  ./examples/stability --map                            (out/stability_map.csv)
 //                  ./examples/stability --map --n 201 --h-ratios 1.2,1.5 --jitter 0,0.1,0.2,0.3,0.45
-//                  ./examples/stability --map --n 41 --transits 10 --h-ratios 1.5 --jitter 0,0.3 --seeds 1
+//                  ./examples/stability --map --rates power --n 41 --transits 10 --h-ratios 1.5 --jitter 0,0.3 --seeds 1
 // Writes CSV:      limits (out/stability.csv): scene,integrator,boundary,unit,h_ratio,n,predicted,
 //                  converged,measured,ratio,steps,max_re_per_transit (one row per scene, integrator,
 //                  boundary and h/dx; the limits in the row's unit: c*dt/dx for the bar,
@@ -75,15 +53,12 @@
 //                  method, boundary, h/dx and layout: uniform once, jittered once per seed, graded
 //                  once, those two with seed empty)
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <functional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
@@ -287,10 +262,8 @@ void bisect(const std::function<Run(double)>& run, double g, double smallest, do
 }
 
 const char* name(sph::Integrator i) {
-  return i == sph::Integrator::euler        ? "euler"
-         : i == sph::Integrator::symplectic ? "symplectic"
-         : i == sph::Integrator::heun       ? "heun"
-                                            : "leapfrog";
+  static const char* const names[] = {"euler", "symplectic", "leapfrog", "heun"};  // sph::Integrator's order
+  return names[int(i)];
 }
 const char* name(bar::Boundary b) { return b == bar::Boundary::ghost ? "ghost" : "paper"; }
 
@@ -381,9 +354,7 @@ void bar_rows(const Options& o, std::vector<Row>& rows, ex::Progress& shown) {
         integrators = {sph::Integrator::symplectic, sph::Integrator::leapfrog, sph::Integrator::euler};
       for (sph::Integrator integrator : integrators) {
         cfg.integrator = integrator;
-        Row row{"bar", name(integrator), name(boundary), "c*dt/dx"};
-        row.h_ratio = h_ratio;
-        row.n = cfg.n;
+        Row row{"bar", name(integrator), name(boundary), "c*dt/dx", h_ratio, cfg.n};
         if (integrator != sph::Integrator::euler) {  // forward Euler: no Δt (its region misses iω)
           row.predicted = predicted;
           row.converged = converged;
@@ -424,9 +395,7 @@ void rod_rows(const Options& o, std::vector<Row>& rows, ex::Progress& shown) {
       rod::Config cfg = base;
       cfg.h_ratio = h_ratio;
       cfg.boundary = boundary;
-      Row row{"rod", "euler", boundary == rod::Boundary::ghost ? "ghost" : "paper", "kappa*dt/dx^2"};
-      row.h_ratio = h_ratio;
-      row.n = cfg.n;
+      Row row{"rod", "euler", boundary == rod::Boundary::ghost ? "ghost" : "paper", "kappa*dt/dx^2", h_ratio, cfg.n};
       const rod::System S(cfg);
       const double dt_stable = rod::dt_stable(S);  // 2/ρ(κ D2), what rod::run uses
       row.predicted = dt_stable * unit;
@@ -599,11 +568,12 @@ double growth(const Options& o, const MapRow& r, double transits) {
   cfg.layout = r.layout;
   try {
     return (o.exact() ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg, transits)) * transit;
-  } catch (const std::invalid_argument& e) {  // sbp2 below three neighbours a side: n/a, not a failure
-    if (r.method == "sbp2" && std::string(e.what()).find("three neighbours") != std::string::npos) return double(NAN);
-    throw std::runtime_error(std::string(e.what()) + " [method " + r.method + ", boundary " + name(r.boundary) +
-                             ", " + r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
-  } catch (const std::exception& e) {  // which row: the message keeps its remedy (run() adds the flag)
+  } catch (const std::exception& e) {
+    // sbp2 below three neighbours a side: n/a, not a failure
+    if (r.method == "sbp2" && dynamic_cast<const std::invalid_argument*>(&e) &&
+        std::string(e.what()).find("three neighbours") != std::string::npos)
+      return double(NAN);
+    // which row: the message keeps its remedy (run() adds the flag)
     throw std::runtime_error(std::string(e.what()) + " [method " + r.method + ", boundary " + name(r.boundary) +
                              ", " + r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
   }
@@ -647,21 +617,20 @@ void print_map_legend(const Options& o, double floor, double threshold, bool uni
   for (unsigned s : o.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
   std::fprintf(f, "Stability map of the bar (Eq. 13), n = %ld, kernel %s: max Re lambda in c/L (growth per transit L/c)\n",
                o.n, o.est.K().name);
-  if (o.exact()) {
+  if (o.exact())
     std::fprintf(f, "from every eigenvalue of the 2n x 2n operator (QR algorithm, bar::max_growth_rate_exact); largest over "
                  "seeds %s.\n", seeds.c_str());
-    std::fprintf(f, "noise floor %.2e: the largest |max Re lambda| of cspm with mirror particles on the uniform layout,\n"
-                 "  zero in theory (energy is conserved): round-off.%s\n",
-                 floor, uniform_written ? "" : " (measured for it; not in the CSV: --jitter has no 0)");
+  else
+    std::fprintf(f, "by power iteration on leapfrog's step over %g transits (bar::max_growth_rate); largest over seeds %s.\n",
+                 o.transits, seeds.c_str());
+  std::fprintf(f, "noise floor %.2e: the largest |max Re lambda| of cspm with mirror particles on the uniform layout,\n"
+               "  zero in theory (energy is conserved)%s%s\n", floor, o.exact() ? ": round-off." : "; it falls as the run grows.",
+               uniform_written ? "" : " (measured for it; not in the CSV: --jitter has no 0)");
+  if (o.exact()) {
     std::fprintf(f, "marked above %.2e (%g x floor, and at least %g: round-off times the eigenvalues' condition): '+'\n"
                  "  growth (an eigenvalue with that real part: however slow, the run grows)\n",
                  threshold, marked, resolvable);
   } else {
-    std::fprintf(f, "by power iteration on leapfrog's step over %g transits (bar::max_growth_rate); largest over seeds %s.\n",
-                 o.transits, seeds.c_str());
-    std::fprintf(f, "noise floor %.2e: the largest |max Re lambda| of cspm with mirror particles on the uniform layout,\n"
-                 "  zero in theory (energy is conserved); it falls as the run grows.%s\n",
-                 floor, uniform_written ? "" : " (measured for it; not in the CSV: --jitter has no 0)");
     std::fprintf(f, "marked above %g x floor = %.2e: '+' growth (amplitude up by e^%g over the run's second half, or by\n"
                  "  e^%g more in a run %g x as long), '?' not confirmed (a transient of the irregular layout: it falls\n"
                  "  ~1/transits; a longer --transits decides). Not resolved: rates below about (3 + ln 2n)/transits =\n"
@@ -674,15 +643,14 @@ void print_map_legend(const Options& o, double floor, double threshold, bool uni
 // graded layout, with its mark, and the count of each mark.
 void print_map_table(const Options& o, const std::vector<MapRow>& rows, double threshold, std::FILE* f) {
   std::string head = "  method boundary  h/dx";
-  std::vector<double> columns;  // the jitters in the order given, 0 first if given
-  for (double j : o.jitters)
-    if (std::find(columns.begin(), columns.end(), j) == columns.end()) columns.push_back(j);
+  std::vector<double> columns;  // the jitters in the order given, each once
   char cell[64];
-  for (double j : columns) {
-    const std::string label = j == 0 ? "uniform" : "j=" + ex::fmt(j, 6);
-    std::snprintf(cell, sizeof cell, " %9s ", label.c_str());
-    head += cell;
-  }
+  for (double j : o.jitters)
+    if (std::find(columns.begin(), columns.end(), j) == columns.end()) {
+      columns.push_back(j);
+      std::snprintf(cell, sizeof cell, " %9s ", (j == 0 ? "uniform" : "j=" + ex::fmt(j, 6)).c_str());
+      head += cell;
+    }
   head += "    graded";
   std::fprintf(f, "%s\n", head.c_str());
   std::size_t counts[4] = {0, 0, 0, 0};  // written rows: within the floor, '+', '?', n/a
