@@ -10,42 +10,37 @@
 //                                     largest error jumps: finding 8), MSPH, Eq. 10 with virtual points;
 //   Fig. 3, u = (x − 0.5)⁴ on [0, 1]: Eq. 11 (sph), Eq. 12 with |∂w/∂x| (cspm, the paper's) and
 //                                     with w (cspm_kernel), MSPH, Eq. 12 with virtual points.
-// Two regions are reported apart: "ends" (the two end particles) and "interior" (particles
-// k … N − 1 − k, k = ⌈κh/Δx⌉ for a kernel of support κ: on a uniform layout those whose support
-// does not reach an end; chosen by index, so that both ends lose the same count whatever the
-// rounding of x_k against κh does), the largest error of each; "interior_rms" is the root mean
-// square over the same particles (and seeds), and "interior_p99" the error 99 % of them stay
-// within: on a jittered layout the largest error is one particle's, and its order jumps from
-// level to level with the draw (docs/findings.md, finding 8); the mean square and the 99th
-// percentile are what a refinement shows when that noise is averaged out. Taylor's
-// argument predicts the orders: 2 in the interior for all on a uniform layout (the symmetric
-// sums cancel the odd terms); at the ends, Eq. 10 keeps ½u_xx Σ r²W / Σ r W = O(h) (order 1;
-// for 100 sin x, u_xx = 0 at both ends and that term vanishes), Eq. 12 is 0 or O(1) (order 0),
-// SPH's truncated kernel loses a fixed fraction (order 0), MSPH keeps O(h) for u_xx and O(h²)
-// for u_x; sbp is exact for linears at every particle, ends included, and centred inside.
-// The virtual points are as many as cover the support beyond each end.
+// Two regions are reported apart, the largest error of each: "ends" (the two end particles) and
+// "interior" (particles k … N − 1 − k, k = ⌈κh/Δx⌉ for a kernel of support κ: on a uniform layout
+// those whose support does not reach an end; by index, so that both ends lose the same count);
+// "interior_rms" and "interior_p99" are the root mean square and the 99th percentile over the
+// same particles (and seeds): on a jittered layout the largest error is one particle's and its
+// order jumps with the draw, and these show the order under that noise (docs/findings.md,
+// finding 8). Taylor's argument predicts the orders: 2 in the interior for all on a uniform
+// layout (the symmetric sums cancel the odd terms); at the ends, Eq. 10 keeps ½u_xx Σ r²W / Σ r W
+// = O(h) (order 1; for 100 sin x, u_xx = 0 at both ends and that term vanishes), Eq. 12 is 0 or
+// O(1) (order 0), SPH's truncated kernel loses a fixed fraction (order 0), MSPH keeps O(h) for
+// u_xx and O(h²) for u_x; sbp is exact for linears at every particle, ends included, and centred
+// inside.
 //
 // The scenes of Figs. 4–5, with their default parameters and N − 1 doubling:
 //   Fig. 4 (bar, from N = 51): Eq. 10 with mirror ends (cspm_ghost), the two
 //     summation-by-parts operators, which close their own ends (sbp, and sbp2 at h = 2.5 Δx,
 //     fig4_stress_wave --method sbp|sbp2), and the Riemann flux (riemann: the mc limiter;
 //     riemann_superbee; riemann_first, no reconstruction: --method riemann --limiter ...), for
-//     the paper's square pulse (fig4) and the smooth one (fig4s, --pulse smooth: there the
-//     orders show). On the square pulse theory gives order ½ in L1 for a scheme that does not
-//     dissipate or is first order, about ⅔ with a limiter, up to 1 with a compressive one
-//     (superbee), which in turn loses order on the smooth pulse: judge a method on both.
-//     "probe", the relative L1 error of σ at mid-bar over the whole history (the figure's
-//     measure), and at the last time the relative L1 error of σ over the particles within the
-//     support of an end ("near_ends") and over the rest ("interior"). The square pulse is
-//     discontinuous, so no method reaches order 2 on it, nor order 1; on the smooth one sbp2
-//     converges at about order 2 even on a jittered layout.
+//     the paper's square pulse (fig4) and the smooth one (fig4s, --pulse smooth): "probe", the
+//     relative L1 error of σ at mid-bar over the whole history (the figure's measure), and at the
+//     last time the relative L1 error of σ over the particles within the support of an end
+//     ("near_ends") and over the rest ("interior"). On the square pulse no method reaches order 1
+//     (½ without dissipation, about ⅔ with a limiter, up to 1 with superbee, which loses order on
+//     the smooth pulse: docs/findings.md, finding 9); on the smooth one sbp2 converges at about
+//     order 2 even on a jittered layout.
 //   Fig. 5 (rod, from N = 11, both cases, ghost and paper ends, and sbp and sbp2 applied twice,
 //     fig5_heat --method sbp|sbp2): the largest |T − T_exact| at t = 2 ms near the ends (within the
 //     support) and in the interior, marched with heun (--rod-integrator: forward Euler's O(Δt)
-//     error, Δt ∝ Δx², is itself about 1e-5 at n = 161, as large as sbp2's error in space, and it
-//     varies with the layout's stable step). Expect 2, except the paper's one-sided insulated end: order
-//     1 (Eq. 10's O(h) slope error, times Eq. 12's O(1/h), is an O(1) error in T_xx next to an
-//     end where nothing pins T).
+//     error, Δt ∝ Δx², is about 1e-5 at n = 161, as large as sbp2's error in space). Expect 2,
+//     except the paper's one-sided insulated end: order 1 (Eq. 10's O(h) slope error, times
+//     Eq. 12's O(1/h), is an O(1) error in T_xx next to an end where nothing pins T; finding 5).
 // --kernel and the layout flags (--graded, --jitter/--seed) apply to every study: each level
 // places its N particles with that layout (a jittered layout is drawn anew at each N from the
 // same seed). On a jittered layout the odd terms no longer cancel inside either: expect order 1
@@ -343,8 +338,9 @@ void add_scene_studies(std::vector<Study>& studies, const Setup& setup, long sl)
     cfg.n = n;
     return 2 * double(n) * (double(bar::steps_to(cfg)) + 1000);
   };
-  const auto rod_study = [&](const char* figure, const char* name, Case ends, Boundary boundary, const char* method) {
-    studies.push_back({figure, name, 11, sl, std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
+  const auto rod_study = [&](const char* name, Case ends, Boundary boundary, const char* method) {
+    studies.push_back({ends == Case::both_hot ? "fig5a" : "fig5b", name, 11, sl,
+                       std::string(method) == "sbp2" ? methods::sbp2_h_ratio(setup.kernel) : 0,
                        [ends, boundary, setup, method](std::size_t n) { return rod_errors(n, ends, boundary, setup, method); },
                        rod_cost(ends, boundary)});
   };
@@ -358,16 +354,13 @@ void add_scene_studies(std::vector<Study>& studies, const Setup& setup, long sl)
                          [bar_cost, method](std::size_t n) {  // riemann: about three cspm steps a step
                            return (std::string(method).rfind("riemann", 0) == 0 ? 3 : 1) * bar_cost(n);
                          }});
-  rod_study("fig5a", "cspm_ghost", Case::both_hot, Boundary::ghost, "cspm");
-  rod_study("fig5a", "cspm_paper", Case::both_hot, Boundary::paper, "cspm");
-  rod_study("fig5a", "sbp", Case::both_hot, Boundary::ghost, "sbp");    // sbp twice, its own ends
-  rod_study("fig5a", "sbp2", Case::both_hot, Boundary::ghost, "sbp2");  // sbp2 twice, damped
-  rod_study("fig5a", "fd", Case::both_hot, Boundary::ghost, "fd");      // the mesh method, for reference
-  rod_study("fig5b", "cspm_ghost", Case::insulated, Boundary::ghost, "cspm");
-  rod_study("fig5b", "cspm_paper", Case::insulated, Boundary::paper, "cspm");
-  rod_study("fig5b", "sbp", Case::insulated, Boundary::ghost, "sbp");
-  rod_study("fig5b", "sbp2", Case::insulated, Boundary::ghost, "sbp2");
-  rod_study("fig5b", "fd", Case::insulated, Boundary::ghost, "fd");
+  for (Case ends : {Case::both_hot, Case::insulated}) {  // fig5a, then fig5b
+    rod_study("cspm_ghost", ends, Boundary::ghost, "cspm");
+    rod_study("cspm_paper", ends, Boundary::paper, "cspm");
+    rod_study("sbp", ends, Boundary::ghost, "sbp");    // sbp twice, its own ends
+    rod_study("sbp2", ends, Boundary::ghost, "sbp2");  // sbp2 twice, damped
+    rod_study("fd", ends, Boundary::ghost, "fd");      // the mesh method, for reference
+  }
 }
 
 // Every study that --figures names. Figs. 2–3: an operator of band width W built and applied

@@ -1,27 +1,15 @@
 // kernels — the measured kernel table: every kernel of sph::kernels() (a kernel added by
-// docs/recipes.md "Add a kernel" appears here without a change) put through the same tests,
-// one row each:
+// docs/recipes.md "Add a kernel" appears here without a change) put through the same tests, one
+// row each; docs/kernels.md says what each column measures and what the table says:
 //   its support κ (in h) and the neighbours of an interior particle of a uniform layout at the
 //   two smoothing lengths used below (h/Δx = --h-ratio for Figs. 2–3, --bar-h-ratio for the bar);
-//   Fig. 2: u = 100 sin x on [0, π], N = 21: the largest |error| of u_x by SPH (Eq. 6) and CSPM
-//   (Eq. 10) at the two end particles and at all the others ("inside");
-//   Fig. 3: u = (x − 0.5)⁴ on [0, 1], N = 21: the same for u_xx by SPH (Eq. 11) and CSPM (Eq. 12,
-//   the paper's weight |∂w/∂x|);
-//   Fig. 4's bar (examples/scenes/bar.hpp: cspm, mirror ends, leapfrog, n = --n, h = --bar-h-ratio):
-//   the stable c·Δt/Δx (bar::stable_cfl, power iteration) and the relative L1 error of the stress
-//   history at mid-bar over the paper's 150 µs at c·Δt/Δx = 0.3 (bar::run);
-//   the cost of a step: a fixed number of the bar's leapfrog steps (bar::System + sph::march) on a
-//   jittered layout (jitter 0.25, seed 1), so that every row is stored and its full width is paid
-//   (fast.hpp keeps the shared stencil of a uniform layout once), from a zero state (the work of
-//   a step does not depend on the values; zeros keep growth and subnormals out), the median of 5
-//   timings, in ns per particle-step and relative to the cubic spline.
-//
-// What to look at: whether a wider support buys accuracy (the Fig. 2 and Fig. 3 columns) and what
-// it costs (the neighbours, the cost column, and the bar's stable step: a wider kernel smooths the
-// derivative, which lowers its largest frequency). The Fig. 3 CSPM end column is the paper's
-// artifact (Eq. 12 with |∂w/∂x| is exactly 0 at a one-sided end, whatever the kernel): no kernel
-// removes it. The timing varies from run to run and machine to machine: it is in the CSV always
-// and in the printed table only with --timing (docs/kernels.md shows the table without it).
+//   Figs. 2 and 3 on N = 21 (u_x of 100 sin x by Eq. 6 and Eq. 10, u_xx of (x − 0.5)⁴ by Eq. 11
+//   and Eq. 12 with |∂w/∂x|): the largest |error| at the two end particles and at all the others;
+//   Fig. 4's bar (cspm, mirror ends, leapfrog, n = --n, h = --bar-h-ratio): bar::stable_cfl and
+//   the relative L1 error at mid-bar over the paper's 150 µs at c·Δt/Δx = 0.3 (bar::run);
+//   the cost of a step: the bar's leapfrog steps on a jittered layout (every row stored at its
+//   full width), in ns per particle-step and relative to the cubic spline. It varies from run to
+//   run and machine to machine: it is in the CSV always, in the printed table only with --timing.
 //
 // Build and run:   make && ./examples/kernels
 // Sample runs:     ./examples/kernels --timing
