@@ -12,12 +12,10 @@
 // last output time the exact solution is zero: what is left is the wake and what the outflow
 // end reflected. --boundary mirror (ghosts that continue u linearly) leaves more behind there
 // once the wake itself is small (--n 401).
-// Time update: classical Runge–Kutta (rk4) by default, stable up to the printed limit
-// a*dt/dx <= 2*sqrt(2)/(rho(a*D) dx/a). Try --integrator leapfrog --t-end 5: Richardson's scheme
-// is stable on the imaginary axis only, the damped outflow modes grow its parasitic mode, and
-// the run stops with exit status 3; so does --integrator euler (at any practical dt: the
-// outflow's damping barely reaches the interior modes) and a --cfl above the limit (both warned
-// about before the run).
+// Time update (examples/scenes/advection.hpp says why): classical Runge–Kutta (rk4) by default,
+// stable up to a·Δt/Δx = 2√2/(ρ(a·D) Δx/a); with --integrator leapfrog --t-end 5 the damped
+// outflow modes grow Richardson's parasitic mode and the run stops with exit status 3, and so
+// does --integrator euler or a --cfl above the limit (both warned about before the run).
 //
 // Build and run:   make && ./examples/advection
 // Sample runs:     ./examples/advection --n 201 --method fd -o out/advection_fd.csv

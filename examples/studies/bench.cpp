@@ -9,19 +9,14 @@
 //   1. The march, in ns per particle-step, at each --sizes n over --work / n steps, at least
 //      --min-steps (the same steps for every variant; at the largest n the minimum gives more
 //      particle-steps than --work, so that what a run pays once does not swamp the few steps).
-//      What a run of bar::run pays once is the first touch of its state and scratch (about
-//      20 ns a particle here: the kernel zeroes each fresh page) and its first and last energy;
-//      1000 steps at 10⁶ particles (--work 1e9) make that a few per cent, a steady state, where
-//      200 (2e8) left cspm-run 0.1–0.15 ns a particle-step above its rate. At 10⁷ a run pays
-//      about 50 ns a particle once (240 MB of fresh pages): the minimum, 500 steps, leaves
-//      cspm-run about 0.15 ns (20 %) above the march, where 200 left 0.3 ns (cspm-run 1.45
-//      times fused while the march alone was 0.99 times):
-//        fused      — the baseline: a hand-written leapfrog in its staggered form (one kick and one
-//                     drift a step, the two half kicks between drifts done as one), σ and v in
-//                     arrays with two ghost cells at each end where the mirror values are written
-//                     (σ odd about p(t) and v even at x = 0, v odd about 0 and σ even at x = L),
-//                     the 5-tap stencil of Eq. 10 on the uniform layout (antisymmetric: two
-//                     multiplies), one pass over the particles per half-step, no temporaries;
+//      What bar::run pays once is the first touch of its state and scratch (the kernel zeroes
+//      each fresh page: about 20 ns a particle at 10⁶, 50 at 10⁷) and its first and last energy:
+//      a few per cent of 1000 steps at 10⁶ (--work 1e9) and about 0.15 ns a particle-step over
+//      500 at 10⁷ (the minimum), where 200 steps left 0.1–0.3 ns above the steady rate:
+//        fused      — the baseline (struct Fused): a hand-written leapfrog in its staggered form
+//                     (one kick and one drift a step), σ and v in arrays with two ghost cells at
+//                     each end for the mirror values, the 5-tap stencil of Eq. 10 on the uniform
+//                     layout, one pass over the particles per half-step, no temporaries;
 //        cspm-run   — what the program runs: bar::run on a bar::System built beforehand (modal
 //                     reference off), i.e. sph::march through the System's fields() plus bar::run's
 //                     bookkeeping at every level (growth test, probe, exact solution);
@@ -43,21 +38,15 @@
 //      N). A child that takes longer than --long seconds is timed once.
 //
 // What to look at: the ratios cspm-run / fused, fd-run / fused and sbp-run / fused at every n
-// (how far the program's march is from the hand-written loop, both compiled together with the
-// same flags: the fused loop at 10⁴, in cache, is the machine's compute bound for this stencil);
-// cspm-run / triad at 10⁶ and 10⁷ (how far it is from the bandwidth bound once the state leaves
-// the caches); run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
-// 10⁷ (at 10⁷ the arrays no longer fit in any cache); and for the whole program, whether its time
-// per particle-step at 10⁶ stays near that at 10⁴ (work done once per run, such as a power
-// iteration or building operators, shows up as a ratio that grows when the steps shrink), and its
-// bytes per particle. Every program links examples/support/huge_pages.cpp (large blocks on huge
-// pages): without it, the first touch of the ~70 MB a 10⁶-particle build writes can cost more
-// than the build's arithmetic on a virtual machine (4 kB page faults), and that shows up here as
-// a whole-program ratio that grows with n.
-//
-// The work is estimated before any timing (examples/support/estimate.hpp: refused when it cannot
-// fit in memory, announced above ~10 s); --progress counts the timings off as they finish. The tables
-// go to standard output, or to standard error with -o - (standard output is then the CSV alone).
+// (how far the program's march is from the hand-written loop, both compiled with the same
+// flags: the fused loop at 10⁴, in cache, is the machine's compute bound for this stencil);
+// cspm-run / triad at 10⁶ and 10⁷ (how far from the bandwidth bound once the state leaves the
+// caches); run / march (the bookkeeping); whether ns per particle-step stays flat from 10³ to
+// 10⁷; and for the whole program, whether its time per particle-step at 10⁶ stays near that at
+// 10⁴ (work done once per run, a power iteration or a build, grows the ratio as the steps
+// shrink), and its bytes per particle. Every program links examples/support/huge_pages.cpp:
+// without it, the page faults of the ~70 MB a 10⁶-particle build first touches can cost more
+// than its arithmetic on a virtual machine, a whole-program ratio that grows with n.
 //
 // Build and run:   make && ./examples/bench           (make bench runs it and pastes the tables
 //                                                      into docs/speed.md; it prints its duration)
@@ -79,7 +68,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <string>
