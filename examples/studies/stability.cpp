@@ -429,9 +429,10 @@ void print_limits(const Options& o, const std::vector<Row>& rows, std::FILE* f) 
   std::fprintf(f, "(bisection to %g): bar in c*dt/dx, bounded for %g transits L/c; rod (%s) in kappa*dt/dx^2, to t = %g s\n",
                o.tol, o.transits, o.ends.c_str(), o.t_end);
   std::fprintf(f, "  %-5s %-10s %-5s %5s %6s %10s %10s %10s %9s %7s %10s\n", "scene", "integrator", "ends", "h/dx",
-               "n", "predicted", "converged", "measured", "ratio", "steps", "ReL*L/c");
-  std::fprintf(f, "  (ratio = predicted/measured; ReL*L/c = max Re lambda per transit, from every eigenvalue up to n = %zu,\n"
-               "  by power iteration above; bar: above %g no dt is stable)\n",
+               "n", "predicted", "converged", "measured", "ratio", "steps", "growth");
+  std::fprintf(f, "  (ratio: predicted / measured; steps: the last bounded run's; growth: the fastest mode's growth per\n"
+               "  transit L/c, max Re lambda * L/c, from every eigenvalue up to n = %zu, by power iteration above:\n"
+               "  0 when every eigenvalue is imaginary; above %g no dt keeps the bar bounded, and predicted is 0)\n",
                bar::max_exact_n, unstable);
   for (const Row& r : rows) {
     char ratio[32] = "-", re[32] = "";
