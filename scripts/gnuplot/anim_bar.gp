@@ -3,8 +3,9 @@
 # at the free end x = 0 with the opposite sign (compression comes back as tension), one frame
 # per snapshot of examples/fig4_stress_wave --field (CSV t_us,x,sigma_GPa,v,sigma_exact_GPa,
 # v_exact: the whole bar, one contiguous block of n rows per snapshot, times increasing).
-# Top: sigma(x), CSPM (red) and the exact solution by the method of images (black); bottom:
-# the particle velocity v(x), which doubles at the free end when sigma cancels there.
+# Top: sigma(x), the method's (blue; CSPM by default) and the exact solution by the method of
+# images (black); bottom: the particle velocity v(x), which doubles at the free end when sigma
+# cancels there. One legend below; the run's parameters in the title's second line.
 # CSPM's ringing behind each front is dispersion of the discontinuous pulse.
 # Out: an animated GIF (gnuplot's gif terminal).
 set datafile separator ","
@@ -22,24 +23,39 @@ vmax = real(system("awk -F, 'function a(x) {return x < 0 ? -x : x} NR > 1 {if (a
 smax = smax > 0 ? 1.1 * smax : 1; vmax = vmax > 0 ? 1.1 * vmax : 1
 # About 8 s per loop whatever the number of frames (the delay is in 1/100 s, 6 to 60).
 delay = int(800 / nt); delay = delay < 6 ? 6 : (delay > 60 ? 60 : delay)
-set terminal gif animate delay delay loop 0 size 1000,640 noenhanced font "DejaVuSans,11"
+width = 1000; height = 640; fontsize = 11
+load "scripts/gnuplot/common.gnuplot"
+set terminal gif animate delay delay loop 0 size width, height enhanced font "DejaVuSans,11"
 set output out
-set grid
-set xrange [0 : L]
-set rmargin 4
-set key top right horizontal samplen 2 font ",10" opaque
+set datafile separator ","
+set key noautotitle
+# the method, from the parameters' first words (the CSV does not name it)
+mname = params ne "" && strstrt(params, ",") > 0 ? params[1:strstrt(params, ",") - 1] : "computed"
+mname = strstrt(mname, "particles") > 0 ? "computed" : mname eq "the Riemann flux" ? "Riemann flux" : mname
+dummy = key_add("l", "#000000", 0, 0, 3, 1, "exact (method of images)")
+dummy = key_add("l", "#1f77b4", 0, 0, 1.5, 1, mname)
+call "scripts/gnuplot/legend.gnuplot" "rows"
+grid_nr = 2; grid_nc = 1
+grid_l = 9 * char_w; grid_r = 1 - 3 * char_w; grid_t = 1 - 4.6 * line_h; grid_b = legend_h + 2.8 * line_h
+grid_gy = 2.6 * line_h
 do for [k = 1:nt] {
-  set multiplot layout 2, 1 title sprintf("Fig. 4: 1 GPa compressive pulse in a steel bar, free at x = 0, fixed at x = L;   t = %.2f us   (frame %d of %d)", real(word(ts, k)), k, nt)
-  set title "stress (negative: compression)"
-  set ylabel "sigma [GPa]"; set yrange [-smax : smax]
+  set multiplot title heading(sprintf("Fig. 4 in motion: the pulse along the bar, free at x = 0, fixed at x = L;  t = %.2f µs  (frame %d of %d)", \
+      real(word(ts, k)), k, nt), params) font ",12"
+  set border; set xtics; set ytics; set grid; unset label; unset arrow  # (the legend of the last frame unset them)
+  set xrange [0 : L]
+  eval panel(1, 1)
+  set title "the stress σ (negative: compression)" offset 0, -0.5
+  set ylabel "σ [GPa]"; set yrange [-smax : smax]
   set format x ""; unset xlabel
-  plot $D index (k - 1) u 2:5 w l lw 3 lc "black" t "exact (images)", \
-       $D index (k - 1) u 2:3 w l lw 1.5 lc rgb "#d62728" t "CSPM"
-  set title "particle velocity"
+  plot $D index (k - 1) u 2:5 w l lw 3 lc "black", \
+       $D index (k - 1) u 2:3 w l lw 1.5 lc rgb "#1f77b4"
+  eval panel(2, 1)
+  set title "the particle velocity v" offset 0, -0.5
   set ylabel "v [m/s]"; set yrange [-vmax : vmax]
-  set format x "%g"; set xlabel "x [m]"
-  plot $D index (k - 1) u 2:6 w l lw 3 lc "black" t "exact (images)", \
-       $D index (k - 1) u 2:4 w l lw 1.5 lc rgb "#1f77b4" t "CSPM"
+  set format x "%g"; set xlabel "x [m]" offset 0, 0.4
+  plot $D index (k - 1) u 2:6 w l lw 3 lc "black", \
+       $D index (k - 1) u 2:4 w l lw 1.5 lc rgb "#1f77b4"
+  call "scripts/gnuplot/legend.gnuplot" 0 legend_h
   unset multiplot
 }
 unset output
