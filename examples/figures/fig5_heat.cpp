@@ -21,9 +21,9 @@
 // slope error times O(1/h): docs/findings.md, finding 6); --method fd converges at order 2,
 // --method sbp (the summation-by-parts first derivative twice, energy-decreasing by
 // construction) at about order 1, --method sbp2 (the one exact for quadratics, twice, with a
-// damping of the odd-even modes; alone it takes its own h, 2.5 dx, and heun) at order 3 without a mesh, 6–7
-// times below fd at n = 161, once --integrator heun removes forward Euler's own O(dt) error,
-// which is about 1e-5 at n = 161 for every method (docs/findings-record.md, finding 8).
+// damping of the odd-even modes; alone it takes its own h, 2.5 dx, and heun, which removes
+// forward Euler's own O(dt) error, about 1e-5 at n = 161 for every method) at order 2 to 3
+// without a mesh, 4 to 7 times below fd at n = 161 (docs/findings-record.md, finding 8).
 //
 // Build and run:   make && ./examples/fig5_heat
 // Sample runs:     ./examples/fig5_heat --case insulated --boundary paper -o out/fig5_paper.csv
