@@ -263,7 +263,10 @@ void summary(std::FILE* r, const bar::Result& R, const Options& o) {
                  cfg.layout.describe().c_str(), std::min<std::size_t>(cfg.n, bar::max_exact_n), cfg.h_ratio,
                  cfg.layout.jitter, cfg.layout.seed, cfg.layout.graded ? "graded" : ("j=" + ex::fmt(cfg.layout.jitter, 6)).c_str());
   if (R.ledger) energy_summary(r, R, o);
-  else std::fprintf(r, "  energy ledger: leapfrog and riemann only (%s keeps no modified energy)\n", o.integrator.c_str());
+  else if (o.cfg.integrator == sph::Integrator::symplectic)
+    std::fprintf(r, "  energy ledger: leapfrog's and riemann's; symplectic Euler's own modified energy only guards the run\n");
+  else
+    std::fprintf(r, "  energy ledger: leapfrog's and riemann's; forward Euler keeps no energy on a wave (it grows)\n");
 }
 
 }  // namespace

@@ -188,9 +188,11 @@ struct Recorder {
     R.x = S.upwind ? riemann_centres(S) : S.x;  // riemann's values are its cells' averages
     R.dt = S.dt;
     R.ledger = ledger.on();
-    // The probe: linear interpolation between the values i and i + 1 around it.
-    i = std::min(std::size_t(std::upper_bound(R.x.begin(), R.x.end(), cfg.probe) - R.x.begin()), N - 1) - 1;
-    theta = (cfg.probe - R.x[i]) / (R.x[i + 1] - R.x[i]);
+    // The probe: linear interpolation between the values i and i + 1 around it; before the first
+    // value (riemann's first cell centre lies past x = 0) the first, after the last the last.
+    const std::size_t above = std::size_t(std::upper_bound(R.x.begin(), R.x.end(), cfg.probe) - R.x.begin());
+    i = std::min(std::max<std::size_t>(above, 1), N - 1) - 1;
+    theta = std::min(std::max((cfg.probe - R.x[i]) / (R.x[i + 1] - R.x[i]), 0.0), 1.0);
     for (double ts : cfg.snapshots) snap_steps.push_back(std::min(steps, std::size_t(std::llround(std::max(0.0, ts) / S.dt))));
   }
 
@@ -202,8 +204,9 @@ struct Recorder {
     return false;
   }
   // Growth: |σ| above the limit or not finite; for forward Euler also its energy.
-  bool grown(double largest, double t, const Vec& v, const Vec& sigma) {
+  bool grown(std::size_t n, double largest, double t, const Vec& v, const Vec& sigma) {
     if (!(largest <= limit)) return true;  // nan: grown
+    if (cfg.integrator == sph::Integrator::symplectic && !S.upwind && n % 32 == 0) return symplectic_grew(n, t, v, sigma);
     // Forward Euler multiplies each mode's energy by 1 + (ωΔt)² a step: at a small Δt it can stay
     // under the amplitude test for the whole run. The energy ½ Σ H (ρv² + σ²/E) (H: the cells) is
     // constant once the pulse is over, so growth past 1.5 times its value then stops the run too.
@@ -213,6 +216,25 @@ struct Recorder {
       energy += (S.x[std::min(I + 1, N - 1)] - S.x[I == 0 ? 0 : I - 1]) * (cfg.rho * v[I] * v[I] + sigma[I] * sigma[I] / cfg.E);
     if (energy_after_pulse == 0) energy_after_pulse = energy;
     return energy > 1.5 * energy_after_pulse;
+  }
+  // Symplectic Euler (the kick, then the drift with the new v) keeps exactly, on a scheme skew in
+  // H, Q = Σ H (ρv²/2 + σ²/2E) + (Δt/2) Σ ρ H v (D_σ σ/ρ), positive while Δt·ω_max < 2: a run
+  // whose Q passes twice its start plus the bar's exact work has grown (the paper's ends: 43 µs,
+  // where |σ| was still below the amplitude test).
+  double q_start = NAN;
+  bool symplectic_grew(std::size_t n, double t, const Vec& v, const Vec& sigma) {
+    thread_local Vec rate;
+    rate.assign(N, 0);
+    S.A_v.apply_add(sigma, rate, 1, p(cfg, t), 0);
+    double q = 0;
+    for (std::size_t I = 0; I < N; ++I)
+      q += S.norm[I] * (cfg.rho * v[I] * v[I] / 2 + sigma[I] * sigma[I] / (2 * cfg.E) + S.dt / 2 * cfg.rho * v[I] * rate[I]);
+    if (n == 0) q_start = q;
+    if (!(q <= 2 * (std::abs(q_start) + exact_work(cfg, t)))) {
+      R.energy_grew = true;
+      return true;
+    }
+    return false;
   }
   // between: a level between the steps of one riemann sweep, whose σ at the probe's two particles
   // comes from the sweep (v, sigma are then the state at the sweep's end, and no branch that
@@ -227,7 +249,7 @@ struct Recorder {
     // max |σ|: the drift that made this level found it while writing σ (no pass of its own), bar σ_1 = p(t)
     double largest = between ? S.sigma_max : std::max(S.sigma_max, std::abs(sigma[0]));
     if (!between && (n == 0 || S.sigma_max != S.sigma_max)) largest = fast::max_abs(sigma);
-    if (grown(largest, t, v, sigma)) return stop(n, t, false);
+    if (grown(n, largest, t, v, sigma)) return stop(n, t, R.energy_grew);
     if (R.ledger && !ledger.book(R, n, t, v, sigma)) return stop(n, t, true);
     R.max_bar = std::max(R.max_bar, largest);
     const double s = (1 - theta) * s_i + theta * s_i1, s_exact = sigma_images(cfg, cfg.probe, t);
