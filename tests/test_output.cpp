@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/files.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
 #include "examples/support/band_width.hpp"
@@ -33,51 +34,7 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct TempDir {
-  std::string path;
-  TempDir() {
-    char tmpl[] = "/tmp/test_output.XXXXXX";
-    const char* p = ::mkdtemp(tmpl);
-    REQUIRE(p != nullptr);
-    path = p;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return path + "/" + name; }
-};
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-void put(const std::string& p, const std::string& s) { std::ofstream(p) << s; }
-int temporaries(const std::string& dir) {  // files named *.tmp.* anywhere below dir
-  int n = 0;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) ++n;
-  return n;
-}
-struct stat info(const std::string& p, bool follow = true) {
-  struct stat st{};
-  REQUIRE((follow ? ::stat(p.c_str(), &st) : ::lstat(p.c_str(), &st)) == 0);
-  return st;
-}
-bool exists(const std::string& p) {
-  struct stat st;
-  return ::lstat(p.c_str(), &st) == 0;
-}
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using namespace files;
 // What f writes on standard error (fd 2 sent to a file meanwhile): an announcement a test checks
 // rather than shows on a passing run.
 std::string stderr_of(const std::function<void()>& f) {
@@ -269,6 +226,7 @@ TEST_CASE("Output refuses the same file twice, however spelled") {
     CHECK(contains(error_of([&] { ex::Output second(d / "soft.csv"); }), "are the same file"));
   }
   {
+    Redirect err(2, d / "stderr.txt");  // standard error apart from standard output, whatever the runner's
     ex::Output out("-", "-o");
     CHECK(error_of([&] { ex::Output second("-", "--field"); }) == "--field - and -o - both write standard output");
   }

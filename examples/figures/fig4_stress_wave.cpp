@@ -182,7 +182,9 @@ void stop_if_grown(const bar::Result& R, const bar::Config& cfg) {
   if (!R.blew_up) return;
   std::fprintf(stderr, "fig4_stress_wave: the solution grew without bound at step %zu (t = %.4g us): %s.\nLikely cause: %s\n",
                R.blowup_step, R.blowup_time * 1e6,
-               R.energy_grew ? "the energy passed twice the work done on the bar (the energy ledger)"
+               R.energy_grew ? (cfg.integrator == sph::Integrator::symplectic
+                                    ? "its modified energy passed four times its start plus the work done on the bar"
+                                    : "the energy passed twice the work done on the bar (the energy ledger)")
                              : ("|sigma| above " + ex::fmt(cfg.blowup * std::abs(cfg.p0) * 1e-9, 6) +
                                 " GPa, not finite, or (forward Euler) the energy 1.5 times its value after the pulse").c_str(),
                bar::blowup_cause(cfg).c_str());

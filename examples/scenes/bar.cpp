@@ -218,9 +218,11 @@ struct Recorder {
     return energy > 1.5 * energy_after_pulse;
   }
   // Symplectic Euler (the kick, then the drift with the new v) keeps exactly, on a scheme skew in
-  // H, Q = Σ H (ρv²/2 + σ²/2E) + (Δt/2) Σ ρ H v (D_σ σ/ρ), positive while Δt·ω_max < 2: a run
-  // whose Q passes twice its start plus the bar's exact work has grown (the paper's ends: 43 µs,
-  // where |σ| was still below the amplitude test).
+  // H, Q = Σ H (ρv²/2 + σ²/2E) + (Δt/2) Σ ρ H v (D_σ σ/ρ), positive while Δt·ω_max < 2, up to the
+  // work its ends do, which the bar's exact work bounds loosely (the scheme's own ends take in up
+  // to 2.8 times as much at n = 3, about as much at n = 501): a run whose Q passes four times its
+  // start plus the exact work has grown (the paper's ends, where |σ| was still below the
+  // amplitude test).
   double q_start = NAN;
   bool symplectic_grew(std::size_t n, double t, const Vec& v, const Vec& sigma) {
     thread_local Vec rate;
@@ -230,7 +232,7 @@ struct Recorder {
     for (std::size_t I = 0; I < N; ++I)
       q += S.norm[I] * (cfg.rho * v[I] * v[I] / 2 + sigma[I] * sigma[I] / (2 * cfg.E) + S.dt / 2 * cfg.rho * v[I] * rate[I]);
     if (n == 0) q_start = q;
-    if (!(q <= 2 * (std::abs(q_start) + exact_work(cfg, t)))) {
+    if (!(q <= 4 * (std::abs(q_start) + exact_work(cfg, t)))) {
       R.energy_grew = true;
       return true;
     }

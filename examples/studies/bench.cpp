@@ -31,7 +31,7 @@
 //      fused and cspm-march must end on the same σ to round-off; the output says how close.
 //      Building bar::System is timed apart (the build column).
 //   2. The whole program a user runs: examples/fig4_stress_wave --n N (otherwise its defaults)
-//      end to end as a child process, its CSV read through a pipe (-o -), at each --whole-sizes N
+//      end to end as a child process, its CSV formatted and written to -o /dev/null, at each --whole-sizes N
 //      over --work / N steps (at least --min-steps; equal particle-steps at every N otherwise):
 //      its wall time per particle-step, its ratio to cspm-run at the same N, and its peak resident
 //      memory per particle (getrusage RUSAGE_CHILDREN ru_maxrss, the children run in increasing
@@ -282,22 +282,17 @@ struct Child {
   std::size_t steps = 0;   // as the program reported them
   double peak_bytes = 0;   // ru_maxrss of the children so far, bytes
 };
-// Runs command (a figure program writing its CSV to standard output, its summary to standard
-// error, both read here), returns its wall time, the steps it reports ("N steps to t = ...") and
-// the peak resident memory of all children so far. The CSV's rows are read and dropped.
+// Runs command (a figure program writing its CSV to /dev/null, formatted and written as to any
+// file, and its summary to standard output, read here), returns its wall time, the steps it
+// reports ("N steps to t = ...") and the peak resident memory of all children so far.
 Child run_child(const std::string& command) {
   Child c;
   const auto t0 = Clock::now();
-  std::FILE* p = ::popen(("exec " + command + " 2>&1").c_str(), "r");
+  std::FILE* p = ::popen(("exec " + command).c_str(), "r");
   if (!p) throw std::runtime_error("cannot start: " + command);
   std::string text;
-  char buf[512];
-  for (bool row_start = true; std::fgets(buf, sizeof buf, p);) {
-    const bool row = row_start && (std::isdigit(static_cast<unsigned char>(buf[0])) || buf[0] == '-' ||
-                                   std::strncmp(buf, "t_us,", 5) == 0);
-    if (!row) text += buf;
-    row_start = std::strchr(buf, '\n') != nullptr;  // a long line comes in pieces
-  }
+  char buf[4096];
+  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, got);
   const int status = ::pclose(p);
   c.seconds = seconds_since(t0);
   if (status != 0) throw std::runtime_error("'" + command + "' failed (status " + std::to_string(status) + "):\n" + text);
@@ -433,7 +428,7 @@ struct Timings {  // the timings counted off as they finish (--progress)
 // interrupt, which ends the child too (a broken pipe), leaves none.
 void time_whole_program(const Options& o, std::vector<WholeRun>& whole, Timings& timed) {
   for (WholeRun& run : whole) {
-    const std::string command = quoted(o.program) + " --n " + std::to_string(run.n) + " --t-end " + run.t_end + " -o -";
+    const std::string command = quoted(o.program) + " --n " + std::to_string(run.n) + " --t-end " + run.t_end + " -o /dev/null 2>&1";
     std::vector<double> walls;
     Child ch;
     for (long k = 0; k < o.repeats; ++k) {
@@ -544,7 +539,7 @@ void write_riemann_table(std::FILE* r, ex::Output& out, const Options& o, const 
 // Table 2 and its CSV rows: the whole program, against the march of table 1 at the same n.
 void write_whole_table(std::FILE* r, ex::Output& out, const Options& o, const std::vector<WholeRun>& whole, const March& m) {
   const std::string shown = o.program == own_directory() + "/fig4_stress_wave" ? "fig4_stress_wave" : o.program;
-  std::fprintf(r, "\n2. the whole program: %s --n N --t-end (steps + 1/2)*dt -o TMP, %.3g particle-steps per size\n"
+  std::fprintf(r, "\n2. the whole program: %s --n N --t-end (steps + 1/2)*dt -o /dev/null, %.3g particle-steps per size\n"
                "   (at least %ld steps), wall time the median of up to %ld timings (once above %g s)\n"
                "   %8s %6s %8s %10s %12s %14s %10s\n", shown.c_str(), o.work, o.min_steps, o.repeats, o.long_s, "n",
                "steps", "timings", "wall [s]", "ns/part-step", "/ cspm-run", "B/particle");

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <fcntl.h>
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -192,6 +194,11 @@ bool given(int argc, char** argv, const std::string& flag) {
 }
 
 int run(const char* program, const std::function<void()>& body, const std::string& h_flag) {
+  // Standard input, output and error kept open (on /dev/null where the caller closed one), so that
+  // no file the program opens takes their numbers and receives what is meant for them.
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) < 0 && errno == EBADF) ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+  Output::defer();  // every output moved into place at the end, together, or none (below)
   int status = 0;
   try {
     body();
@@ -220,6 +227,16 @@ int run(const char* program, const std::function<void()>& body, const std::strin
   // The summary on standard error (with -o -) lost to a full disk or a closed pipe: a run whose
   // report went nowhere is not a success either (there is nowhere left to say so).
   if ((std::ferror(stderr) || !std::cerr) && status == 0) status = 2;
+  if (status != 0) {
+    Output::discard();  // a failed run replaces nothing
+    return status;
+  }
+  try {
+    Output::finish();
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    status = 2;
+  }
   return status;
 }
 

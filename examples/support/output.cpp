@@ -35,6 +35,53 @@ constexpr int signals[] = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT, SIGPIPE, SIGXFSZ,
 constexpr std::size_t nsignals = sizeof signals / sizeof signals[0];
 struct sigaction previous[nsignals];  // the actions the handler replaced, put back before it re-raises
 
+// All or nothing (Output::defer): a committed temporary waits here, its signal slot still held, until
+// finish() moves every one into place or discard() removes them.
+bool deferring = false;
+struct Pending {
+  std::string tmp, target;
+  std::size_t slot;
+  std::vector<std::string> created;  // the directories its Output created, shallowest first
+  std::string contents;              // written in place (tmp empty): the whole CSV
+};
+std::vector<Pending>& pending() {
+  static std::vector<Pending> v;
+  return v;
+}
+
+// Writes size bytes over the file target (truncated first); 0, or the errno of the failure.
+int write_over(const std::string& target, const char* data, std::size_t size) {
+  const int fd = ::open(target.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) return errno;
+  for (std::size_t left = size; left > 0;) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::close(fd);
+      return err;
+    }
+    data += n;
+    left -= std::size_t(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS && errno != ENOTSUP) {
+    const int err = errno;
+    ::close(fd);
+    return err;
+  }
+  return ::close(fd) == 0 ? 0 : errno;
+}
+
+// The inode flags of a file or directory (chattr: FS_IMMUTABLE_FL, FS_APPEND_FL), 0 where unknown.
+int inode_flags(const std::string& p) {
+  int flags = 0;
+  if (const int fd = ::open(p.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK); fd >= 0) {
+    if (::ioctl(fd, FS_IOC_GETFLAGS, &flags) != 0) flags = 0;
+    ::close(fd);
+  }
+  return flags;
+}
+
 std::string identity(const struct stat& st) { return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino); }
 
 bool same_file(int fd, const struct stat& st) {
@@ -119,7 +166,7 @@ std::string Output::commit() {
   if (!file_) throw std::logic_error("ex::Output: commit() of '" + path_ + "' after a failed commit()");
   errno = 0;
   if (std::fflush(file_) != 0 || std::ferror(file_)) fail(errno ? errno : EIO);
-  if (mode_ == Mode::temporary || mode_ == Mode::direct) {  // a file of its own (a temporary: synced first)
+  if (mode_ != Mode::standard_output) {  // a file of its own (a temporary: synced first)
     if (mode_ == Mode::temporary && ::fsync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS &&
         errno != ENOTSUP)
       fail(errno);
@@ -128,7 +175,18 @@ std::string Output::commit() {
     file_ = nullptr;
     if (!closed) fail(err);
   }
-  if (mode_ == Mode::temporary) {
+  if (mode_ == Mode::in_place && deferring) {  // finish() writes it, after every rename
+    pending().push_back({"", target_, max_slots, {}, std::string(memory_, memory_size_)});
+    std::free(memory_);
+    memory_ = nullptr;
+  } else if (mode_ == Mode::in_place) {
+    write_in_place();
+  } else if (mode_ == Mode::temporary && deferring) {  // finish() renames it, with every other one
+    pending().push_back({tmp_, target_, slot_, created_, ""});
+    slot_ = max_slots;
+    tmp_.clear();
+    created_.clear();
+  } else if (mode_ == Mode::temporary) {
     if (std::rename(tmp_.c_str(), target_.c_str()) != 0) fail(errno);
     slots[slot_].tmp[0] = 0;  // renamed: nothing to remove any more, the directories stay
     slots[slot_].ncut = 0;
@@ -139,6 +197,42 @@ std::string Output::commit() {
   return written;
 }
 
+void Output::defer() { deferring = true; }
+
+void Output::finish() {
+  deferring = false;
+  std::string failed;
+  // The renames first: they fail only for a cause found late (the directory changed meanwhile);
+  // the writes in place, which cannot be undone, only once every rename has succeeded.
+  std::stable_partition(pending().begin(), pending().end(), [](const Pending& p) { return !p.tmp.empty(); });
+  for (const Pending& p : pending()) {
+    if (p.tmp.empty()) {
+      if (const int err = failed.empty() ? write_over(p.target, p.contents.data(), p.contents.size()) : 0)
+        failed = "cannot write '" + p.target + "' in place: " + std::strerror(err);
+      continue;
+    }
+    if (failed.empty() && std::rename(p.tmp.c_str(), p.target.c_str()) != 0)
+      failed = "cannot move '" + p.tmp + "' onto '" + p.target + "': " + std::strerror(errno);
+    if (!failed.empty()) ::unlink(p.tmp.c_str());
+    slots[p.slot].tmp[0] = 0;
+    slots[p.slot].ncut = 0;
+    slots[p.slot].used = 0;
+  }
+  pending().clear();
+  if (!failed.empty()) throw std::runtime_error(failed);
+}
+
+void Output::discard() {
+  deferring = false;
+  for (const Pending& p : pending()) {
+    if (p.tmp.empty()) continue;  // in place: nothing written yet
+    ::unlink(p.tmp.c_str());
+    for (auto d = p.created.rbegin(); d != p.created.rend(); ++d) ::rmdir(d->c_str());
+    slots[p.slot].used = 0;  // after the removals: a signal meanwhile repeats them
+  }
+  pending().clear();
+}
+
 bool Output::same_target(const Output& o) const {
   if (is_stdout() || o.is_stdout()) return mode_ == o.mode_;
   if (chr_ || o.chr_) return false;
@@ -146,9 +240,7 @@ bool Output::same_target(const Output& o) const {
 }
 
 void Output::fail(int err) const {
-  if (mode_ == Mode::standard_output || mode_ == Mode::standard_error)
-    throw std::runtime_error(std::string("cannot write standard ") + (is_stdout() ? "output: " : "error: ") +
-                             std::strerror(err));
+  if (mode_ == Mode::standard_output) throw std::runtime_error(std::string("cannot write standard output: ") + std::strerror(err));
   fail(std::strerror(err));
 }
 
@@ -159,7 +251,14 @@ void Output::fail(const std::string& why) const {
 void Output::open() {
   install_handlers();
   const auto is_directory = [this] { throw std::runtime_error(quoted() + " is a directory; give a file name"); };
-  if (path_ == "-") return use_standard(Mode::standard_output);
+  struct stat st;
+  const bool same_streams = ::fstat(2, &st) == 0 && !S_ISCHR(st.st_mode) && same_file(1, st);  // (not a terminal, /dev/null)
+  if (path_ == "-") {
+    if (same_streams)  // (2>&1 into a file or a pipe)
+      fail("standard output and standard error are the same file (2>&1): the summary would mix into the CSV; "
+           "drop 2>&1, or write the CSV with -o FILE");
+    return use_standard(Mode::standard_output);
+  }
   if (path_.empty()) fail("empty file name");
   if (path_.back() == '/') is_directory();
   const std::string p = follow(path_);
@@ -168,38 +267,58 @@ void Output::open() {
   const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : p.substr(0, slash);
   const std::string name = slash == std::string::npos ? p : p.substr(slash + 1);
   if (name == "." || name == "..") is_directory();
-  struct stat st;
   const bool exists = ::stat(p.c_str(), &st) == 0;
   if (!exists && errno != ENOENT) fail(errno);
   if (exists) {
     if (S_ISDIR(st.st_mode)) is_directory();
     chr_ = S_ISCHR(st.st_mode);
     id_ = identity(st);
+    if (!chr_ && same_file(2, st))  // (2> FILE): the warnings and the summary would go into the CSV
+      fail("it is where standard error goes (2> it): the warnings and the summary would mix into the CSV; "
+           "send standard error elsewhere or choose another file");
     if (!chr_ && same_file(1, st)) return use_standard(Mode::standard_output);
-    if (!chr_ && same_file(2, st)) return use_standard(Mode::standard_error);
     if (!S_ISREG(st.st_mode)) return open_direct(p, S_ISFIFO(st.st_mode));
-    // An immutable or append-only file (chattr +i, +a) cannot be replaced: the rename at the
-    // end would fail after all the work. Its inode flags say so now (Linux; elsewhere, or on
-    // a file system without flags, the rename stays the check).
-    int flags = 0;
-    if (const int probe = ::open(p.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK); probe >= 0) {
-      if (::ioctl(probe, FS_IOC_GETFLAGS, &flags) != 0) flags = 0;
-      ::close(probe);
-    }
-    if (flags & (FS_IMMUTABLE_FL | FS_APPEND_FL))
-      fail(std::string("it is ") + (flags & FS_IMMUTABLE_FL ? "immutable (chattr +i)" : "append-only (chattr +a)") +
-           " and cannot be replaced; choose another file or clear the flag");
+    check_replaceable(p, st, dir);
   }
   slot_ = take_slot();
-  if (!exists) make_directories(dir);
-  const std::string real = real_path(dir);
-  if (real.empty()) fail(errno);
-  target_ = real + (real == "/" ? "" : "/") + name;
+  // (another run may create, or remove again, the same new directories meanwhile: try again)
+  for (int attempt = 0;; ++attempt) {
+    if (!exists) make_directories(dir);
+    const std::string real = real_path(dir);
+    if (real.empty() && errno == ENOENT && attempt < 8) continue;
+    if (real.empty()) fail(errno);
+    target_ = real + (real == "/" ? "" : "/") + name;
+    struct stat ds;
+    if (::stat(dir.c_str(), &ds) != 0 && errno == ENOENT && attempt < 8) continue;
+    if (::stat(dir.c_str(), &ds) != 0) fail(errno);
+    if (inode_flags(dir) & (FS_APPEND_FL | FS_IMMUTABLE_FL))
+      fail("its directory '" + dir + "' is " + (inode_flags(dir) & FS_IMMUTABLE_FL ? "immutable (chattr +i)" : "append-only "
+           "(chattr +a)") + ": a file can be created there but not moved into place or removed; choose another directory");
+    dir_id_ = identity(ds) + "/" + name;
+    if (attempt == 0) enlist();
+    if (create_temporary(exists ? &st : nullptr, name)) return;
+  }
+}
+
+// An existing regular file that the run will replace, refused now, before the work, where the
+// replacement would fail or do what a shell's > would not.
+void Output::check_replaceable(const std::string& p, const struct stat& st, const std::string& dir) {
+  // An immutable or append-only file (chattr +i, +a): the rename at the end would fail after all
+  // the work; its inode flags say so now (Linux; elsewhere the rename stays the check).
+  if (const int flags = inode_flags(p); flags & (FS_IMMUTABLE_FL | FS_APPEND_FL))
+    fail(std::string("it is ") + (flags & FS_IMMUTABLE_FL ? "immutable (chattr +i)" : "append-only (chattr +a)") +
+         " and cannot be replaced; choose another file or clear the flag");
+  // A file its owner protected from writing (chmod a-w): a shell's > refuses it, and so does this
+  // (a rename would replace it all the same). Root may write anything, here as there.
+  if (::access(p.c_str(), W_OK) != 0 && errno == EACCES)
+    fail("it is write-protected (mode " + std::to_string((st.st_mode >> 6) & 7) + std::to_string((st.st_mode >> 3) & 7) +
+         std::to_string(st.st_mode & 7) + "); a shell would refuse to overwrite it too: chmod u+w it, or choose another file");
+  // Another user's file in a sticky directory (/tmp): it may be overwritten but not replaced.
   struct stat ds;
-  if (::stat(dir.c_str(), &ds) != 0) fail(errno);
-  dir_id_ = identity(ds) + "/" + name;
-  enlist();
-  create_temporary(exists ? &st : nullptr);
+  if (::stat(dir.c_str(), &ds) == 0 && (ds.st_mode & S_ISVTX) && ::geteuid() != 0 && st.st_uid != ::geteuid() &&
+      ds.st_uid != ::geteuid())
+    fail("it belongs to another user and its directory '" + dir + "' is sticky (mode +t): it may be written over but "
+         "not replaced, and a CSV is only ever put in place whole; remove it first (if you may) or choose another file");
 }
 
 void Output::use_standard(Mode m) {
@@ -279,25 +398,52 @@ void Output::make_directories(const std::string& dir) {
   }
 }
 
-void Output::create_temporary(const struct stat* replaced) {
+// The temporary beside the target, "<target>.tmp.<pid>.<k>", or ".tmp.<pid>.<k>" in the same
+// directory when that name would pass the file system's limit on a name. False when the directory
+// was removed meanwhile (open() makes it again). A directory that takes no new file (read-only)
+// with a target that may be written: written in place at commit() (the one case that is not all or
+// nothing: said on standard error).
+bool Output::create_temporary(const struct stat* replaced, const std::string& name) {
   static unsigned long counter = 0;  // per process: every Output has its own temporary
   Slot& s = slots[slot_];
+  const std::string dir = target_.substr(0, target_.size() - name.size());
   int fd = -1;
   while (fd < 0) {
-    tmp_ = target_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    const std::string suffix = ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    tmp_ = name.size() + suffix.size() > 255 ? dir + suffix : target_ + suffix;
     if (tmp_.size() >= path_max) fail(std::strerror(ENAMETOOLONG));
     std::snprintf(s.tmp, path_max, "%s", tmp_.c_str());  // before it exists: a signal removes it
     fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0) {
-      const int err = errno;
-      s.tmp[0] = 0;
-      tmp_.clear();
-      if (err != EEXIST)
-        fail(std::string(std::strerror(err)) + " (a temporary file is written next to it, then renamed)");
+    if (fd >= 0) break;
+    const int err = errno;
+    s.tmp[0] = 0;
+    tmp_.clear();
+    if (err == ENOENT) return false;
+    if (replaced && (err == EACCES || err == EROFS || err == EPERM) && ::access(target_.c_str(), W_OK) == 0) {
+      std::fprintf(stderr, "note: %s is written in place (its directory takes no new file, so it cannot be replaced "
+                           "whole): a run stopped while writing leaves it half written\n", quoted().c_str());
+      mode_ = Mode::in_place;
+      attach_memory();
+      return true;
     }
+    if (err != EEXIST) fail(std::string(std::strerror(err)) + " (a temporary file is written next to it, then renamed)");
   }
-  if (replaced) (void)::fchmod(fd, replaced->st_mode & 07777);  // the permissions of the file it replaces
+  // the permissions of the file it replaces, never its set-user-ID or set-group-ID bits
+  if (replaced) (void)::fchmod(fd, replaced->st_mode & 0777);
   attach(fd);
+  return true;
+}
+
+// In place (a read-only directory): the CSV is kept in memory until commit(), which writes it
+// over the file, so the old one stays whole until the work is done.
+void Output::attach_memory() {
+  if (!(file_ = ::open_memstream(&memory_, &memory_size_))) fail(errno);
+}
+void Output::write_in_place() {
+  const int err = write_over(target_, memory_, memory_size_);
+  std::free(memory_);
+  memory_ = nullptr;
+  if (err) fail(err);
 }
 
 void Output::attach(int fd) {
@@ -310,6 +456,8 @@ void Output::attach(int fd) {
 void Output::abandon() {
   if (file_ && file_ != stdout && file_ != stderr) std::fclose(file_);
   file_ = nullptr;
+  std::free(memory_);
+  memory_ = nullptr;
   if (!tmp_.empty()) ::unlink(tmp_.c_str());
   tmp_.clear();
   for (auto d = created_.rbegin(); d != created_.rend(); ++d) ::rmdir(d->c_str());

@@ -27,15 +27,24 @@ inline std::string fmt(double v, int digits = 17) {
 //     own directory (k counts the process's Outputs: each has its own name), which commit()
 //     flushes, syncs and renames onto the target. Until then the old file is untouched, and no
 //     reader ever sees half a file; a symbolic link stays a link, and the new file keeps the
-//     permission bits of the file it replaces.
+//     permission bits of the file it replaces (not its set-user-ID or set-group-ID bits).
 //   * "-", or the file standard output already writes (/dev/stdout with stdout redirected to a
 //     file or a pipe): standard output, directly; report() is then standard error, so the
-//     summary stays out of the CSV.
+//     summary stays out of the CSV. Refused when standard error is the same file (2>&1), and a
+//     path that is standard error's file (2> it) is refused too: the warnings and the summary
+//     would mix into the CSV.
 //   * anything else that exists (a device such as /dev/null or a terminal, a fifo, a socket):
 //     written through, never replaced; commit() flushes and checks for errors.
 //   * a directory, or a path ending in '/': refused ("-o 'x/' is a directory; give a file name").
-// The constructor opens the output, so a path that cannot be written (a fifo that no process
-// reads, an immutable file) fails before any computing: construct the Output before the work.
+// The constructor opens the output, so a path that cannot be written fails before any
+// computing: construct the Output before the work. Refused then: a fifo that no process reads; an
+// immutable or append-only file; a write-protected one (as a shell's > refuses it); another
+// user's file in a sticky directory (it could be written over, not replaced); a directory that is
+// append-only or immutable (a temporary could not be moved out of it). A name too long for a
+// temporary beside it gets a short one in the same directory; a directory that takes no new file
+// (read-only) with a target that may be written is written in place at commit(), and says so.
+// Under ex::run every output of a program is finished first and moved into place together at the
+// end (defer, finish), after the summary: a run that fails at any point replaces nothing.
 // It creates missing parent directories, and removes them again (deepest first, only while
 // empty) if the Output is destroyed without commit() or the process dies of a signal; after
 // commit() they stay. A failed run leaves the file system as it found it.
@@ -83,9 +92,17 @@ class Output {
   // What the signal handler does, callable for a test: unlink every live temporary, then rmdir
   // the directories created for them, deepest first. Async-signal-safe.
   static void remove_all_temporaries();
+  // All or nothing across a program's outputs (ex::run calls these): after defer(), commit() only
+  // finishes a temporary (flushed, synced, closed), and finish() moves every finished one into
+  // place, once the program has written all it writes, its summary included; discard() removes
+  // them instead (an error, a failed summary), with the directories their Outputs created. Either
+  // ends the deferral: commit() renames at once again.
+  static void defer();
+  static void finish();
+  static void discard();
 
  private:
-  enum class Mode { temporary, direct, standard_output, standard_error };
+  enum class Mode { temporary, direct, in_place, standard_output };
   std::string path_, flag_, target_, tmp_;  // as given, the flag that named it, resolved, the temporary
   // Identity (same_target): "device:inode" of the file if it exists, "device:inode/name" of its
   // directory and name if it is written through a temporary ("" when unknown).
@@ -93,6 +110,8 @@ class Output {
   std::FILE* file_ = nullptr;
   Mode mode_ = Mode::temporary;
   bool committed_ = false, chr_ = false;  // chr_: a character device
+  char* memory_ = nullptr;                // in place: the CSV until commit()
+  std::size_t memory_size_ = 0;
   std::size_t slot_ = std::size_t(-1);    // its entry in the signal handler's table (output.cpp)
   std::vector<std::string> created_;
 
@@ -103,8 +122,11 @@ class Output {
   std::string follow(std::string p) const;
   void enlist();
   void make_directories(const std::string& dir);
-  void create_temporary(const struct stat* replaced);
+  void check_replaceable(const std::string& p, const struct stat& st, const std::string& dir);
+  bool create_temporary(const struct stat* replaced, const std::string& name);
   void attach(int fd);
+  void attach_memory();
+  void write_in_place();
   void abandon();  // everything undone that commit() did not keep; safe to call twice
   std::string quoted() const { return (flag_.empty() ? "" : flag_ + " ") + "'" + path_ + "'"; }
   [[noreturn]] void fail(int err) const;
