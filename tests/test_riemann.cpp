@@ -555,3 +555,60 @@ TEST_CASE("artificial viscosity removes the energy each scheme keeps, in every s
   CHECK(runs == 112);
   CHECK(least > -1e-15);  // measured: -2e-18 of the work, round-off (with the cells as sbp's volumes: -4.8e-7)
 }
+
+TEST_CASE("artificial viscosity has an explicit step limit: dt rho(N) <= 2, bounded, warned and named") {
+  // ρ(−N) by power iteration on all pairs (the operator with every pair approaching), in the
+  // norm H where −N is symmetric: the bound System::viscous_number must lie above Δt ρ, and close.
+  for (const char* method : {"cspm", "sbp", "sbp2"}) {
+    bar::Config cfg;
+    cfg.n = 201;
+    cfg.modes = 0;
+    cfg.viscosity = 1;
+    cfg.method = method;
+    cfg.h_ratio = std::string(method) == "sbp2" ? 2.5 : 1.2;
+    cfg.layout.jitter = std::string(method) == "cspm" ? 0 : 0.4;
+    cfg.layout.seed = 777;
+    const bar::System S(cfg);
+    const auto minus_N = [&](const Vec& v) {
+      Vec out(v.size(), 0);
+      for (const bar::ViscousPair& q : S.viscous) {
+        out[q.I] += q.k * S.norm[q.J] * (v[q.I] - v[q.J]);
+        out[q.J] += q.k * S.norm[q.I] * (v[q.J] - v[q.I]);
+      }
+      return out;
+    };
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Vec v(S.x.size());
+    for (double& w : v) w = u(gen);
+    double rho = 0;
+    for (int k = 0; k < 3000; ++k) {  // Rayleigh quotient in H: converges from below
+      const Vec w = minus_N(v);
+      double vHw = 0, vHv = 0, wHw = 0;
+      for (std::size_t I = 0; I < v.size(); ++I) {
+        vHw += S.norm[I] * v[I] * w[I];
+        vHv += S.norm[I] * v[I] * v[I];
+        wHw += S.norm[I] * w[I] * w[I];
+      }
+      rho = vHw / vHv;
+      for (std::size_t I = 0; I < v.size(); ++I) v[I] = w[I] / std::sqrt(wHw);
+    }
+    INFO(std::string(method));
+    CHECK(S.viscous_number() >= S.dt * rho * (1 - 1e-9));
+    // measured: 1.05 on the uniform layout, 1.44 (sbp) and 1.65 (sbp2) at jitter 0.4
+    CHECK(S.viscous_number() <= (cfg.layout.jitter == 0 ? 1.1 : 2.0) * S.dt * rho);
+  }
+  // Above the limit a run grows, and the cause says so; below it the same run does not.
+  bar::Config cfg;
+  cfg.n = 201;
+  cfg.modes = 0;
+  cfg.viscosity = 20;
+  const double number = bar::System(cfg).viscous_number();
+  REQUIRE(number > 2);
+  CHECK(bar::run(cfg).blew_up);
+  CHECK(bar::blowup_cause(cfg).find("the explicit viscous step above its limit") != std::string::npos);
+  cfg.viscosity = 20 * 2 / number * 0.99;
+  const bar::Result R = bar::run(cfg);
+  CHECK_FALSE(R.blew_up);
+  CHECK(R.least_step >= -1e-12 * R.work);
+}

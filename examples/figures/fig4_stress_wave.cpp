@@ -175,6 +175,11 @@ void warn_about_step(const bar::System& S, const Options& o) {
                            "of %s at h/dx = %g (dt*omega_max <= 2, omega_max the spectral radius of the assembled "
                            "operator); expect growth\n", cfg.cfl, limit, o.integrator.c_str(), cfg.h_ratio);
   }
+  // The viscous step is explicit too (bar_viscosity.cpp): within Δt ρ(N) ≤ 2 it only removes energy.
+  if (const double number = S.viscous_number(); number > 2)
+    std::fprintf(stderr, "fig4_stress_wave: warning: the viscous step dt*rho(N) = %.3g exceeds 2, the explicit viscous "
+                 "step's own limit: the viscosity may make energy and the run grow; --viscosity %.3g or less keeps it\n",
+                 number, cfg.viscosity * 2 / number);
 }
 
 // A run that grew: said, and the program stops with status 3 before any file is written.

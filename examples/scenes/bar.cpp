@@ -342,13 +342,28 @@ double safe_cfl(const System& S) {
 }
 
 std::string blowup_cause(const Config& cfg) {
+  char buf[200];
+  if (is_riemann(cfg)) {  // its own one-pass step: a cell passes on at most what it holds
+    const double smallest = riemann_smallest_cell(System(cfg));
+    std::snprintf(buf, sizeof buf, "c*dt = %.3g of the smallest cell (%.3g dx): above 1 the upwind step passes on more "
+                  "than a cell holds; use --cfl %.3g or less", cfg.cfl / smallest, smallest, smallest);
+    if (cfg.cfl > smallest * (1 + 1e-12)) return buf;
+    return "growth of the upwind step with c*dt within its smallest cell: not expected";
+  }
   if (cfg.integrator == sph::Integrator::euler)
     return "forward Euler is unstable on an undamped wave for any dt; use --integrator symplectic or leapfrog";
   const double limit = stable_cfl(cfg);
-  char buf[200];
   std::snprintf(buf, sizeof buf, "dt above the stability limit c*dt/dx <= %.4g (dt*omega_max <= 2) at h/dx = %g; lower --cfl",
                 limit, cfg.h_ratio);
   if (cfg.cfl > limit) return buf;
+  if (cfg.viscosity > 0) {
+    const System S(cfg);
+    if (const double number = S.viscous_number(); number > 2) {
+      std::snprintf(buf, sizeof buf, "the explicit viscous step above its limit, dt*rho(N) = %.3g > 2 (--viscosity %g): "
+                    "lower --viscosity to %.3g or less, or --cfl", number, cfg.viscosity, cfg.viscosity * 2 / number);
+      return buf;
+    }
+  }
   if (cfg.boundary == Boundary::paper)
     return "the paper's one-sided end rows give eigenvalues with positive real part for h/dx > 1, a growth no dt "
            "removes; use --boundary ghost (or --h-ratio 1)";

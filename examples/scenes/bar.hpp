@@ -232,6 +232,9 @@ class System {
   void viscous_pairs();  // the approaching pairs' coefficients (--viscosity > 0)
   // v += a ν v_,xx over the approaching pairs (bar_viscosity.cpp).
   void viscous_kick(double a, Vec& v) const;
+  // Δt ρ(−N) of the viscous step (a bound, attained on a uniform interior): at most 2, or the
+  // viscosity makes energy and the explicit viscous step itself grows (bar_viscosity.cpp).
+  double viscous_number() const;
   // The kick of Eq. 13, v += a·σ_,x/ρ with σ(0) = p(t) entering the mirrors; with viscosity, split
   // in halves around the viscous step (so that it only removes the energy leapfrog keeps).
   void kick(double t, const Vec& sigma, double a, Vec& v) const;

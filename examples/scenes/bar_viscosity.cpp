@@ -13,12 +13,16 @@
 // depends on v^{n−½} only through the velocity at the level, w = v^{n−½} + (Δt/2) D_σσ/ρ. So the
 // kick (System::kick) takes half the force, then the viscous step on w, then the other half:
 // E then changes by ρ/2 (w'·Hw' − w·Hw) = ρΔt w·H N w + ρ/2 Δt² |N w|²_H ≤ 0 (N the viscous
-// operator, H·N symmetric and ≤ 0) while Δt ρ(−N) ≤ 2, the explicit viscous step's own limit.
+// operator, H·N symmetric and ≤ 0) while Δt ρ(−N) ≤ 2, the explicit viscous step's own limit
+// (System::viscous_number; above it the viscosity makes energy and can make a stable run grow:
+// measured, --method sbp2 --viscosity 30 --n 201 made energy, cspm at α = 20 grew).
 // Applied before the whole force instead, E also changed by a cross term Δt² (N w)·H D_σσ of
 // either sign, and single steps gained up to 5e-11 of the work (sbp2, jitter 0.47). Real particles
 // only (no mirrors: no flux through an end). With α = 0 none of it runs: the scheme is the one
 // without, bit for bit.
 #include "bar.hpp"
+
+#include <algorithm>
 
 namespace bar {
 
@@ -28,6 +32,19 @@ void System::viscous_pairs() {
   for (std::size_t I = 0; I < x.size(); ++I)
     for (std::size_t J = I + 1; J < P.neighbours(I).second; ++J)
       viscous.push_back({I, J, nu * 2 * std::abs(P.dw_dx(I, J)) / (x[J] - x[I])});
+}
+
+// Δt ρ(−N) bounded by Gershgorin, all pairs active (dropping pairs only lowers it): row I of −N
+// has diagonal Σ_J k_IJ H_J and off-diagonals of the same total, so ρ(−N) ≤ max_I 2 Σ_J k_IJ H_J.
+// A bound, not the radius (power iteration, tests/test_riemann.cpp): 1.05 times it on the uniform
+// layout, up to 1.65 times on jittered ones, where the warning it gives comes early.
+double System::viscous_number() const {
+  Vec row(x.size(), 0);
+  for (const ViscousPair& q : viscous) {
+    row[q.I] += 2 * q.k * norm[q.J];
+    row[q.J] += 2 * q.k * norm[q.I];
+  }
+  return dt * (row.empty() ? 0 : *std::max_element(row.begin(), row.end()));
 }
 
 void System::viscous_kick(double a, Vec& v) const {

@@ -299,7 +299,14 @@ Options parse(int argc, char** argv) {
   cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
   cli.parse(argc, argv);
   o.figures = figures_named(cli, figure_list);
-  o.scene_levels = std::min(o.levels, o.scene_levels);
+  if (ex::given(argc, argv, "--scene-levels") && o.scene_levels > o.levels)
+    cli.error("--scene-levels " + std::to_string(o.scene_levels) + " is more than --levels " + std::to_string(o.levels) +
+              ": the scenes refine over at most --levels levels; raise --levels or lower --scene-levels");
+  o.scene_levels = std::min(o.levels, o.scene_levels);  // (the default 5 under a smaller --levels)
+  const auto wants = [&](const char* f) { return std::find(o.figures.begin(), o.figures.end(), f) != o.figures.end(); };
+  if (o.n0 < 5 && (wants("fig2") || wants("fig3")))
+    cli.error("--n0 " + std::to_string(o.n0) + ": sbp2, one of the estimates of fig2 and fig3, needs at least 5 particles "
+              "(three neighbours on each side of the middle one); use --n0 5 or more");
   o.setup.kernel = est.K();
   o.setup.layout = est.layout(cli);
   o.setup.rod_integrator = rod_integrator == "euler" ? sph::Integrator::euler : sph::Integrator::heun;

@@ -1,6 +1,7 @@
 // layout_list.hpp — the --layouts flag of the studies that sweep several layouts (tradeoff,
 // fronts): a comma-separated list of uniform, graded and jitterJ.
 #pragma once
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,8 @@ inline std::vector<NamedLayout> layouts(const Cli& cli, const std::string& list,
     } else if (s != "uniform") {
       cli.error("--layouts expects a comma-separated list of uniform, graded, jitterJ (0 < J < 0.5), got '" + s + "'");
     }
-    out.push_back(L);
+    const auto same = [&](const NamedLayout& o) { return o.layout.graded == L.layout.graded && o.layout.jitter == J; };
+    if (std::none_of(out.begin(), out.end(), same)) out.push_back(L);  // jitter0.2, jitter0.20: one layout, run once
   }
   if (out.empty()) cli.error("--layouts needs at least one layout");
   return out;

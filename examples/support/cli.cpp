@@ -104,6 +104,7 @@ void Cli::text(const std::string& name, std::string& v, const std::string& meta,
 }
 
 void Cli::parse(int argc, char** argv) {
+  std::vector<std::pair<const Opt*, std::string>> seen;  // each flag once: which of two would count is a guess
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i], value;
     if (a == "-h" || a == "--help") {
@@ -118,6 +119,9 @@ void Cli::parse(int argc, char** argv) {
     }
     const Opt* o = find(a);
     if (!o) error("unknown flag '" + a + "' (see --help)");
+    for (const auto& [opt, spelled] : seen)
+      if (opt == o) error(o->name + " given twice" + (spelled == a ? "" : " (as " + spelled + " and " + a + ")") + ": give it once");
+    seen.push_back({o, a});
     if (!o->takes_value) {
       if (has_value) error(o->name + " takes no value");
       o->set("");
@@ -193,6 +197,24 @@ bool given(int argc, char** argv, const std::string& flag) {
   return false;
 }
 
+namespace {
+// A library error whose remedy is another h, or more particles: the flags that set them here.
+std::string flag_hint(const std::string& what, const std::string& h_flag) {
+  if (what.find("(h is set by ") != std::string::npos) return "";
+  std::string hint;
+  if ((what.find("larger h") != std::string::npos || what.find("use h <=") != std::string::npos) && !h_flag.empty() &&
+      Cli::defines(h_flag))
+    hint = "h is set by " + h_flag;
+  if (what.find("more particles") != std::string::npos)
+    for (const char* n : {"--n", "--n0"})
+      if (Cli::defines(n)) {
+        hint += (hint.empty() ? "" : ", ") + std::string("the particles by ") + n;
+        break;
+      }
+  return hint.empty() ? "" : " (" + hint + ")";
+}
+}  // namespace
+
 int run(const char* program, const std::function<void()>& body, const std::string& h_flag) {
   // Standard input, output and error kept open (on /dev/null where the caller closed one), so that
   // no file the program opens takes their numbers and receives what is meant for them.
@@ -209,9 +231,7 @@ int run(const char* program, const std::function<void()>& body, const std::strin
     status = 2;
   } catch (const std::exception& e) {
     std::string what = e.what();
-    if ((what.find("larger h") != std::string::npos || what.find("use h <=") != std::string::npos) &&
-        what.find("(h is set by ") == std::string::npos && !h_flag.empty() && Cli::defines(h_flag))
-      what += " (h is set by " + h_flag + ")";
+    what += flag_hint(what, h_flag);
     std::cerr << program << ": " << what << "\n";
     status = 2;
   }
