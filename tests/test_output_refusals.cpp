@@ -253,10 +253,13 @@ TEST_CASE("safe targets are written: a long name, a writable file in a read-only
   REQUIRE(::chmod(ro.c_str(), 0777) == 0);
 }
 
-TEST_CASE("two runs creating the same new directories at once both succeed") {
+TEST_CASE("two runs making the same new directories at once: one that fails never makes the other fail") {
+  // The first run abandons its output (a failure: it removes the directories it made, while
+  // empty), the second commits into the same new directories at the same moment: the second must
+  // succeed every time (it makes them again when they vanish under it).
   TempDir d;
-  int failures = 0;
-  for (int round = 0; round < 60; ++round) {
+  int failures = 0, missing = 0;
+  for (int round = 0; round < 200; ++round) {
     const std::string base = d / ("r" + std::to_string(round));
     std::fflush(nullptr);
     pid_t pids[2];
@@ -267,7 +270,7 @@ TEST_CASE("two runs creating the same new directories at once both succeed") {
         const std::string e = error_of([&] {
           ex::Output out(base + "/a/b/c/" + (k ? "y.csv" : "x.csv"));
           out.line("x");
-          out.commit();
+          if (k) out.commit();
         });
         ::_exit(e.empty() ? 0 : 1);
       }
@@ -277,8 +280,8 @@ TEST_CASE("two runs creating the same new directories at once both succeed") {
       ::waitpid(pid, &status, 0);
       if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
     }
-    CHECK(exists(base + "/a/b/c/x.csv"));
-    CHECK(exists(base + "/a/b/c/y.csv"));
+    if (!exists(base + "/a/b/c/y.csv") || exists(base + "/a/b/c/x.csv")) ++missing;
   }
   CHECK(failures == 0);
+  CHECK(missing == 0);
 }

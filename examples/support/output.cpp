@@ -283,7 +283,10 @@ void Output::open() {
   slot_ = take_slot();
   // (another run may create, or remove again, the same new directories meanwhile: try again)
   for (int attempt = 0;; ++attempt) {
-    if (!exists) make_directories(dir);
+    if (!exists && !make_directories(dir)) {
+      if (attempt < 8) continue;
+      fail("cannot create its directory '" + dir + "': another process keeps removing it");
+    }
     const std::string real = real_path(dir);
     if (real.empty() && errno == ENOENT && attempt < 8) continue;
     if (real.empty()) fail(errno);
@@ -371,7 +374,7 @@ void Output::enlist() {
   live().push_back(this);
 }
 
-void Output::make_directories(const std::string& dir) {
+bool Output::make_directories(const std::string& dir) {
   Slot& s = slots[slot_];
   if (dir.size() >= path_max) fail(std::strerror(ENAMETOOLONG));
   std::snprintf(s.dirs, path_max, "%s", dir.c_str());
@@ -393,9 +396,13 @@ void Output::make_directories(const std::string& dir) {
     }
     const int err = errno;
     s.ncut = s.ncut - 1;
-    if (err != EEXIST || ::stat(prefix.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    // its parent (or itself), made by another run, removed by that run meanwhile: start again
+    const bool there_now = err == EEXIST && ::stat(prefix.c_str(), &st) == 0;
+    if (err == ENOENT || (err == EEXIST && !there_now && errno == ENOENT)) return false;
+    if (!there_now || !S_ISDIR(st.st_mode))
       fail("cannot create the directory '" + prefix + "': " + std::strerror(err));
   }
+  return true;
 }
 
 // The temporary beside the target, "<target>.tmp.<pid>.<k>", or ".tmp.<pid>.<k>" in the same

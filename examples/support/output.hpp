@@ -121,7 +121,7 @@ class Output {
   void open_direct(const std::string& p, bool fifo);
   std::string follow(std::string p) const;
   void enlist();
-  void make_directories(const std::string& dir);
+  bool make_directories(const std::string& dir);  // false: a parent vanished meanwhile (try again)
   void check_replaceable(const std::string& p, const struct stat& st, const std::string& dir);
   bool create_temporary(const struct stat* replaced, const std::string& name);
   void attach(int fd);
