@@ -272,6 +272,7 @@ TEST_CASE("two runs making the same new directories at once: one that fails neve
           out.line("x");
           if (k) out.commit();
         });
+        if (!e.empty()) std::fprintf(stderr, "round %d, run %d: %s\n", round, k, e.c_str());  // (said: a failure)
         ::_exit(e.empty() ? 0 : 1);
       }
     }
