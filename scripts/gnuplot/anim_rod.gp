@@ -1,7 +1,7 @@
 # Animation of Fig. 5: the rod warming up, one frame per output time of examples/fig5_heat
 # (CSV case,t,x,T,T_exact, one block per case and time, times increasing within a case;
 # scripts/plots asks for 40 times, log-spaced from 1e-5 to 0.02 s). Left: T = 1 at both ends
-# (Fig. 5a); right: T(0) = 1 with x = L insulated (Fig. 5b). Black line: the Fourier series;
+# (Fig. 5a); right: T = 1 at x = 0, insulated at x = L (Fig. 5b). Black line: the Fourier series;
 # red points: the method's (CSPM by default) at the particles; thin grey line: the previous
 # frame's exact profile, to see how far the heat moved between frames. One legend below; the
 # run's parameters in the title's second line. Out: an animated GIF (gnuplot's gif terminal).
@@ -16,7 +16,7 @@ ts = system("awk -F, -v c=".c1." 'NR > 1 && $1 == c && !s[$2]++ {printf \"%s \",
 nt = words(ts); nc = words(cases)
 if (nt == 0) { print "anim_rod: no rows in ".in; exit status 1 }
 L = real(system("awk -F, 'NR > 1 && $3 > m {m = $3} END {print m + 0}' '".in."'"))
-casetitle(cs) = cs eq "both-hot" ? "(a) T = 1 at both ends" : (cs eq "insulated" ? "(b) T(0) = 1, insulated at x = L" : cs)
+casetitle(cs) = cs eq "both-hot" ? "(a) T = 1 at both ends" : (cs eq "insulated" ? "(b) T = 1 at x = 0, insulated at x = L" : cs)
 # About 8 s per loop whatever the number of frames (the delay is in 1/100 s, 6 to 60).
 delay = int(800 / nt); delay = delay < 6 ? 6 : (delay > 60 ? 60 : delay)
 width = 600 * nc; height = 500; fontsize = 11
