@@ -313,6 +313,13 @@ Cloud with_mirrors(const Plate& P, double h, const sph::Kernel& K, unsigned odd_
         C.sign.push_back(a.s * b.s);
       }
   }
+  // The cells of the extended cloud: a particle on an edge is its own image there, so its cell is
+  // its clipped cell and that cell's mirror image, twice the clipped one; at a corner four times.
+  // (In 1D sph::assemble's end particle likewise gets a whole cell from its mirrors.)
+  for (std::size_t I = 0; I < P.size(); ++I) {
+    if (P.edge[I] & (left | right)) C.V[I] *= 2;
+    if (P.edge[I] & (bottom | top)) C.V[I] *= 2;
+  }
   C.near = neighbours(C.x, C.y, C.rows, R);
   return C;
 }

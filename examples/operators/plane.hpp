@@ -132,7 +132,9 @@ struct Cloud {
 // not on it, imaged across it, and across both edges near a corner. A mirror reads its source's
 // value, odd about g across a held edge (σ = −1: u_mirror = 2g − u_source, the Dirichlet edges of
 // the plate) or even across an edge of zero normal slope (σ = +1: u_mirror = u_source); across
-// two edges the signs multiply, for θ = u − g is then odd or even in each direction.
+// two edges the signs multiply, for θ = u − g is then odd or even in each direction. A mirror has
+// its source's volume; a particle on an edge, its own image, twice its clipped cell (four times
+// at a corner): the cells of the extended cloud, whole as inside.
 // odd_edges: the Edge bits of the held edges (all four for the plate (a), three for (b)).
 Cloud with_mirrors(const Plate& P, double h, const sph::Kernel& K, unsigned odd_edges);
 // An operator built on a cloud with mirrors, folded onto its rows: a mirror's coefficient c goes
