@@ -146,3 +146,42 @@ TEST_CASE("fig5_plain computes what fig5_heat computes at the paper's parameters
   for (std::size_t k = 0; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= 1e-12);
   std::system(("rm -rf " + d).c_str());
 }
+
+TEST_CASE("plate_plain computes what plate_heat --case both computes at its defaults") {
+  const std::string d = temporary_folder();
+  const Ran plain = run(program("plate_plain") + " -o " + d + "/plain.csv");
+  const Ran full = run(program("plate_heat") + " --case both -o " + d + "/full.csv");
+  REQUIRE(plain.status == 0);
+  REQUIRE(full.status == 0);
+  // The fields are the same operations in the same order (the same bits); the exact product
+  // differs by the last terms of the two series (measured 3e-15).
+  const double most = largest_difference(csv(d + "/plain.csv"), csv(d + "/full.csv"));
+  INFO("largest difference of the fields: " << most);
+  CHECK(most <= 1e-12);
+  // The step and the largest error at each time: plain's "all-hot: dt = …" line and table rows
+  // against the full program's table (n, N, dt, 2/rho, steps; t, n, error).
+  for (const char* c : {"all-hot", "insulated"}) {
+    const std::vector<double> p = numbers(line_with(plain.out, std::string("  ") + c + ": dt ="));
+    const std::vector<double> f = numbers(line_with(full.out.substr(full.out.find(std::string("  ") + c + ":")), "  1681 "));
+    REQUIRE(p.size() == 5);  // dt, the factor, the 2 of 2/rho, 2/rho, steps
+    REQUIRE(f.size() == 5);
+    CHECK(std::abs(p[0] - f[2]) <= 1e-3 * f[2]);  // printed to 4 and 5 digits
+    CHECK(std::abs(p[3] - f[3]) <= 1e-3 * f[3]);
+    CHECK(p[4] == f[4]);
+  }
+  const auto errors = [](const std::string& text) {
+    std::vector<double> e;
+    std::stringstream s(text);
+    for (std::string line; std::getline(s, line);) {
+      const std::vector<double> v = numbers(line);
+      if (line.find("e-") != std::string::npos && (v.size() == 2 || v.size() == 3) && line.find("dt") == std::string::npos)
+        e.push_back(v.back());  // the error, last on the line
+    }
+    return e;
+  };
+  const std::vector<double> a = errors(plain.out), b = errors(full.out);
+  REQUIRE(a.size() == 10);
+  REQUIRE(b.size() == 10);
+  for (std::size_t k = 0; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= 1e-4 * b[k]);
+  std::system(("rm -rf " + d).c_str());
+}

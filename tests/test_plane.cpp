@@ -235,3 +235,9 @@ TEST_CASE("mirror particles fold as their rule says: u_mirror = σ u_source + (1
   const Vec a = E.apply(extended), b = F.apply(u, g);
   for (std::size_t I = 0; I < P.size(); ++I) CHECK(b[I] == doctest::Approx(a[I]).epsilon(1e-12).scale(row_scale(E, I, extended)));
 }
+
+TEST_CASE("with mirrors the lattice's cells are whole: Δx² at every particle, edges and corners included (as in 1D)") {
+  const plane::Plate P = plane::make_plate(1, 11, plane::Layout{});
+  const plane::Cloud C = plane::with_mirrors(P, 1.5 * P.dx, sph::cubic, plane::left | plane::right);
+  for (double V : C.V) CHECK(V == doctest::Approx(P.dx * P.dx).epsilon(1e-13));
+}

@@ -162,6 +162,7 @@ std::vector<std::vector<Run>> run_all(Options& o) {
         std::fprintf(stderr, "plate_heat: case %s grew without bound at step %zu (t = %.4g s, dt = %.4g s): |T| above %g or "
                      "not finite.\nLikely cause: %s\n", plate::case_name(r.S->cfg.edges), r.R.blowup_step, r.R.blowup_time,
                      r.R.dt, o.cfg.blowup * o.cfg.T_hot, plate::blowup_cause(o.cfg).c_str());
+        if (o.growth_rate) std::fprintf(stderr, "plate_heat: the operator's largest real part: max Re(lambda) = %.4e /s\n", r.growth);
         throw ex::Exit{3};
       }
     }
