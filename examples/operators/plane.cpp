@@ -297,6 +297,13 @@ Cloud with_mirrors(const Plate& P, double h, const sph::Kernel& K, unsigned odd_
   const double R = C.support(), L = P.L;
   if (R > L) fail("the support " + num(R) + " exceeds the side L = " + num(L) + ": mirrors would need mirrors; use a smaller h");
   const auto sigma = [&](unsigned e) { return (odd_edges & e) ? -1.0 : 1.0; };
+  // The cells of the extended cloud: a particle on an edge is its own image there, so its cell is
+  // its clipped cell and that cell's mirror image, twice the clipped one; at a corner four times.
+  // (In 1D sph::assemble's end particle likewise gets a whole cell from its mirrors.)
+  for (std::size_t I = 0; I < P.size(); ++I) {  // (first: a mirror takes its source's whole cell)
+    if (P.edge[I] & (left | right)) C.V[I] *= 2;
+    if (P.edge[I] & (bottom | top)) C.V[I] *= 2;
+  }
   for (std::size_t I = 0; I < P.size(); ++I) {
     // The images across x = 0 and x = L (or none: ix = 0), and across y = 0 and y = L.
     struct Image { double v, s; bool used; };
@@ -308,17 +315,10 @@ Cloud with_mirrors(const Plate& P, double h, const sph::Kernel& K, unsigned odd_
         if (!a.used || !b.used || (&a == ix && &b == iy)) continue;  // (the particle itself)
         C.x.push_back(a.v);
         C.y.push_back(b.v);
-        C.V.push_back(P.V[I]);
+        C.V.push_back(double(C.V[I]));  // (a copy: push_back may move the vector)
         C.source.push_back(Index(I));
         C.sign.push_back(a.s * b.s);
       }
-  }
-  // The cells of the extended cloud: a particle on an edge is its own image there, so its cell is
-  // its clipped cell and that cell's mirror image, twice the clipped one; at a corner four times.
-  // (In 1D sph::assemble's end particle likewise gets a whole cell from its mirrors.)
-  for (std::size_t I = 0; I < P.size(); ++I) {
-    if (P.edge[I] & (left | right)) C.V[I] *= 2;
-    if (P.edge[I] & (bottom | top)) C.V[I] *= 2;
   }
   C.near = neighbours(C.x, C.y, C.rows, R);
   return C;
