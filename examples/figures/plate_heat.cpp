@@ -200,7 +200,8 @@ void summary_of(std::FILE* f, const Options& o, const std::vector<std::vector<Ru
       const double support = r.S->cfg.kernel.support * r.S->cfg.h_ratio * r.S->P.dx;
       char order[16] = "";
       if (k > 0) std::snprintf(order, sizeof order, "%.2f", std::log2(all[k - 1][c].R.profiles[t].max_error / p.max_error));
-      std::fprintf(f, "    %12g %6zu %16.4e %8s %8s\n", k == 0 ? p.t : 0.0, r.S->cfg.n, p.max_error,
+      const std::string t_text = k == 0 ? ex::fmt(p.t, 6) : "";
+      std::fprintf(f, "    %12s %6zu %16.4e %8s %8s\n", t_text.c_str(), r.S->cfg.n, p.max_error,
                    ex::where_name(ex::where(r.S->P, p.worst, support)), order);
     }
 }
