@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -220,6 +221,7 @@ TEST_CASE("Output refuses the same file twice, however spelled") {
   put(a, "x\n");
   REQUIRE(::link(a.c_str(), (d / "hard.csv").c_str()) == 0);
   REQUIRE(::symlink("out/a.csv", (d / "soft.csv").c_str()) == 0);
+  Redirect notes(2, d / "notes.txt");  // ("written in place": a file with hard links)
   {  // an existing file: device and inode
     ex::Output first(d / "hard.csv");
     CHECK(contains(error_of([&] { ex::Output second(a); }), "are the same file"));
@@ -230,8 +232,9 @@ TEST_CASE("Output refuses the same file twice, however spelled") {
     ex::Output out("-", "-o");
     CHECK(error_of([&] { ex::Output second("-", "--field"); }) == "--field - and -o - both write standard output");
   }
-  ex::Output again(a);  // once the first is gone, the file is free
-  CHECK(temporaries(d.path) == 1);
+  ex::Output again(a);  // once the first is gone, the file is free (written in place: it has a hard link)
+  CHECK(again.direct());
+  CHECK(temporaries(d.path) == 0);
 }
 
 TEST_CASE("every Output has its own temporary") {
@@ -342,6 +345,53 @@ TEST_CASE("Cli integers: written as integers or as exact reals, within range") {
   CHECK(parse_integer("nan", v) == 2);
   CHECK(parse_integer("", v) == 2);
   CHECK(v == 10000000);  // refused values leave it alone
+}
+
+TEST_CASE("Cli reals: a subnormal in range is the number written; an overflow is refused") {
+  double x = 0;
+  CHECK(ex::Cli::to_real("5e-324", x));  // strtod says ERANGE for an underflow: still this number
+  CHECK(x > 0);
+  CHECK(x == std::numeric_limits<double>::denorm_min());
+  CHECK(ex::Cli::to_real("1e-310", x));
+  CHECK(x == 1e-310);
+  CHECK(ex::Cli::to_real("-1e-310", x));
+  CHECK(x == -1e-310);
+  CHECK(ex::Cli::to_real("1e-400", x));  // below every subnormal: 0, which the flag's range then judges
+  CHECK(x == 0);
+  CHECK_FALSE(ex::Cli::to_real("1e400", x));
+  CHECK_FALSE(ex::Cli::to_real("-1e400", x));
+}
+
+TEST_CASE("Cli file names: a value that starts with - is a forgotten value, except - itself") {
+  const auto parse = [](std::vector<std::string> args, std::string& file) {
+    ex::Cli cli("t", "usage");
+    long n = 5;
+    cli.integer("--n", n, 2, 100, "count");
+    cli.text("--output", file, "FILE", "where", "-o");
+    args.insert(args.begin(), "t");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    std::streambuf* old = std::cerr.rdbuf();
+    std::stringstream sink;
+    std::cerr.rdbuf(sink.rdbuf());
+    try {
+      cli.parse(int(argv.size()), argv.data());
+    } catch (const ex::Exit& e) {
+      std::cerr.rdbuf(old);
+      return sink.str();
+    }
+    std::cerr.rdbuf(old);
+    return std::string("ok");
+  };
+  std::string file = "x.csv";
+  CHECK(contains(parse({"-o", "--n", "51"}, file), "--output expects a non-empty FILE (not starting with -; write ./-x "
+                                                   "for a file named -x), got '--n'"));
+  CHECK(file == "x.csv");
+  CHECK(contains(parse({"-o", "-x"}, file), "got '-x'"));
+  CHECK(parse({"-o", "-"}, file) == "ok");
+  CHECK(file == "-");
+  CHECK(parse({"-o", "./-x"}, file) == "ok");
+  CHECK(file == "./-x");
 }
 
 TEST_CASE("Cli --help lists a choice's words") {

@@ -121,6 +121,15 @@ TEST_CASE("descriptors 0-2 closed by the caller are never given to a CSV") {
       [] { ::close(2); });
   CHECK(status == 0);
   CHECK(slurp(p) == "x,u\n");
+  // -o - with standard output closed (>&-): refused, for the CSV would go to /dev/null unseen
+  const auto to_stdout = [] {
+    ex::Output out("-");
+    out.line("x,u");
+    out.commit();
+  };
+  CHECK(run_in_child(to_stdout, [] { ::close(1); }) == 2);
+  CHECK(run_in_child(to_stdout, [&] { ::dup2(::open((d / "out").c_str(), O_WRONLY | O_CREAT, 0666), 1); }) == 0);
+  CHECK(slurp(d / "out") == "x,u\n");
 }
 
 TEST_CASE("a run that fails anywhere replaces none of its outputs") {
@@ -194,9 +203,48 @@ TEST_CASE("a file that cannot be replaced is found before the work") {
     REQUIRE(::chmod(sticky.c_str(), 01777) == 0);
     put(sticky + "/root.csv", "root's\n");
     REQUIRE(::chmod((sticky + "/root.csv").c_str(), 0666) == 0);
-    const std::string said = as_nobody([&] { return refusal(sticky + "/root.csv"); });
-    if (said != "skip") CHECK(contains(said, "belongs to another user and its directory '" + sticky + "' is sticky"));
+    // as a shell's > would: written over in place (it may not be replaced), the old contents
+    // kept until the commit
+    const std::string said = as_nobody([&] {
+      return error_of([&] {
+        ex::Output out(sticky + "/root.csv");
+        if (!out.direct()) throw std::runtime_error("not in place");
+        out.line("nobody's");
+        if (slurp(sticky + "/root.csv") != "root's\n") throw std::runtime_error("written before commit");
+        out.commit();
+      });
+    });
+    if (said != "skip") {
+      CHECK(said.empty());
+      CHECK(slurp(sticky + "/root.csv") == "nobody's\n");
+      CHECK(info(sticky + "/root.csv").st_uid == 0);  // still root's file
+    }
     CHECK(refusal(sticky + "/root.csv").empty());  // its owner may replace it
+  }
+  SUBCASE("another user's file this user may not write") {
+    put(d / "root.csv", "root's\n");
+    REQUIRE(::chmod((d / "root.csv").c_str(), 0644) == 0);
+    const std::string said = as_nobody([&] { return refusal(d / "root.csv"); });
+    if (said != "skip") {
+      CHECK(contains(said, "it belongs to another user (uid 0, mode 644) who has not let you write it"));
+      CHECK_FALSE(contains(said, "chmod"));  // (not this user's to change)
+    }
+  }
+  SUBCASE("a file with hard links: written over in place, so that every name sees the new contents") {
+    put(d / "a.csv", "old\n");
+    REQUIRE(::link((d / "a.csv").c_str(), (d / "b.csv").c_str()) == 0);
+    {
+      Redirect notes(2, d / "notes.txt");
+      ex::Output out(d / "a.csv");
+      CHECK(out.direct());
+      out.line("new");
+      CHECK(slurp(d / "b.csv") == "old\n");  // nothing before the commit
+      out.commit();
+    }
+    CHECK(slurp(d / "b.csv") == "new\n");
+    CHECK(info(d / "a.csv").st_nlink == 2);
+    CHECK(contains(slurp(d / "notes.txt"), "is written in place (it has 1 other name(s) (hard links)"));
+    CHECK(temporaries(d.path) == 0);
   }
   SUBCASE("append-only and immutable files and directories") {
     const std::string dir = d / "append", file = d / "file.csv";
@@ -208,7 +256,11 @@ TEST_CASE("a file that cannot be replaced is found before the work") {
     }
     const std::string in_dir = refusal(dir + "/x.csv");
     REQUIRE(set_flag(dir, FS_APPEND_FL, false));
-    CHECK(contains(in_dir, "its directory '" + dir + "' is append-only (chattr +a)"));
+    CHECK(contains(in_dir, "its directory '" + dir + "' is append-only (chattr +a): a file can be created there"));
+    REQUIRE(set_flag(dir, FS_IMMUTABLE_FL, true));
+    const std::string in_immutable = refusal(dir + "/x.csv");
+    REQUIRE(set_flag(dir, FS_IMMUTABLE_FL, false));
+    CHECK(contains(in_immutable, "its directory '" + dir + "' is immutable (chattr +i): no file can be created"));
     REQUIRE(set_flag(file, FS_IMMUTABLE_FL, true));
     const std::string immutable = refusal(file);
     REQUIRE(set_flag(file, FS_IMMUTABLE_FL, false));

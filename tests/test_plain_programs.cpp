@@ -185,3 +185,33 @@ TEST_CASE("plate_plain computes what plate_heat --case both computes at its defa
   for (std::size_t k = 0; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= 1e-4 * b[k]);
   std::system(("rm -rf " + d).c_str());
 }
+
+TEST_CASE("the plain programs replace only a new file or a regular one the user may write, and fail on a lost summary") {
+  // (the full programs write devices and fifos through; the plain ones refuse them rather than
+  // replace them with a regular file). Fake devices and a fifo, made in a temporary folder.
+  const std::string d = temporary_folder();
+  REQUIRE(std::system(("cd " + d + " && mknod nul c 1 3 && mknod full c 1 7 && mkfifo fifo && echo mine > "
+                       "p.csv.tmp && echo old > ro.csv && chmod 444 ro.csv && chmod 777 .").c_str()) == 0);
+  const auto kind = [&](const std::string& f) { return run("stat -c %F " + d + "/" + f).out; };
+  const auto cat = [&](const std::string& f) { return run("cat " + d + "/" + f).out; };
+  for (const char* name : {"fig4_plain", "fig5_plain", "plate_plain"}) {
+    CAPTURE(name);
+    const std::string p = program(name);
+    CHECK(run(p + " -o " + d + "/nul 2>" + d + "/nul").status == 2);
+    CHECK(kind("nul") == "character special file\n");
+    CHECK(run(p + " -o " + d + "/fifo 2>" + d + "/nul").status == 2);
+    CHECK(kind("fifo") == "fifo\n");
+    CHECK(run(p + " -o " + d + "/p.csv 2>" + d + "/nul").status == 2);  // its temporary's name is taken
+    CHECK(cat("p.csv.tmp") == "mine\n");
+    CHECK(run("test -e " + d + "/p.csv").status == 1);
+    CHECK(run(p + " -o " + d + "/k.csv > " + d + "/full 2>" + d + "/nul").status == 2);  // the summary lost
+    CHECK(run("test -e " + d + "/k.csv").status == 1);
+    if (run("id -u").out == "0\n") {  // as an unprivileged user, a write-protected file
+      CHECK(run("setpriv --reuid=65534 --regid=65534 --clear-groups " + p + " -o " + d + "/ro.csv > " + d + "/nul 2>&1").status == 2);
+      CHECK(cat("ro.csv") == "old\n");
+    }
+    CHECK(run(p + " -o " + d + "/new.csv > " + d + "/nul").status == 0);
+    CHECK(run("ls " + d + " | grep -c tmp").out == "1\n");  // p.csv.tmp alone
+  }
+  std::system(("rm -rf " + d).c_str());
+}

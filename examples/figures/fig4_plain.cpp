@@ -49,16 +49,14 @@ double sigma_modal(double x, double t) {
 }
 
 int main(int argc, char** argv) {
-  std::string path = "out/fig4_plain.csv";  // -o FILE
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc && argv[i + 1][0] && argv[i + 1][0] != '-') {
-      path = argv[++i];
-      continue;
-    }
-    const bool help = a == "-h" || a == "--help";
+  std::string path = "out/fig4_plain.csv";  // -o FILE (a name, not a flag)
+  const std::string a1 = argc > 1 ? argv[1] : "";
+  if (argc == 3 && a1 == "-o" && argv[2][0] && argv[2][0] != '-')
+    path = argv[2];
+  else if (argc != 1) {
+    const bool help = a1 == "-h" || a1 == "--help";
     std::fprintf(help ? stdout : stderr, "%sfig4_plain [-o FILE]: Fig. 4 at the paper's parameters, CSV to FILE "
-                 "(default out/fig4_plain.csv); fig4_stress_wave has the flags\n", help ? "" : ("bad argument '" + a + "'; usage: ").c_str());
+                 "(default out/fig4_plain.csv); fig4_stress_wave has the flags\n", help ? "" : ("bad argument '" + a1 + "'; usage: ").c_str());
     return help ? 0 : 2;
   }
 
@@ -107,18 +105,7 @@ int main(int argc, char** argv) {
     v[n - 1] = 0;
   }
 
-  // 5. The CSV, written whole to a temporary and then moved into place (never half a file).
-  std::error_code ignored;  // (a missing directory is made; a failure shows at the fopen)
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ignored);
-  std::FILE* f = std::fopen((path + ".tmp").c_str(), "w");
-  const bool written = f && std::fputs(csv.c_str(), f) >= 0;
-  if (!f || std::fclose(f) != 0 || !written || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
-    std::remove((path + ".tmp").c_str());
-    std::fprintf(stderr, "fig4_plain: cannot write '%s' (does its directory exist?)\n", path.c_str());
-    return 2;
-  }
-
-  // 6. How far CSPM is from the exact answer (fig4_stress_wave prints the same numbers).
+  // 5. How far CSPM is from the exact answer (fig4_stress_wave prints the same numbers).
   std::printf("Fig. 4: stress at x = %g m, %zu particles, h = %g dx, c*dt/dx = %g, leapfrog, cspm with mirrors\n",
               probe, n, h_ratio, cfl);
   std::printf("  %zu steps to t = %.4g us (%.2f transits L/c)\n", steps, double(steps) * dt * 1e6,
@@ -127,5 +114,21 @@ int main(int argc, char** argv) {
   std::printf("    cspm     %.4f\n    modal    %.4f  (%d modes)\n", err / norm, err_modal / norm, modes);
   std::printf("  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
               "at the fixed end)\n", max_probe * 1e-9, std::abs(p0) * 1e-9, max_bar * 1e-9, 2 * std::abs(p0) * 1e-9);
+  // 6. The CSV, written whole to a new temporary and then moved into place (never half a file);
+  //    only a new file or a regular one this user may write (fig4_stress_wave -o writes the rest).
+  std::error_code e;  // (a missing directory is made; a failure shows at the fopen)
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), e);
+  const std::string tmp = path + ".tmp";
+  std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
+  const bool replaceable = old ? std::fclose(old) == 0 : !std::filesystem::exists(path, e);  // (ours to write?)
+  std::FILE* f = replaceable ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
+  const bool opened = f != nullptr, written = opened && std::fputs(csv.c_str(), f) >= 0;
+  const bool closed = !opened || std::fclose(f) == 0;
+  if (!written || !closed || std::fflush(stdout) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    if (opened) std::remove(tmp.c_str());
+    std::fprintf(stderr, "fig4_plain: cannot write '%s' (a new file, or a regular one of yours with no '%s' beside it) "
+                 "or the summary\n", path.c_str(), tmp.c_str());
+    return 2;
+  }
   std::printf("wrote %s\n", path.c_str());
 }

@@ -61,7 +61,7 @@ ex::Cli command_line(Options& o) {
               "Fig. 4: stress wave in an elastic bar (Eq. 13, Eq. 10), CSPM vs modal sum vs exact.\n"
               "Usage: fig4_stress_wave [options]");
   cli.integer("--n", o.n, 3, 1000000000000, "particles on [0, L], both ends included (refused when it would not fit in memory)");
-  cli.real("--h-ratio", cfg.h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
+  cli.real("--h-ratio", cfg.h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1) (not for fd, riemann: no kernel)", true);
   cli.real("--cfl", cfg.cfl, 0, 100, "c * dt / dx", true);
   cli.real("--t-end", cfg.t_end, 0, 1, "end of the run [s]", true);
   cli.real("--probe", cfg.probe, 0, cfg.L, "where the stress history is taken [m]");
@@ -70,7 +70,7 @@ ex::Cli command_line(Options& o) {
   cli.choice("--integrator", o.integrator, {"euler", "symplectic", "leapfrog"},
              "time update: forward Euler, symplectic Euler, leapfrog (kick-drift-kick)");
   cli.choice("--boundary", o.boundary, {"paper", "ghost"},
-             "ends: one-sided sums (paper) or mirror particles (sbp and sbp2 close their ends themselves and ignore this)");
+             "ends: one-sided sums (paper) or mirror particles (not for sbp, sbp2, riemann: they close their ends themselves)");
   std::vector<std::string> methods = bar::method_names();
   methods.push_back("riemann");
   cli.choice("--method", o.method, methods,
@@ -119,6 +119,15 @@ void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
       if (ex::given(argc, argv, flag))
         cli.error(std::string(flag) + " does not apply to --method riemann (its own one-pass MUSCL-Hancock steps, "
                   "its ends closed by their Riemann states): drop it");
+  // (a flag a method does not read is refused: a run that ignores it would look like its answer)
+  if (o.method == "fd" || o.method == "riemann")
+    for (const char* flag : {"--h-ratio", "--kernel"})
+      if (ex::given(argc, argv, flag))
+        cli.error(std::string(flag) + " does not apply to --method " + o.method + " (it uses no kernel: " +
+                  (o.method == "fd" ? "its differences reach the nearest neighbours" : "a flux between neighbouring cells") +
+                  "): drop it, or choose cspm, sbp or sbp2");
+  if ((o.method == "sbp" || o.method == "sbp2") && ex::given(argc, argv, "--boundary"))
+    cli.error("--boundary does not apply to --method " + o.method + " (its ends are its own, built into the operator): drop it");
   if (o.method == "riemann") o.integrator = "muscl-hancock";
   if (o.field_every > 0 && o.field.empty()) cli.error("--field-every needs --field FILE");
 }
@@ -164,7 +173,7 @@ void warn_about_step(const bar::System& S, const Options& o) {
     if (cfg.cfl > smallest * (1 + 1e-12))  // both in spacings
       std::fprintf(stderr, "fig4_stress_wave: warning: c*dt = %.3g of the smallest cell (%.3g dx): above 1 the "
                    "upwind step passes on more than a cell holds; expect new extrema or growth (--cfl %.3g or "
-                   "less keeps it)\n", cfg.cfl / smallest, smallest, smallest);
+                   "less keeps it)\n", cfg.cfl / smallest, smallest, bar::three_digits_below(smallest));
   } else if (cfg.integrator == sph::Integrator::euler) {
     std::fprintf(stderr, "fig4_stress_wave: warning: forward Euler grows on an undamped wave for every dt (its "
                          "stability region misses the imaginary axis), so --cfl %g will too; use --integrator "
@@ -179,7 +188,7 @@ void warn_about_step(const bar::System& S, const Options& o) {
   if (const double number = S.viscous_number(); number > 2)
     std::fprintf(stderr, "fig4_stress_wave: warning: the viscous step dt*rho(N) = %.3g exceeds 2, the explicit viscous "
                  "step's own limit: the viscosity may make energy and the run grow; --viscosity %.3g or less keeps it\n",
-                 number, cfg.viscosity * 2 / number);
+                 number, bar::three_digits_below(cfg.viscosity * 2 / number));
 }
 
 // A run that grew: said, and the program stops with status 3 before any file is written.
@@ -202,7 +211,7 @@ void write(ex::Output& out, ex::Output* field, const bar::Result& R, const Optio
   out.line("t_us,sigma_" + o.method + "_GPa,sigma_modal_GPa,sigma_exact_GPa");
   for (std::size_t k = 0; k < R.t.size(); ++k)
     if (k % std::size_t(o.every) == 0 || k + 1 == R.t.size())
-      out.row({R.t[k] * 1e6, R.sigma[k] * 1e-9, cfg.modes > 0 ? R.sigma_modal[k] * 1e-9 : NAN, R.sigma_exact[k] * 1e-9});
+      out.row({R.t[k] * 1e6, R.sigma[k] * 1e-9, cfg.modes > 0 && cfg.probe > 0 ? R.sigma_modal[k] * 1e-9 : NAN, R.sigma_exact[k] * 1e-9});
   if (!field) return;
   field->line("t_us,x,sigma_GPa,v,sigma_exact_GPa,v_exact");
   for (const bar::Snapshot& s : R.snapshots)
@@ -254,11 +263,14 @@ void summary(std::FILE* r, const bar::Result& R, const Options& o) {
                R.t.back() / (cfg.L / bar::wave_speed(cfg)));
   std::fprintf(r, "  relative L1 error at the probe against the method of images (all steps):\n");
   std::fprintf(r, "    %-8s %.4f\n", method.c_str(), R.l1);
-  if (cfg.modes > 0) std::fprintf(r, "    modal    %.4f  (%d modes)\n", R.l1_modal, cfg.modes);
+  if (cfg.modes > 0 && cfg.probe == 0)  // (bar::Modal: the series holds for x > 0 only)
+    std::fprintf(r, "    modal    none at x = 0: every mode vanishes there, where sigma = p(t) (its CSV column is nan)\n");
+  else if (cfg.modes > 0)
+    std::fprintf(r, "    modal    %.4f  (%d modes)\n", R.l1_modal, cfg.modes);
   std::fprintf(r, "  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
                "at the fixed end)\n", R.max_probe * 1e-9, std::abs(cfg.p0) * 1e-9, R.max_bar * 1e-9,
                2 * std::abs(cfg.p0) * 1e-9);
-  if (cfg.pulse == bar::Pulse::square && method != "riemann")
+  if (cfg.pulse == bar::Pulse::square && method != "riemann" && R.l1 > 1e-3)
     std::fprintf(r, "  most of that error is ringing behind the fronts: a centred scheme disperses the pulse's jumps "
                  "(docs/findings.md, finding 9; --method riemann does not ring, --pulse smooth shows each method's order)\n");
   // cspm off the lattice is not summation by parts: it may grow too slowly for the run to stop

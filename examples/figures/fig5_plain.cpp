@@ -1,9 +1,8 @@
-// fig5_plain — Fig. 5 of the paper (Sec. 5.2) in one plain file, on sph.hpp alone: heat
-// conduction in a rod of length L = 0.1, κ = k/(ρc) = 1, initially at T = 0; (a) both ends held at
-// T = 1, (b) T(0) = 1 and the end x = L insulated. CSPM's T_,xx (Eq. 12), forward Euler, against
-// the Fourier series. Read it top to bottom beside the paper; examples/figures/fig5_heat.cpp is
-// the same run with flags, safety and more methods, and tests/test_plain_programs.cpp checks that
-// the two agree.
+// fig5_plain — Fig. 5 of the paper (Sec. 5.2) in one plain file, on sph.hpp alone: heat conduction
+// in a rod of length L = 0.1, κ = k/(ρc) = 1, initially at T = 0; (a) both ends held at T = 1, (b)
+// T(0) = 1 and the end x = L insulated. CSPM's T_,xx (Eq. 12), forward Euler, against the Fourier
+// series. Read it top to bottom beside the paper; examples/figures/fig5_heat.cpp is the same run
+// with flags, safety and more methods, and tests/test_plain_programs.cpp checks that they agree.
 //
 // Build and run:   make && ./examples/fig5_plain      (writes out/fig5_plain.csv; -o FILE to choose)
 // Writes CSV:      case,t,x,T,T_exact   (one row per case, output time and particle)
@@ -75,16 +74,14 @@ double stable_step(const Rod& R) {
 }
 
 int main(int argc, char** argv) {
-  std::string path = "out/fig5_plain.csv";  // -o FILE
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc && argv[i + 1][0] && argv[i + 1][0] != '-') {
-      path = argv[++i];
-      continue;
-    }
-    const bool help = a == "-h" || a == "--help";
+  std::string path = "out/fig5_plain.csv";  // -o FILE (a name, not a flag)
+  const std::string a1 = argc > 1 ? argv[1] : "";
+  if (argc == 3 && a1 == "-o" && argv[2][0] && argv[2][0] != '-')
+    path = argv[2];
+  else if (argc != 1) {
+    const bool help = a1 == "-h" || a1 == "--help";
     std::fprintf(help ? stdout : stderr, "%sfig5_plain [-o FILE]: Fig. 5 at the paper's parameters, CSV to FILE "
-                 "(default out/fig5_plain.csv); fig5_heat has the flags\n", help ? "" : ("bad argument '" + a + "'; usage: ").c_str());
+                 "(default out/fig5_plain.csv); fig5_heat has the flags\n", help ? "" : ("bad argument '" + a1 + "'; usage: ").c_str());
     return help ? 0 : 2;
   }
   const sph::Vec x = sph::uniform_layout(0, L, n);
@@ -130,19 +127,24 @@ int main(int argc, char** argv) {
     }
     summary += line + std::to_string(steps) + " steps\n" + table;
   }
-
-  // 7. The CSV, written whole to a temporary and then moved into place (never half a file).
-  std::error_code ignored;  // (a missing directory is made; a failure shows at the fopen)
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ignored);
-  std::FILE* f = std::fopen((path + ".tmp").c_str(), "w");
-  const bool written = f && std::fputs(csv.c_str(), f) >= 0;
-  if (!f || std::fclose(f) != 0 || !written || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
-    std::remove((path + ".tmp").c_str());
-    std::fprintf(stderr, "fig5_plain: cannot write '%s' (does its directory exist?)\n", path.c_str());
-    return 2;
-  }
-  // 8. How far CSPM is from the exact answer (fig5_heat prints the same numbers).
+  // 7. How far CSPM is from the exact answer (fig5_heat prints the same numbers).
   std::printf("Fig. 5: %zu particles, h = %g dx, cubic kernel, |dw/dx| weight, mirror ends, euler, cspm\n%s", n,
               h_ratio, summary.c_str());
+  // 8. The CSV, written whole to a new temporary and then moved into place (never half a file);
+  //    only a new file or a regular one this user may write (fig5_heat -o writes the rest).
+  std::error_code e;  // (a missing directory is made; a failure shows at the fopen)
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), e);
+  const std::string tmp = path + ".tmp";
+  std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
+  const bool replaceable = old ? std::fclose(old) == 0 : !std::filesystem::exists(path, e);  // (ours to write?)
+  std::FILE* f = replaceable ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
+  const bool opened = f != nullptr, written = opened && std::fputs(csv.c_str(), f) >= 0;
+  const bool closed = !opened || std::fclose(f) == 0;
+  if (!written || !closed || std::fflush(stdout) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    if (opened) std::remove(tmp.c_str());
+    std::fprintf(stderr, "fig5_plain: cannot write '%s' (a new file, or a regular one of yours with no '%s' beside it) "
+                 "or the summary\n", path.c_str(), tmp.c_str());
+    return 2;
+  }
   std::printf("wrote %s\n", path.c_str());
 }

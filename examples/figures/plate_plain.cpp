@@ -87,16 +87,14 @@ double stable_step(const Plate& S) {
 }
 
 int main(int argc, char** argv) {
-  std::string path = "out/plate_plain.csv";  // -o FILE
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc && argv[i + 1][0] && argv[i + 1][0] != '-') {
-      path = argv[++i];
-      continue;
-    }
-    const bool help = a == "-h" || a == "--help";
+  std::string path = "out/plate_plain.csv";  // -o FILE (a name, not a flag)
+  const std::string a1 = argc > 1 ? argv[1] : "";
+  if (argc == 3 && a1 == "-o" && argv[2][0] && argv[2][0] != '-')
+    path = argv[2];
+  else if (argc != 1) {
+    const bool help = a1 == "-h" || a1 == "--help";
     std::fprintf(help ? stdout : stderr, "%splate_plain [-o FILE]: Fig. 5 on the square, CSV to FILE "
-                 "(default out/plate_plain.csv); plate_heat has the flags\n", help ? "" : ("bad argument '" + a + "'; usage: ").c_str());
+                 "(default out/plate_plain.csv); plate_heat has the flags\n", help ? "" : ("bad argument '" + a1 + "'; usage: ").c_str());
     return help ? 0 : 2;
   }
   std::string csv = "case,t,x,y,T,T_exact\n", summary;
@@ -140,18 +138,24 @@ int main(int argc, char** argv) {
     summary += line + std::to_string(steps) + " steps\n" + table;
   }
 
-  // 7. The CSV, written whole to a temporary and then moved into place (never half a file).
-  std::error_code ignored;  // (a missing directory is made; a failure shows at the fopen)
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ignored);
-  std::FILE* f = std::fopen((path + ".tmp").c_str(), "w");
-  const bool written = f && std::fputs(csv.c_str(), f) >= 0;
-  if (!f || std::fclose(f) != 0 || !written || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
-    std::remove((path + ".tmp").c_str());
-    std::fprintf(stderr, "plate_plain: cannot write '%s' (does its directory exist?)\n", path.c_str());
-    return 2;
-  }
-  // 8. How far it is from the exact answer (plate_heat --case both prints the same numbers).
+  // 7. How far it is from the exact answer (plate_heat --case both prints the same numbers).
   std::printf("Fig. 5 on the plate: %zu x %zu particles, h = %g dx, cubic kernel, corrected Laplacian, mirror edges, euler\n%s",
               n, n, h_ratio, summary.c_str());
+  // 8. The CSV, written whole to a new temporary and then moved into place (never half a file);
+  //    only a new file or a regular one this user may write (plate_heat -o writes the rest).
+  std::error_code e;  // (a missing directory is made; a failure shows at the fopen)
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), e);
+  const std::string tmp = path + ".tmp";
+  std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
+  const bool replaceable = old ? std::fclose(old) == 0 : !std::filesystem::exists(path, e);  // (ours to write?)
+  std::FILE* f = replaceable ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
+  const bool opened = f != nullptr, written = opened && std::fputs(csv.c_str(), f) >= 0;
+  const bool closed = !opened || std::fclose(f) == 0;
+  if (!written || !closed || std::fflush(stdout) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    if (opened) std::remove(tmp.c_str());
+    std::fprintf(stderr, "plate_plain: cannot write '%s' (a new file, or a regular one of yours with no '%s' beside it) "
+                 "or the summary\n", path.c_str(), tmp.c_str());
+    return 2;
+  }
   std::printf("wrote %s\n", path.c_str());
 }

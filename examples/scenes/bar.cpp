@@ -346,7 +346,7 @@ std::string blowup_cause(const Config& cfg) {
   if (is_riemann(cfg)) {  // its own one-pass step: a cell passes on at most what it holds
     const double smallest = riemann_smallest_cell(System(cfg));
     std::snprintf(buf, sizeof buf, "c*dt = %.3g of the smallest cell (%.3g dx): above 1 the upwind step passes on more "
-                  "than a cell holds; use --cfl %.3g or less", cfg.cfl / smallest, smallest, smallest);
+                  "than a cell holds; use --cfl %.3g or less", cfg.cfl / smallest, smallest, three_digits_below(smallest));
     if (cfg.cfl > smallest * (1 + 1e-12)) return buf;
     return "growth of the upwind step with c*dt within its smallest cell: not expected";
   }
@@ -360,7 +360,7 @@ std::string blowup_cause(const Config& cfg) {
     const System S(cfg);
     if (const double number = S.viscous_number(); number > 2) {
       std::snprintf(buf, sizeof buf, "the explicit viscous step above its limit, dt*rho(N) = %.3g > 2 (--viscosity %g): "
-                    "lower --viscosity to %.3g or less, or --cfl", number, cfg.viscosity, cfg.viscosity * 2 / number);
+                    "lower --viscosity to %.3g or less, or --cfl", number, cfg.viscosity, three_digits_below(cfg.viscosity * 2 / number));
       return buf;
     }
   }

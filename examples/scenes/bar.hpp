@@ -279,6 +279,12 @@ inline Vec snapshot_times(const Config& cfg, std::size_t steps) {
   return times;
 }
 // floor(t_end/Δt) steps, for callers that have checked it is representable.
+// A remedy's bound, said with 3 digits and rounded down, so that the value said holds (0.587 of a
+// limit 0.5869 would still exceed it); within the checks' 1e-12 of a 3-digit value, that value.
+inline double three_digits_below(double v) {
+  const double scale = std::pow(10.0, 2 - std::floor(std::log10(v)));
+  return std::floor(v * scale * (1 + 1e-12)) / scale;
+}
 inline std::size_t steps_to(const Config& cfg) { return std::size_t(std::floor(cfg.t_end / time_step(cfg) * (1 + 1e-12))); }
 inline Result run(const Config& cfg) { return run(System(cfg), steps_to(cfg)); }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <fcntl.h>
 #include <unistd.h>
 #include <cmath>
@@ -97,9 +98,12 @@ void Cli::choice(const std::string& name, std::string& v, const std::vector<std:
 
 void Cli::text(const std::string& name, std::string& v, const std::string& meta,
                const std::string& help, const std::string& alias) {
-  add({name, alias, meta, help, v, "a non-empty " + meta, setter(v, [](const std::string& s, std::string& x) {
+  // (a value that starts with - is a flag whose value was forgotten, "--field --n 51"; "-" is
+  // standard output, and a file named -x is written ./-x)
+  add({name, alias, meta, help, v, "a non-empty " + meta + " (not starting with -; write ./-x for a file named -x)",
+       setter(v, [](const std::string& s, std::string& x) {
          x = s;
-         return !s.empty();
+         return !s.empty() && (s == "-" || s[0] != '-');
        }), true});
 }
 
@@ -151,7 +155,9 @@ bool Cli::to_real(const std::string& s, double& x) {
   char* end = nullptr;
   errno = 0;
   x = std::strtod(s.c_str(), &end);
-  return !*end && !errno && std::isfinite(x);
+  // (an underflow, ERANGE with a subnormal or zero result, is still the number written, rounded;
+  // an overflow is not finite)
+  return !*end && (!errno || (errno == ERANGE && std::abs(x) <= DBL_MIN)) && std::isfinite(x);
 }
 
 bool Cli::list_items(const std::string& s, std::vector<std::string>& items) {
@@ -219,7 +225,10 @@ int run(const char* program, const std::function<void()>& body, const std::strin
   // Standard input, output and error kept open (on /dev/null where the caller closed one), so that
   // no file the program opens takes their numbers and receives what is meant for them.
   for (int fd = 0; fd <= 2; ++fd)
-    if (::fcntl(fd, F_GETFD) < 0 && errno == EBADF) ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+    if (::fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+      ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+      if (fd == 1) Output::stdout_closed = true;
+    }
   Output::defer();  // every output moved into place at the end, together, or none (below)
   int status = 0;
   try {

@@ -254,6 +254,7 @@ void Output::open() {
   struct stat st;
   const bool same_streams = ::fstat(2, &st) == 0 && !S_ISCHR(st.st_mode) && same_file(1, st);  // (not a terminal, /dev/null)
   if (path_ == "-") {
+    if (stdout_closed) fail("standard output is closed (>&-): the CSV would go nowhere; give -o FILE, or open it");
     if (same_streams)  // (2>&1 into a file or a pipe)
       fail("standard output and standard error are the same file (2>&1): the summary would mix into the CSV; "
            "drop 2>&1, or write the CSV with -o FILE");
@@ -294,9 +295,12 @@ void Output::open() {
     struct stat ds;
     if (::stat(dir.c_str(), &ds) != 0 && errno == ENOENT && attempt < 8) continue;
     if (::stat(dir.c_str(), &ds) != 0) fail(errno);
-    if (inode_flags(dir) & (FS_APPEND_FL | FS_IMMUTABLE_FL))
-      fail("its directory '" + dir + "' is " + (inode_flags(dir) & FS_IMMUTABLE_FL ? "immutable (chattr +i)" : "append-only "
-           "(chattr +a)") + ": a file can be created there but not moved into place or removed; choose another directory");
+    if (inode_flags(dir) & FS_IMMUTABLE_FL)
+      fail("its directory '" + dir + "' is immutable (chattr +i): no file can be created, replaced or removed there; "
+           "choose another directory");
+    if (inode_flags(dir) & FS_APPEND_FL)
+      fail("its directory '" + dir + "' is append-only (chattr +a): a file can be created there but not moved into "
+           "place or removed; choose another directory");
     dir_id_ = identity(ds) + "/" + name;
     if (attempt == 0) enlist();
     if (create_temporary(exists ? &st : nullptr, name)) return;
@@ -311,17 +315,28 @@ void Output::check_replaceable(const std::string& p, const struct stat& st, cons
   if (const int flags = inode_flags(p); flags & (FS_IMMUTABLE_FL | FS_APPEND_FL))
     fail(std::string("it is ") + (flags & FS_IMMUTABLE_FL ? "immutable (chattr +i)" : "append-only (chattr +a)") +
          " and cannot be replaced; choose another file or clear the flag");
-  // A file its owner protected from writing (chmod a-w): a shell's > refuses it, and so does this
-  // (a rename would replace it all the same). Root may write anything, here as there.
-  if (::access(p.c_str(), W_OK) != 0 && errno == EACCES)
-    fail("it is write-protected (mode " + std::to_string((st.st_mode >> 6) & 7) + std::to_string((st.st_mode >> 3) & 7) +
-         std::to_string(st.st_mode & 7) + "); a shell would refuse to overwrite it too: chmod u+w it, or choose another file");
-  // Another user's file in a sticky directory (/tmp): it may be overwritten but not replaced.
+  // A file this user may not write (chmod a-w, or another user's): a shell's > refuses it, and so
+  // does this (a rename would replace it all the same). Root may write anything, here as there.
+  if (::access(p.c_str(), W_OK) != 0 && errno == EACCES) {
+    const std::string mode = std::to_string((st.st_mode >> 6) & 7) + std::to_string((st.st_mode >> 3) & 7) +
+                             std::to_string(st.st_mode & 7);
+    if (st.st_uid != ::geteuid())
+      fail("it belongs to another user (uid " + std::to_string(st.st_uid) + ", mode " + mode +
+           ") who has not let you write it; a shell would refuse to overwrite it too: choose another file");
+    fail("it is write-protected (mode " + mode + "); a shell would refuse to overwrite it too: chmod u+w it, or choose "
+         "another file");
+  }
+  // Written over in place, as a shell's > would, where a replacement would do what > does not:
+  // another user's file in a sticky directory (/tmp) may be written but not replaced; a file with
+  // other names (hard links) would keep its old contents under them.
   struct stat ds;
   if (::stat(dir.c_str(), &ds) == 0 && (ds.st_mode & S_ISVTX) && ::geteuid() != 0 && st.st_uid != ::geteuid() &&
       ds.st_uid != ::geteuid())
-    fail("it belongs to another user and its directory '" + dir + "' is sticky (mode +t): it may be written over but "
-         "not replaced, and a CSV is only ever put in place whole; remove it first (if you may) or choose another file");
+    in_place_ = "it belongs to another user and its directory '" + dir + "' is sticky (mode +t): it may be written "
+                "over but not replaced";
+  else if (st.st_nlink > 1)
+    in_place_ = "it has " + std::to_string(st.st_nlink - 1) + " other name(s) (hard links), which a replacement "
+                "would leave on the old contents";
 }
 
 void Output::use_standard(Mode m) {
@@ -407,12 +422,13 @@ bool Output::make_directories(const std::string& dir) {
 
 // The temporary beside the target, "<target>.tmp.<pid>.<k>", or ".tmp.<pid>.<k>" in the same
 // directory when that name would pass the file system's limit on a name. False when the directory
-// was removed meanwhile (open() makes it again). A directory that takes no new file (read-only)
-// with a target that may be written: written in place at commit() (the one case that is not all or
-// nothing: said on standard error).
+// was removed meanwhile (open() makes it again). A target that may be written but not replaced
+// (a read-only directory; in_place_: a sticky one, hard links): written in place at commit() (the
+// one case that is not all or nothing: said on standard error).
 bool Output::create_temporary(const struct stat* replaced, const std::string& name) {
   static unsigned long counter = 0;  // per process: every Output has its own temporary
   Slot& s = slots[slot_];
+  if (!in_place_.empty()) return write_in_place_because(in_place_);
   const std::string dir = target_.substr(0, target_.size() - name.size());
   int fd = -1;
   while (fd < 0) {
@@ -426,13 +442,8 @@ bool Output::create_temporary(const struct stat* replaced, const std::string& na
     s.tmp[0] = 0;
     tmp_.clear();
     if (err == ENOENT) return false;
-    if (replaced && (err == EACCES || err == EROFS || err == EPERM) && ::access(target_.c_str(), W_OK) == 0) {
-      std::fprintf(stderr, "note: %s is written in place (its directory takes no new file, so it cannot be replaced "
-                           "whole): a run stopped while writing leaves it half written\n", quoted().c_str());
-      mode_ = Mode::in_place;
-      attach_memory();
-      return true;
-    }
+    if (replaced && (err == EACCES || err == EROFS || err == EPERM) && ::access(target_.c_str(), W_OK) == 0)
+      return write_in_place_because("its directory takes no new file, so it cannot be replaced whole");
     if (err != EEXIST) fail(std::string(std::strerror(err)) + " (a temporary file is written next to it, then renamed)");
   }
   // the permissions of the file it replaces, never its set-user-ID or set-group-ID bits
@@ -441,8 +452,15 @@ bool Output::create_temporary(const struct stat* replaced, const std::string& na
   return true;
 }
 
-// In place (a read-only directory): the CSV is kept in memory until commit(), which writes it
-// over the file, so the old one stays whole until the work is done.
+// In place (a read-only or sticky directory, a hard-linked file): the CSV is kept in memory until
+// commit(), which writes it over the file, so the old one stays whole until the work is done.
+bool Output::write_in_place_because(const std::string& why) {
+  std::fprintf(stderr, "note: %s is written in place (%s): a run stopped while writing leaves it half written\n",
+               quoted().c_str(), why.c_str());
+  mode_ = Mode::in_place;
+  attach_memory();
+  return true;
+}
 void Output::attach_memory() {
   if (!(file_ = ::open_memstream(&memory_, &memory_size_))) fail(errno);
 }

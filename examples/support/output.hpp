@@ -38,11 +38,12 @@ inline std::string fmt(double v, int digits = 17) {
 //   * a directory, or a path ending in '/': refused ("-o 'x/' is a directory; give a file name").
 // The constructor opens the output, so a path that cannot be written fails before any
 // computing: construct the Output before the work. Refused then: a fifo that no process reads; an
-// immutable or append-only file; a write-protected one (as a shell's > refuses it); another
-// user's file in a sticky directory (it could be written over, not replaced); a directory that is
-// append-only or immutable (a temporary could not be moved out of it). A name too long for a
-// temporary beside it gets a short one in the same directory; a directory that takes no new file
-// (read-only) with a target that may be written is written in place at commit(), and says so.
+// immutable or append-only file; one this user may not write (as a shell's > refuses it); a
+// directory that is append-only or immutable (a temporary could not be moved out of it). A name
+// too long for a temporary beside it gets a short one in the same directory. Written over in place
+// at commit(), as a shell's > would, and said so: a writable file in a directory that takes no
+// new file (read-only), another user's writable file in a sticky directory (it may be written
+// over, not replaced), a file with hard links (a replacement would leave them on the old data).
 // Under ex::run every output of a program is finished first and moved into place together at the
 // end (defer, finish), after the summary: a run that fails at any point replaces nothing.
 // It creates missing parent directories, and removes them again (deepest first, only while
@@ -100,6 +101,9 @@ class Output {
   static void defer();
   static void finish();
   static void discard();
+  // Standard output closed by the caller (>&-; ex::run puts /dev/null there, and says so here):
+  // -o - is refused, for the CSV would vanish.
+  static inline bool stdout_closed = false;
 
  private:
   enum class Mode { temporary, direct, in_place, standard_output };
@@ -107,6 +111,7 @@ class Output {
   // Identity (same_target): "device:inode" of the file if it exists, "device:inode/name" of its
   // directory and name if it is written through a temporary ("" when unknown).
   std::string id_, dir_id_;
+  std::string in_place_;  // why the file is written over in place rather than replaced ("": it is replaced)
   std::FILE* file_ = nullptr;
   Mode mode_ = Mode::temporary;
   bool committed_ = false, chr_ = false;  // chr_: a character device
@@ -126,6 +131,7 @@ class Output {
   bool create_temporary(const struct stat* replaced, const std::string& name);
   void attach(int fd);
   void attach_memory();
+  bool write_in_place_because(const std::string& why);
   void write_in_place();
   void abandon();  // everything undone that commit() did not keep; safe to call twice
   std::string quoted() const { return (flag_.empty() ? "" : flag_ + " ") + "'" + path_ + "'"; }
