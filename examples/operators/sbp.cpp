@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -328,14 +329,36 @@ void sbp_pairs(const sph::Particles& P, const Weights& mu, int degree, double dx
     for (std::size_t J = K + 1; J < problem.last[K]; ++J) put(K, J, problem.pair(K, J));
 }
 
+// 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
+// whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
+// pair (I, I + 1), the one pair that crosses only that gap, so nothing accumulates along N.
+// The gaps from … to − 1 (every gap by default; a seam's own first, see meet_constraints_at_seam).
+void clear_flux_rounding(const Graph& graph, sph::Operator& D, std::size_t from = 0, std::size_t to = SIZE_MAX) {
+  const auto& [last, b] = graph;
+  for (std::size_t I = from; I + 1 < last.size() && I < to; ++I) {
+    double F = 0;
+    for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
+      for (std::size_t J = I + 1; J < last[K]; ++J) F += D.at(K, J);
+    D.at(I, I + 1) += 0.5 - F;
+    D.at(I + 1, I) -= 0.5 - F;
+  }
+}
+
 // sbp2 at the seam c0 of two blocks: the gaps [c0 − 2b, c0 + 2b) get the smallest change δ of
 // the pairs that skip a particle and lie inside them (each nearest pair changed by minus the δ
 // of the pairs skipping its gap, so the fluxes F stay ½) that makes their G zero again:
-// δ = −Cᵀ(CCᵀ)⁻¹ G, C the constraints' rows there (a few dozen: a dense solve).
+// δ = −Cᵀ(CCᵀ)⁻¹ G, C the constraints' rows there (a few dozen: a dense solve). The fluxes are
+// made ½ first: just past the seam a nearest pair is the right block's ½ minus the skipping pairs
+// it solved itself, while those starting left of c0 are the left block's, which differ from them
+// by the solves' reproducibility (10⁻⁸ at h = 6 Δx), so F misses ½ there by as much. Step 3 would
+// put that miss on the nearest pair after G had been met, moving G_I by the miss times d², and
+// the seam would be refused as not exact for quadratics; with F at ½ before, δ keeps it there
+// and step 3 only moves rounding.
 void meet_constraints_at_seam(const sph::Particles& P, const Graph& graph, std::size_t c0, double dx, sph::Operator& D) {
   const auto& [last, b] = graph;
   const std::size_t N = P.size();
   const std::size_t g0 = c0 > 2 * b ? c0 - 2 * b : 0, g1 = std::min(N - 1, c0 + 2 * b);
+  clear_flux_rounding(graph, D, g0, g1);
   std::vector<std::pair<std::size_t, std::size_t>> z;  // the pairs (K, J) moved
   for (std::size_t K = g0; K < g1; ++K)
     for (std::size_t J = K + 2; J < last[K] && J <= g1; ++J) z.push_back({K, J});
@@ -398,20 +421,6 @@ void solve_pairs(const sph::Particles& P, const Weights& mu, int degree, std::si
     });
   });
   for (std::size_t c0 = core; degree == 2 && c0 < N; c0 += core) meet_constraints_at_seam(P, graph, c0, dx_layout, D);
-}
-
-// 3. Row I's sum is F_I − F_{I−1}, F_I = Σ_{K ≤ I < J} S_KJ the flux across the gap (I, I + 1),
-// whose target is Σ_{K ≤ I} t_K = ½: each flux is summed locally and its rounding put on the
-// pair (I, I + 1), the one pair that crosses only that gap, so nothing accumulates along N.
-void clear_flux_rounding(const Graph& graph, sph::Operator& D) {
-  const auto& [last, b] = graph;
-  for (std::size_t I = 0; I + 1 < last.size(); ++I) {
-    double F = 0;
-    for (std::size_t K = I + 1 > b ? I + 1 - b : 0; K <= I; ++K)
-      for (std::size_t J = I + 1; J < last[K]; ++J) F += D.at(K, J);
-    D.at(I, I + 1) += 0.5 - F;
-    D.at(I + 1, I) -= 0.5 - F;
-  }
 }
 
 // 4. Q = S + B/2, 5. H = Q x (as Σ_J Q_IJ (x_J − x_I)), 6. D = H⁻¹ Q: the norm and the operator,
