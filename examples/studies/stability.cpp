@@ -45,13 +45,16 @@
 //                  ./examples/stability --map --n 201 --h-ratios 1.2,1.5 --jitter 0,0.1,0.2,0.3,0.45
 //                  ./examples/stability --map --rates power --n 41 --transits 10 --h-ratios 1.5 --jitter 0,0.3 --seeds 1
 // Writes CSV:      limits (out/stability.csv): scene,integrator,boundary,unit,h_ratio,n,predicted,
-//                  converged,measured,ratio,steps,max_re_per_transit (one row per scene, integrator,
-//                  boundary and h/dx; the limits in the row's unit: c*dt/dx for the bar,
+//                  converged,measured,ratio,steps,max_re_per_transit,failed (one row per scene,
+//                  integrator, boundary and h/dx; the limits in the row's unit: c*dt/dx for the bar,
 //                  kappa*dt/dx^2 for the rod; max_re_per_transit = max Re λ · L/c, nan for the rod)
 //                  map (out/stability_map.csv): scene,method,boundary,layout,jitter,seed,h_ratio,n,
-//                  max_growth_rate (max Re λ · L/c; layout uniform|jittered|graded; one row per
+//                  max_growth_rate,failed (max Re λ · L/c; layout uniform|jittered|graded; one row per
 //                  method, boundary, h/dx and layout: uniform once, jittered once per seed, graded
 //                  once, those two with seed empty)
+//                  failed, in both: empty, or why the row's eigenvalues are nan (the QR iteration
+//                  did not converge on its operator: the row is nan, the summary names it, and the
+//                  run goes on, exit status 0)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -189,6 +192,12 @@ bar::Config bar_config(const Options& o) {
   return cfg;
 }
 
+// A message as one CSV field: its commas and line breaks made semicolons and spaces.
+std::string csv_text(std::string s) {
+  for (char& ch : s) ch = ch == ',' ? ';' : ch == '\n' ? ' ' : ch;
+  return s;
+}
+
 // ---------------------------------------------------------------------------------------
 // Limits.
 
@@ -207,6 +216,7 @@ struct Row {
   double predicted = 0, converged = 0, measured = 0;
   std::size_t steps = 0;     // of the bounded run at the measured Δt (measured 0: where it grew)
   double max_re = NAN;       // max Re λ · L/c (bar)
+  std::string failed{};      // why max_re, predicted and converged are nan: the QR iteration did not converge
 };
 
 // What a run reports: did it grow, and after how many steps (or how many it took, bounded).
@@ -339,10 +349,18 @@ void bar_rows(const Options& o, std::vector<Row>& rows, ex::Progress& shown) {
       bar::Config cfg = base;
       cfg.boundary = boundary;
       cfg.integrator = sph::Integrator::leapfrog;
-      // Predicted: 2c/(ω_max Δx) if every eigenvalue is imaginary (max Re λ below the noise), else 0.
-      const double max_re = (cfg.n <= bar::max_exact_n ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg)) * transit;
+      // Predicted: 2c/(ω_max Δx) if every eigenvalue is imaginary (max Re λ below the noise), else 0;
+      // nan when the QR iteration does not converge on the operator (one matrix it cannot reduce:
+      // the rows go on, measured as a row predicted 0 is, the reason named in the column failed).
+      double max_re = NAN;
+      std::string failed;
+      try {
+        max_re = (cfg.n <= bar::max_exact_n ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg)) * transit;
+      } catch (const eigen::no_convergence& e) {
+        failed = csv_text(e.what());
+      }
       const double limit = bar::stable_cfl(cfg);
-      double predicted = 0, converged = 0;
+      double predicted = failed.empty() ? 0 : NAN, converged = predicted;
       if (max_re < unstable) {
         predicted = limit;
         const bar::System S(cfg);
@@ -359,6 +377,7 @@ void bar_rows(const Options& o, std::vector<Row>& rows, ex::Progress& shown) {
           row.predicted = predicted;
           row.converged = converged;
           row.max_re = max_re;
+          row.failed = failed;
         }
         // Measured: bar::run from the pulse, bounded for the whole run or not.
         auto run = [cfg](double cfl) mutable {
@@ -414,11 +433,14 @@ void rod_rows(const Options& o, std::vector<Row>& rows, ex::Progress& shown) {
 
 // 3. The table, one row per scene, integrator, boundary and h/Δx; returns where it went.
 std::string write_limits(const std::vector<Row>& rows, ex::Output& out) {
-  out.line("scene,integrator,boundary,unit,h_ratio,n,predicted,converged,measured,ratio,steps,max_re_per_transit");
-  for (const Row& r : rows)
-    out.row({r.h_ratio, double(r.n), r.predicted, r.converged, r.measured,
-             r.predicted > 0 && r.measured > 0 ? r.predicted / r.measured : NAN, double(r.steps), r.max_re},
-            r.scene + "," + r.integrator + "," + r.boundary + "," + r.unit);
+  out.line("scene,integrator,boundary,unit,h_ratio,n,predicted,converged,measured,ratio,steps,max_re_per_transit,failed");
+  for (const Row& r : rows) {
+    std::string line = r.scene + "," + r.integrator + "," + r.boundary + "," + r.unit;
+    for (double v : {r.h_ratio, double(r.n), r.predicted, r.converged, r.measured,
+                     r.predicted > 0 && r.measured > 0 ? r.predicted / r.measured : NAN, double(r.steps), r.max_re})
+      line += "," + ex::fmt(v);
+    out.line(line + "," + r.failed);
+  }
   return out.commit();
 }
 
@@ -463,6 +485,11 @@ void print_limits(const Options& o, const std::vector<Row>& rows, std::FILE* f) 
       std::fprintf(f, "  %s: %zu of the %zu rows predicted 0 (forward Euler; max Re lambda > %g per transit) grew at "
                    "%g x the ghost limit\n", which, zero_grew, zero, unstable, smallest);
   }
+  for (const Row& r : rows)
+    if (!r.failed.empty())
+      std::fprintf(f, "  failed: %s, %s, boundary %s, h/dx = %s, n = %zu: no prediction (nan), %s; measured as a row "
+                   "predicted 0 is\n", r.scene.c_str(), r.integrator.c_str(), r.boundary.c_str(),
+                   ex::fmt(r.h_ratio, 6).c_str(), r.n, r.failed.c_str());
 }
 
 // The limits: the work (0), the bar's rows (1) and the rod's (2), the table (3), the summary (4).
@@ -496,6 +523,7 @@ struct MapRow {
   bool written;          // false: a noise-floor row the chosen --jitter left out of the CSV
   double rate = NAN;     // max Re λ · L/c over --transits
   double rate4 = NAN;    // the same over 4 × --transits (only rows that need confirming)
+  std::string failed{};  // why rate is nan when the eigenvalue solver failed on the row ("" otherwise)
   const char* layout_name() const { return layout.graded ? "graded" : layout.jitter > 0 ? "jittered" : "uniform"; }
   bool floor_row() const { return method == "cspm" && boundary == bar::Boundary::ghost && layout.uniform(); }
 };
@@ -559,8 +587,11 @@ void check_map_work(const Options& o, const std::vector<MapRow>& rows) {
       .check("stability", o.output);
 }
 
-// 2. max Re λ of a row (in 1/s; times L/c: per transit).
-double growth(const Options& o, const MapRow& r, double transits) {
+// 2. max Re λ of a row (in 1/s; times L/c: per transit). nan when sbp2 refuses the layout (n/a),
+//    or when the QR iteration does not converge on the row's operator: one matrix the solver
+//    cannot reduce says nothing of the others, so the row is nan with the reason in r.failed
+//    and the map goes on.
+double growth(const Options& o, MapRow& r, double transits) {
   bar::Config cfg = bar_config(o);
   const double transit = cfg.L / bar::wave_speed(cfg);
   cfg.method = r.method;
@@ -569,6 +600,9 @@ double growth(const Options& o, const MapRow& r, double transits) {
   cfg.layout = r.layout;
   try {
     return (o.exact() ? bar::max_growth_rate_exact(cfg) : bar::max_growth_rate(cfg, transits)) * transit;
+  } catch (const eigen::no_convergence& e) {
+    r.failed = csv_text(e.what());
+    return double(NAN);
   } catch (const std::exception& e) {
     // sbp2 below three neighbours a side: n/a, not a failure
     if (r.method == "sbp2" && dynamic_cast<const std::invalid_argument*>(&e) &&
@@ -602,12 +636,12 @@ char verdict(const Options& o, const MapRow& r, double threshold) {
 
 // 4. The CSV, one row per method, boundary, h/Δx and layout; returns where it went.
 std::string write_map(const Options& o, const std::vector<MapRow>& rows, ex::Output& out) {
-  out.line("scene,method,boundary,layout,jitter,seed,h_ratio,n,max_growth_rate");
+  out.line("scene,method,boundary,layout,jitter,seed,h_ratio,n,max_growth_rate,failed");
   for (const MapRow& r : rows) {
     if (!r.written) continue;
     out.line(std::string("bar,") + r.method + "," + name(r.boundary) + "," + r.layout_name() + "," +
              ex::fmt(r.layout.jitter) + "," + (r.layout.jitter > 0 ? std::to_string(r.layout.seed) : "") + "," +
-             ex::fmt(r.h_ratio) + "," + std::to_string(o.n) + "," + ex::fmt(r.rate));
+             ex::fmt(r.h_ratio) + "," + std::to_string(o.n) + "," + ex::fmt(r.rate) + "," + r.failed);
   }
   return out.commit();
 }
@@ -641,7 +675,8 @@ void print_map_legend(const Options& o, double floor, double threshold, bool uni
 }
 
 // ... then per method, end and h/Δx the largest rate over the seeds at each jitter and on the
-// graded layout, with its mark, and the count of each mark.
+// graded layout, with its mark (n/a: sbp2 refused the layout; failed: the QR iteration did not
+// converge on some row of the cell), the count of each mark, and each failed row with its reason.
 void print_map_table(const Options& o, const std::vector<MapRow>& rows, double threshold, std::FILE* f) {
   std::string head = "  method boundary  h/dx";
   std::vector<double> columns;  // the jitters in the order given, each once
@@ -654,10 +689,10 @@ void print_map_table(const Options& o, const std::vector<MapRow>& rows, double t
     }
   head += "    graded";
   std::fprintf(f, "%s\n", head.c_str());
-  std::size_t counts[4] = {0, 0, 0, 0};  // written rows: within the floor, '+', '?', n/a
+  std::size_t counts[5] = {0, 0, 0, 0, 0};  // written rows: within the floor, '+', '?', n/a, failed
   for (const MapRow& r : rows)
     if (r.written)
-      ++counts[std::isnan(r.rate) ? 3 : verdict(o, r, threshold) == '+' ? 1 : verdict(o, r, threshold) == '?' ? 2 : 0];
+      ++counts[!r.failed.empty() ? 4 : std::isnan(r.rate) ? 3 : verdict(o, r, threshold) == '+' ? 1 : verdict(o, r, threshold) == '?' ? 2 : 0];
   for (const std::string& method : methods::dx_names())
     for (bar::Boundary boundary : {bar::Boundary::paper, bar::Boundary::ghost})
       for (double h_ratio : o.h_ratios) {
@@ -665,14 +700,16 @@ void print_map_table(const Options& o, const std::vector<MapRow>& rows, double t
         std::string line = cell;
         auto largest = [&](double jitter, bool graded) {
           const MapRow* best = nullptr;
-          bool refused = false;  // sbp2 on a layout where h is too small for it
+          bool refused = false, failed = false;  // sbp2 on a layout where h is too small for it; no eigenvalues
           for (const MapRow& r : rows)
             if (r.written && r.method == method && r.boundary == boundary && r.h_ratio == h_ratio &&
                 r.layout.graded == graded && r.layout.jitter == jitter) {
-              refused = refused || std::isnan(r.rate);
+              failed = failed || !r.failed.empty();
+              refused = refused || (std::isnan(r.rate) && r.failed.empty());
               if (!best || r.rate > best->rate) best = &r;
             }
-          if (refused) std::snprintf(cell, sizeof cell, " %9s ", "n/a");
+          if (failed) std::snprintf(cell, sizeof cell, " %9s ", "failed");
+          else if (refused) std::snprintf(cell, sizeof cell, " %9s ", "n/a");
           else if (best) std::snprintf(cell, sizeof cell, " %9.2e%c", best->rate, verdict(o, *best, threshold));
           else std::snprintf(cell, sizeof cell, " %9s ", "-");
           line += cell;
@@ -682,9 +719,15 @@ void print_map_table(const Options& o, const std::vector<MapRow>& rows, double t
         std::fprintf(f, "%s\n", line.c_str());
       }
   std::fprintf(f, "%zu rows: %zu below the mark, %zu growth ('+'), %zu not confirmed ('?')",
-               counts[0] + counts[1] + counts[2] + counts[3], counts[0], counts[1], counts[2]);
+               counts[0] + counts[1] + counts[2] + counts[3] + counts[4], counts[0], counts[1], counts[2]);
   if (counts[3] > 0) std::fprintf(f, ", %zu n/a (sbp2 needs three neighbours on each side: a larger h/dx)", counts[3]);
+  if (counts[4] > 0) std::fprintf(f, ", %zu failed (nan in the CSV, the reason in its column failed)", counts[4]);
   std::fprintf(f, "\n");
+  for (const MapRow& r : rows)
+    if (r.written && !r.failed.empty())
+      std::fprintf(f, "  failed: %s, boundary %s, %s, h/dx = %s: %s (--rates power measures it by running)\n",
+                   r.method.c_str(), name(r.boundary), r.layout.describe().c_str(), ex::fmt(r.h_ratio, 6).c_str(),
+                   r.failed.c_str());
 }
 
 // The map: its rows and their work (1), max Re λ of each on every core (2), the floor and the

@@ -32,6 +32,13 @@ namespace eigen {
 
 using Complex = std::complex<double>;
 
+// What eigenvalues throws when the QR iteration does not converge: an error of its own, so that
+// a caller can tell the solver's failure on one matrix from its own errors (the stability map
+// then writes that row nan, with the reason, and goes on).
+struct no_convergence : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // The m × m matrix being reduced, stored by rows: a(i, j) = A[i·m + j].
 struct Dense {
   std::vector<double> A;
@@ -235,7 +242,7 @@ inline std::vector<Complex> hessenberg_qr(Dense& a) {
           trailing_pair(x, y, w, shift, lambda[n - 1], lambda[n]);
           n -= 2;
         } else {  // a double-shift QR step on the block l..n
-          if (its == 60) throw std::runtime_error("eigen::eigenvalues: the QR iteration did not converge");
+          if (its == 60) throw no_convergence("eigen::eigenvalues: the QR iteration did not converge");
           if (its == 10 || its == 20) {  // an exceptional shift, to break a cycle
             shift += x;
             for (long i = 0; i <= n; ++i) a(i, i) -= x;
@@ -253,8 +260,9 @@ inline std::vector<Complex> hessenberg_qr(Dense& a) {
 }
 
 // The eigenvalues of the m × m matrix A, stored by rows (A[i·m + j]); in no particular order.
-// Throws std::runtime_error if the QR iteration does not converge (60 iterations for one
-// eigenvalue or pair, with exceptional shifts at 10 and 20: not seen on the scenes' operators).
+// Throws no_convergence if the QR iteration does not converge (60 iterations for one eigenvalue
+// or pair, with exceptional shifts at 10 and 20): seen on the bar with the paper's ends at
+// h/dx = 10, n = 201 (stability --map --n 201 --h-ratios 10), not at n = 21 to 101.
 inline std::vector<Complex> eigenvalues(std::vector<double> A, std::size_t m) {
   if (A.size() != m * m) throw std::invalid_argument("eigen::eigenvalues: A has " + std::to_string(A.size()) + " entries, not m*m");
   Dense a{std::move(A), m};

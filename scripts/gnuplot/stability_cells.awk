@@ -1,7 +1,8 @@
 # The cells of the stability map (stability_map.gp) from examples/stability --map's CSV
-# (scene,method,boundary,layout,jitter,seed,h_ratio,n,max_growth_rate), as gnuplot commands:
+# (scene,method,boundary,layout,jitter,seed,h_ratio,n,max_growth_rate,failed), as gnuplot commands:
 #   $cells: one line a cell: panel (boundary, from 1), column x, row y, rate, status
-#           (2 growth: rate above thr; 1 none; 0 n/a: the method refused the layout),
+#           (2 growth: rate above thr; 1 none; 0 n/a: the method refused the layout, or a row's
+#           eigenvalues failed, its column failed not empty),
 #           the rate the largest over the seeds
 #   nb, bnames: the panels' boundaries; xtics_cmd, ytics_cmd: the columns' and rows' names;
 #   ncols, ymax; glo, ghi: the smallest and largest growing rates (0 when none);

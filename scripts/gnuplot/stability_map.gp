@@ -1,5 +1,5 @@
 # Stability map of the bar (examples/stability --map, CSV scene,method,boundary,layout,jitter,seed,
-# h_ratio,n,max_growth_rate): the program's table in colour. One panel per end treatment; in a
+# h_ratio,n,max_growth_rate,failed): the program's table in colour. One panel per end treatment; in a
 # panel a row per derivative method and h/dx, a column per layout: uniform, each jitter (the
 # largest rate over the seeds) and, apart from them, graded. A cell's colour is its growth rate
 # max Re lambda per transit L/c on a log scale (the one colour bar), its value written in it;
