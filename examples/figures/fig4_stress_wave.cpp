@@ -119,15 +119,11 @@ void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
       if (ex::given(argc, argv, flag))
         cli.error(std::string(flag) + " does not apply to --method riemann (its own one-pass MUSCL-Hancock steps, "
                   "its ends closed by their Riemann states): drop it");
-  // (a flag a method does not read is refused: a run that ignores it would look like its answer)
   if (o.method == "fd" || o.method == "riemann")
-    for (const char* flag : {"--h-ratio", "--kernel"})
-      if (ex::given(argc, argv, flag))
-        cli.error(std::string(flag) + " does not apply to --method " + o.method + " (it uses no kernel: " +
-                  (o.method == "fd" ? "its differences reach the nearest neighbours" : "a flux between neighbouring cells") +
-                  "): drop it, or choose cspm, sbp or sbp2");
-  if ((o.method == "sbp" || o.method == "sbp2") && ex::given(argc, argv, "--boundary"))
-    cli.error("--boundary does not apply to --method " + o.method + " (its ends are its own, built into the operator): drop it");
+    ex::refuse_unread(cli, argc, argv, o.method, {"--h-ratio", "--kernel"}, "it uses no kernel: " +
+                      std::string(o.method == "fd" ? "its differences reach the nearest neighbours" : "a flux between neighbouring cells"));
+  if (o.method == "sbp" || o.method == "sbp2")
+    ex::refuse_unread(cli, argc, argv, o.method, {"--boundary"}, "its ends are its own, built into the operator");
   if (o.method == "riemann") o.integrator = "muscl-hancock";
   if (o.field_every > 0 && o.field.empty()) cli.error("--field-every needs --field FILE");
 }

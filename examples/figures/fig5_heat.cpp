@@ -70,15 +70,15 @@ ex::Cli command_line(Options& o) {
   cli.choice("--case", o.which, {"both-hot", "insulated", "both"},
              "Fig. 5a (T = 1 at both ends), Fig. 5b (T(0) = 1, T_x(L) = 0), or both");
   cli.integer("--n", o.n, 3, 1000000, "particles on [0, L], both ends included");
-  cli.real("--h-ratio", cfg.h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1)", true);
+  cli.real("--h-ratio", cfg.h_ratio, 0.5, 10, "smoothing length h / dx, dx = L / (n - 1) (not for fd: no kernel)", true);
   cli.reals("--times", cfg.times, 0, 1e6, "output times [s], in any order; duplicates are written once", true);
   cli.real("--dt-factor", cfg.dt_factor, 0, 100, "dt as a fraction of the largest stable Euler step 2/rho(kappa D2)", true);
   cli.choice("--integrator", o.integrator, {"euler", "symplectic", "leapfrog", "heun"},
              "forward Euler; symplectic = forward Euler for one field; leapfrog = Richardson's two-step scheme; "
              "heun = Euler then the mean of the two rates (second order in time, the same stable dt, two rates a step)");
   cli.choice("--boundary", o.boundary, {"paper", "ghost"},
-             "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (sbp and sbp2 close their ends themselves)");
-  cli.choice("--weight", o.weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w");
+             "ends: one-sided sums and the slope in Eq. 12 (paper) or mirror particles (not for fd, sbp, sbp2: their ends are their own)");
+  cli.choice("--weight", o.weight, {"absgrad", "kernel"}, "Eq. 12's symmetric weight: |dw/dx| (the paper's) or w (cspm only)");
   cli.choice("--method", o.method, rod::method_names(),
              "T_xx: cspm = Eq. 12 (with Eq. 10 inside), fd = three-point differences, sbp (sbp2) = the summation-by-parts "
              "first derivative applied twice (sbp2: the one exact for quadratics, damped; it takes h = 2.5 dx, 2 dx with the "
@@ -100,6 +100,11 @@ void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
     o.own_integrator = !ex::given(argc, argv, "--integrator");
     if (o.own_integrator) o.integrator = "heun";
   }
+  if (o.method == "fd")
+    ex::refuse_unread(cli, argc, argv, o.method, {"--h-ratio", "--kernel", "--weight", "--boundary"},
+                      "three-point differences of the nearest neighbours, mirrored at the ends: no kernel");
+  if (o.method == "sbp" || o.method == "sbp2")
+    ex::refuse_unread(cli, argc, argv, o.method, {"--weight", "--boundary"}, "its first derivative twice, its ends its own");
   cfg.n = std::size_t(o.n);
   cfg.integrator = o.integrator == "heun"         ? sph::Integrator::heun
                    : o.integrator == "leapfrog"   ? sph::Integrator::leapfrog

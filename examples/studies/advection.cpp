@@ -55,7 +55,7 @@ Options parse(int argc, char** argv) {
              "u_x: cspm = Eq. 10, fd = three-point differences, sbp = summation-by-parts operator, sbp2 = the same "
              "exact for quadratics (needs --h-ratio 2.5 or so)");
   cli.choice("--boundary", o.boundary, {"one-sided", "mirror"},
-             "ends: the operator's own rows, or mirror particles continuing u linearly (sbp and sbp2 ignore this)");
+             "ends: the operator's own rows, or mirror particles continuing u linearly (not for fd, sbp, sbp2)");
   cli.choice("--integrator", o.integrator, {"rk4", "leapfrog", "euler"},
              "time update: classical Runge-Kutta, Richardson's leapfrog, forward Euler");
   cli.real("--cfl", cfg.cfl, 0, 100, "a * dt / dx", true);
@@ -64,6 +64,11 @@ Options parse(int argc, char** argv) {
   est.add(cli);
   cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
   cli.parse(argc, argv);
+  if (cfg.method == "fd")
+    ex::refuse_unread(cli, argc, argv, cfg.method, {"--h-ratio", "--kernel", "--boundary"},
+                      "three-point differences of the nearest neighbours, one-sided at the ends: no kernel");
+  if (cfg.method == "sbp" || cfg.method == "sbp2")
+    ex::refuse_unread(cli, argc, argv, cfg.method, {"--boundary"}, "its ends are its own, built into the operator");
   cfg.n = std::size_t(n);
   cfg.boundary = o.boundary == "mirror" ? advection::Boundary::mirror : advection::Boundary::one_sided;
   cfg.integrator = o.integrator == "euler"      ? advection::Integrator::euler

@@ -203,6 +203,13 @@ bool given(int argc, char** argv, const std::string& flag) {
   return false;
 }
 
+void refuse_unread(const Cli& cli, int argc, char** argv, const std::string& method,
+                   const std::vector<std::string>& flags, const std::string& why) {
+  for (const std::string& flag : flags)
+    if (given(argc, argv, flag))
+      cli.error(flag + " does not apply to --method " + method + " (" + why + "): drop it");
+}
+
 namespace {
 // A library error whose remedy is another h, or more particles: the flags that set them here.
 std::string flag_hint(const std::string& what, const std::string& h_flag) {

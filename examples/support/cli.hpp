@@ -98,6 +98,10 @@ struct EstimateFlags {
 // Whether argv names the flag (as `--flag value` or `--flag=value`): a program whose flags
 // depend on each other (a mode, --quick) checks what was given.
 bool given(int argc, char** argv, const std::string& flag);
+// Refuses any of flags given although --method `method` does not read them (a run that ignored
+// one would look like its answer); why: what the method does instead ("it uses no kernel").
+void refuse_unread(const Cli& cli, int argc, char** argv, const std::string& method,
+                   const std::vector<std::string>& flags, const std::string& why);
 
 // main()'s frame: runs body, turns Exit and errors into exit statuses (an error: its message,
 // status 2). A library error whose remedy is another smoothing length names the flag that sets
