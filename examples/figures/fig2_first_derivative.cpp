@@ -84,15 +84,20 @@ const Field fields[] = {
 
 // The work, estimated before any operator is built: every operator has the band width W of the
 // widest row (neighbours ≈ 2·support·h/Δx + 1), 8 B a coefficient; MSPH holds four of them at
-// once (its two operators, returned as a pair), the most of any estimate. The kernel sums are
-// about 16 N (W + 20) for the four estimates and their applications, plus SBP's banded solve and
-// flux sums, 2 N b² with b = W/2 the neighbours on one side.
-void estimate(const sph::Particles& P, std::size_t K, const std::string& output) {
-  const double W = double(ex::band_width(P)), b = W / 2, rows = double(P.size()), Nv = double(P.size() + 2 * K);
-  const double sums = 16 * rows * (W + 20) + 2 * rows * b * b + (K > 0 ? 4 * Nv * (W + 20) : 0);
-  const double memory = 4 * ex::operator_bytes(rows, W) + 200 * rows;  // + positions, cells, u, the columns
-  ex::Work(sums, rows, K > 0 ? 8 : 7, memory)
+// once (its two operators, returned as a pair). The kernel sums are about 16 N (W + 20) for the
+// four estimates and their applications. SBP's and SBP2's construction (one after the other, at
+// the run's h; sbp2 at its own when that is wider) is counted by methods::sbp_build_cost: its
+// normal matrix grows as (h/Δx)³ a particle, the most of any estimate from h = 3 Δx or so.
+void estimate(const sph::Particles& P, const methods::Layout& layout, double h_ratio, std::size_t K,
+              const std::string& output) {
+  const double W = double(ex::band_width(P)), rows = double(P.size()), Nv = double(P.size() + 2 * K);
+  const double sums = 16 * rows * (W + 20) + (K > 0 ? 4 * Nv * (W + 20) : 0);
+  const methods::BuildCost sbp = ex::sbp_build_cost(layout, P.size(), h_ratio, P.K, 1),
+                           sbp2 = ex::sbp_build_cost(layout, P.size(), std::max(h_ratio, methods::sbp2_h_ratio(P.K)), P.K, 2);
+  const double held = std::max({4 * ex::operator_bytes(rows, W), sbp.bytes, sbp2.bytes});  // one estimate at a time
+  ex::Work(sums, rows, K > 0 ? 8 : 7, held + 200 * rows)  // + positions, cells, u, the columns
       .counted_in("kernel sums").ns_each(5).no_progress_flag()
+      .plus(sbp.seconds + sbp2.seconds, "building sbp and sbp2")
       .check("fig2_first_derivative", output);
 }
 
@@ -165,7 +170,7 @@ int main(int argc, char** argv) {
     const sph::Particles P(x, h, kernel);
 
     const std::size_t K = std::size_t(virtual_k);
-    estimate(P, K, output);
+    estimate(P, layout, h_ratio, K, output);
     sph::Vec u(N);
     for (std::size_t I = 0; I < N; ++I) u[I] = f.u(x[I]);
 

@@ -136,16 +136,17 @@ std::size_t estimate(Options& o, const ex::Cli& cli) {
       cfg.snapshots.push_back(double(k) * bar::time_step(cfg));
   }
   const double N = double(cfg.n), levels = double(steps) + 1, snaps = double(cfg.snapshots.size());
-  // The march, plus the modal reference at every level: about 25 ns a mode (square pulse; the
-  // smooth one's closed form about 45), i.e. 3 or 5 of the estimate's 10-ns units.
-  // (riemann: one pass of two limited slopes and a face per particle, about 3 units a
-  // particle-step: make bench's riemann table)
-  const double cost = (cfg.method == "riemann" ? 3 : 1) * N * double(steps) +
-                      (cfg.pulse == bar::Pulse::smooth ? 5 : 3) * double(cfg.modes) * levels;
-  // memory: positions, state, one operator being built; the history; the snapshots
-  const double memory = N * 120 + levels * 32 + snaps * N * 16;
+  // The march and the operators' build as the scene counts them (bar::run_cost: they grow with
+  // the neighbours of a row, so with h), plus the modal reference at every level: about 25 ns a
+  // mode (square pulse; the smooth one's closed form about 45).
+  const bar::Cost run = bar::run_cost(cfg);
+  const double modal = (cfg.pulse == bar::Pulse::smooth ? 45e-9 : 25e-9) * double(cfg.modes) * levels;
+  // memory: the run's peak; the history; the snapshots
+  const double memory = run.bytes + levels * 32 + snaps * N * 16;
   // the history of 4 columns, and the field's snapshots of 6 on the field's own file system
-  ex::Work(cost, levels / double(o.every), 4, memory).also_writing(o.field, snaps * N, 6).check("fig4_stress_wave", o.output);
+  ex::Work(N * double(steps), levels / double(o.every), 4, memory)
+      .ns_each(run.step_ns).plus(modal).plus(run.build_seconds, "building the " + cfg.method + " operators")
+      .also_writing(o.field, snaps * N, 6).check("fig4_stress_wave", o.output);
   return steps;
 }
 

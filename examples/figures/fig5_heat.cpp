@@ -118,6 +118,23 @@ void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
   o.times.erase(std::unique(o.times.begin(), o.times.end()), o.times.end());
 }
 
+// Building the systems, estimated before they are built (the march is estimated once they give
+// their time steps): refused when it cannot fit, announced when long (sbp's and sbp2's
+// construction grows fast with h). Each case's operator is kept; the construction's own memory
+// is held for one case at a time.
+void check_build(const Options& o) {
+  rod::Config cfg = o.cfg;
+  double bytes = 0, seconds = 0, kept = 0;
+  for (const auto& c : o.cases) {
+    cfg.ends = c.second;
+    const methods::BuildCost b = rod::build_cost(cfg);
+    bytes = std::max(bytes, b.bytes);
+    seconds += b.seconds;
+    kept += double(cfg.n) * (rod::own_ends(cfg) ? 16 : 8) * double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
+  }
+  ex::Work(0, 0, 5, bytes + kept).plus(seconds, "building the " + cfg.method + " operators").check("fig5_heat", o.output);
+}
+
 // The steps rod::run takes through the output times at a step dt (the last step before each
 // shortened to land on it); refuses a runaway count.
 double steps_through(const sph::Vec& times, double dt) {
@@ -264,7 +281,8 @@ int main(int argc, char** argv) {
     configure(o, cli, argc, argv);
     ex::Output out(o.output);  // opened now: a path that cannot be written fails before the work
 
-    // 2. The systems (Eq. 12 assembled once per case), and the work, estimated before any step.
+    // 2. The systems (Eq. 12 assembled once per case), their build and the work estimated first.
+    check_build(o);
     std::vector<std::unique_ptr<rod::System>> systems;
     for (const auto& c : o.cases) {
       o.cfg.ends = c.second;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -15,6 +16,15 @@ namespace methods {
 
 namespace {
 
+// Room for size doubles in v, whose contents are dropped: an array too small is freed before a
+// new one is taken, with a quarter more for the blocks to come (reserve alone would copy the old
+// one into the new and hold both at once: a block's band matrix twice, hundreds of MB at a large h).
+void make_room(Vec& v, std::size_t size) {
+  if (v.capacity() >= size) return;
+  Vec().swap(v);
+  v.reserve(size + size / 4);
+}
+
 // Factors a symmetric positive definite band matrix K of size M, half bandwidth w, stored
 // K(i, i − k) at K[i·(w + 1) + k], into band (K itself, or a copy made row by row as the factor
 // reaches it): K = G·diag(d)·Gᵀ, G unit lower triangular; O(M w²). Throws when a pivot is not
@@ -23,7 +33,7 @@ namespace {
 // last term: the rows' additions overlap, 1.6 to 1.8 times as fast as the other order here.)
 void band_factor(Vec& band, std::size_t M, std::size_t w, const Vec* K = nullptr) {
   const std::size_t W = w + 1;
-  if (K && band.capacity() < K->size()) band.reserve(K->size() + K->size() / 4);
+  if (K) make_room(band, K->size());
   if (K) band.resize(K->size());  // (each row copied below, before it is read)
   Vec e(W);  // e[m] = G(i, l) d_l, l = i − m
   for (std::size_t i = 0; i < M; ++i) {
@@ -224,7 +234,7 @@ struct Correction : Graph {  // (on P's graph: last and b)
     objective([&](const Row& gg, double, double) { widen(gg); });
     constraints([&](std::size_t, const Row& gg, double) { widen(gg); });
     const std::size_t size = Z * (w + 1);
-    if (band.capacity() < size) band.reserve(size + size / 4);  // (room for the blocks to come)
+    make_room(band, size);
     band.assign(size, 0);
     unfactored.clear();
     rhs.assign(Z, 0);
@@ -373,6 +383,10 @@ void meet_constraints_at_seam(const sph::Particles& P, const Graph& graph, std::
   }
 }
 
+// The particles a block of step 2 (solve_pairs) takes beyond its core on each side, for b
+// neighbours on a side.
+std::size_t block_margin(std::size_t b) { return std::max<std::size_t>(256, 64 * b); }
+
 // 2. The pairs (sbp_pairs), S_KJ into D. The correction's influence decays fast along the layout
 //    (about 10⁻² every ten particles at h/Δx = 2.5, measured; slower at a larger h), so a long
 //    layout is solved in overlapping blocks, each as if it were the whole layout, keeping the
@@ -382,7 +396,7 @@ void meet_constraints_at_seam(const sph::Particles& P, const Graph& graph, std::
 //    sbp2's constraints G = 0 at a seam mix two solves, so they are met again there.
 void solve_pairs(const sph::Particles& P, const Weights& mu, int degree, std::size_t core, const Graph& graph,
                  sph::Operator& D) {
-  const std::size_t N = P.size(), margin = std::max<std::size_t>(256, 64 * graph.b);
+  const std::size_t N = P.size(), margin = block_margin(graph.b);
   const double dx_layout = sph::mean_spacing(P.x);  // (a block's own would cap differently)
   const auto put = [&](std::size_t K, std::size_t J, double s) {
     D.at(K, J) = s;
@@ -450,7 +464,58 @@ void check_exact_for_quadratics(const sph::Particles& P, const sph::Operator& D)
   }
 }
 
+// The size of step 2's problem on a graph, as Correction makes it (its Z and w), without
+// assembling it. The unknowns across gap g (the pairs K ≤ g < J with J ≥ K + 2) have consecutive
+// indices, from first(g) to final(g): the nearest pair of a gap carries all of them, and row I's
+// moments take both of its gaps', so its terms spread from first(I − 1) to final(I).
+struct ProblemSize {
+  double Z = 0;       // the unknowns
+  std::size_t w = 0;  // the half bandwidth of the normal matrix
+};
+ProblemSize problem_size(const Graph& graph) {
+  const std::vector<std::size_t>& last = graph.last;  // (non-decreasing: the layout is sorted)
+  const std::size_t N = last.size();
+  std::vector<std::size_t> offset(N + 1, 0);  // as Correction's: z index of (K, J) is offset[K] + J − K − 2
+  for (std::size_t K = 0; K < N; ++K) offset[K + 1] = offset[K] + (last[K] > K + 2 ? last[K] - K - 2 : 0);
+  const std::size_t none = SIZE_MAX;
+  std::vector<std::size_t> first(N, none), final(N, none);
+  for (std::size_t g = 0, L = 0; g + 1 < N; ++g) {
+    while (L < g && last[L] < g + 2) ++L;  // the first pair across g starts at L, or at g itself
+    if (L < g) first[g] = offset[L] + g - 1 - L;                        // (L, g + 1)
+    else if (last[g] >= g + 3) first[g] = offset[g];                     // (g, g + 2)
+    if (last[g] >= g + 3) final[g] = offset[g + 1] - 1;                  // (g, last[g] − 1)
+    else if (g > 0 && last[g - 1] >= g + 2) final[g] = offset[g] - 1;    // (g − 1, g + 1)
+  }
+  ProblemSize size{double(offset[N]), 0};
+  for (std::size_t I = 0; I < N; ++I) {
+    const std::size_t lo = I > 0 && first[I - 1] != none ? first[I - 1] : first[I];
+    const std::size_t hi = final[I] != none ? final[I] : I > 0 ? final[I - 1] : none;
+    if (lo != none && hi != none && hi > lo) size.w = std::max(size.w, hi - lo);
+  }
+  return size;
+}
+
 }  // namespace
+
+BuildCost sbp_build_cost(const sph::Particles& P, std::size_t n, int degree) {
+  const Graph graph(P);
+  const ProblemSize size = problem_size(graph);
+  std::size_t width = 1;  // the operator's band: the widest row
+  for (std::size_t I = 0; I < P.size(); ++I) width = std::max(width, P.near(P.x[I]).second - P.near(P.x[I]).first);
+  const std::size_t margin = block_margin(graph.b);
+  const bool blocks = n / 2 > sbp_core + margin;  // as solve_pairs decides
+  const double M = blocks ? double(sbp_core + 2 * margin) : double(n);  // the particles of one solve
+  const double solves = blocks ? std::ceil(double(n) / double(sbp_core)) : 1;
+  const double threads = std::min(double(worker_threads()), solves), w = double(size.w), b = double(graph.b);
+  const double Z = n == P.size() && !blocks ? size.Z : size.Z / double(P.size()) * M, twice = degree == 2 ? 2 : 1;
+  // a thread's: the band (sbp2: and its unfactored copy), sbp2's constraints (about w/2 entries a
+  // gap, an index and a coefficient each), the solve's vectors; the layout's: the operator, H, the graph
+  const double per_thread = twice * Z * (w + 1) * 8 + (twice - 1) * M * w * 8 + Z * 32 + M * 16;
+  // a solve's: the assembly, and the factorization's Σ_i min(w, i)²/2 multiply-adds, v³/6 + (Z − v) v²/2
+  // with v = min(w, Z) (a band as wide as the problem: a dense factorization); sbp2 about twice
+  const double v = std::min(w, Z), solve = M * (0.8e-6 * b + 3e-9 * w * w) + 0.5e-9 * (v * v * v / 6 + (Z - v) * v * v / 2);
+  return {threads * per_thread + double(n) * (double(width) * 8 + 24), twice * solves * solve / threads, threads};
+}
 
 SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core) {
   const char* name = degree == 2 ? "sbp2" : "sbp";

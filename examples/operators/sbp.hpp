@@ -170,7 +170,26 @@ inline std::string two_decimals(double v) {
 // The common construction of sbp (degree 1) and sbp2 (degree 2, exact for quadratics), steps 1–6
 // above; core: the block length of step 2 (a layout up to about twice that is solved in one
 // piece). In sbp.cpp, compiled once: every program and the tests link it.
-SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core = 4096);
+constexpr std::size_t sbp_core = 4096;
+SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_t core = sbp_core);
+
+// What sbp_build costs, said before it runs (the programs' work estimates): the bytes it holds at
+// its peak and its wall time on methods::worker_threads() threads. Its size is the least-squares
+// problem of step 2: Z unknowns (the pairs that skip a particle, about b − 1 a particle for b
+// neighbours on a side) and a normal matrix banded to half width w (about b(b − 1): a row's
+// moments reach every pair across its two gaps), Z (w + 1) doubles, held per block (or for the
+// whole layout, when short) on every thread at once, and twice by sbp2 (its unfactored copy, step
+// 2b). Its time: the assembly, about 0.8 µs × b + 3 ns × w² a particle (the outer products of
+// the moments' rows), and the factorization, about 0.5 ns × Z w²/2; sbp2 about twice (its
+// constraints' passes and step 2b's factorizations). Z and w are counted on P, whose particles are
+// laid out as the n to be built (all of them, or the first of a longer layout: the graph is local,
+// so its counts per particle carry over). Measured against the construction (CPU time and peak
+// memory over h, n, layout and degree): tests/test_estimates.cpp.
+struct BuildCost {
+  double bytes = 0, seconds = 0;
+  double threads = 1;  // on which the seconds are spent at once (so seconds × threads of CPU time)
+};
+BuildCost sbp_build_cost(const sph::Particles& P, std::size_t n, int degree);
 inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) { return sbp_build(P, mu, 1); }
 inline sph::Operator sbp_dx(const sph::Particles& P) { return sbp(P).D; }
 inline SBP sbp2(const sph::Particles& P, const Weights& mu = Weights2{}) { return sbp_build(P, mu, 2); }

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "examples/operators/spectral.hpp"
+#include "examples/support/band_width.hpp"
 
 namespace bar {
 
@@ -359,6 +360,25 @@ std::string blowup_cause(const Config& cfg) {
   if (cfg.cfl > 0.99 * limit)
     return "dt at the stability limit, which power iteration over-estimates slightly; lower --cfl";
   return "growth with a stable integrator, a dt below the limit and ghost boundaries: not expected";
+}
+
+// --- What a run costs (bar.hpp says where the numbers come from) -----------------------------
+
+Cost run_cost(const Config& cfg) {
+  const double N = double(cfg.n);
+  if (is_riemann(cfg)) return {3 + 400 / N, 0.3e-6 * N, 100 * N};
+  const double W = cfg.method == "fd" ? 3 : double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
+  const bool stencil = cfg.layout.uniform() && cfg.method != "sbp2" && W <= 11;
+  // (sbp's own operator is counted with its construction)
+  const double copies = (stencil || cfg.method == "fd" ? 1 : W <= 15 ? 3 : 4) - (own_ends(cfg) ? 1 : 0), viscous = cfg.viscosity > 0 ? 1 : 0;
+  Cost c{(stencil ? 1 : 1 + 0.6 * W) + viscous * 0.9 * W + 400 / N, 0.17e-6 * W * N,
+         N * (100 + copies * (8 * W + 8) + viscous * 12 * W)};
+  if (own_ends(cfg)) {
+    const methods::BuildCost b = ex::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
+    c.build_seconds += b.seconds;
+    c.bytes += b.bytes;
+  }
+  return c;
 }
 
 }  // namespace bar

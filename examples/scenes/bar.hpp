@@ -279,6 +279,28 @@ inline Vec snapshot_times(const Config& cfg, std::size_t steps) {
 inline std::size_t steps_to(const Config& cfg) { return std::size_t(std::floor(cfg.t_end / time_step(cfg) * (1 + 1e-12))); }
 inline Result run(const Config& cfg) { return run(System(cfg), steps_to(cfg)); }
 
+// What a run costs, said before it starts (the programs' work estimates; tests/test_estimates.cpp
+// measures it against fig4_stress_wave over h, n, the layout and the method). W the neighbours of
+// a row (ex::band_width; fd: 3). Measured on this project's machine:
+//   the march, a particle-step: 1 ns where fast::Operator keeps one stencil (a uniform layout with
+//     cspm, fd or sbp and W ≤ 11: its compiled widths; sbp2's rows differ at round-off), else
+//     1 + 0.6 W ns (two operators, each coefficient read once), riemann 3 ns; viscosity 0.9 W ns
+//     more (its pairs); and a level's own bookkeeping, 0.4 µs shared by the particles;
+//   the build: 0.17 W µs a particle (the kernel sums of two operators and their fast forms:
+//     0.6 µs at W = 5, 10 µs at W = 61 on a jittered layout), and sbp's or sbp2's
+//     construction (methods::sbp_build_cost), whose band is still held when the march begins;
+//   the memory: 100 B a particle (positions, norm, state, the ledger) and the operator's 8 B a
+//     coefficient, held at once once on a uniform layout (the fast form keeps a stencil) or by fd, three
+//     times off it (the first operator's fast form beside the second and its fast form being
+//     made), four above width 15 (a fast form's rows, kept one by one, grow their arrays by
+//     doubling); viscosity's pairs 12 B a coefficient.
+struct Cost {
+  double step_ns = 0;        // a particle-step, the level's bookkeeping included
+  double build_seconds = 0;  // the operators, before the first step
+  double bytes = 0;          // at the peak, the history and the snapshots aside
+};
+Cost run_cost(const Config& cfg);
+
 // riemann's own march (bar_riemann.cpp): its one-pass steps, level(n, t, v, σ, between) after
 // each (between: σ at the probe's two values, for a level inside one sweep of several steps),
 // took(max |σ|, the step's energy change, the work of p) before the level that follows a step.

@@ -35,6 +35,7 @@
 
 #include "examples/operators/layout.hpp"
 #include "examples/operators/spectral.hpp"
+#include "examples/support/band_width.hpp"
 #include "sph.hpp"
 
 namespace rod {
@@ -86,9 +87,12 @@ inline double spacing(const Config& cfg) { return cfg.L / double(cfg.n - 1); }  
 // instead (it converges fastest exactly there):
 //   T/T_hot = Σ_{n≥0} (−1)^n [erfc((nℓ + x)/(2√κt)) + erfc(((n+1)ℓ − x)/(2√κt))],
 // summed until both arguments pass 6.5 (erfc(6.5) < 4e-20).
+inline double fourier_tail(double a, int M) {  // the tail bound above, after the odd term M (falls as M grows)
+  return 2 * std::exp(-a * M * M) / (3.14159265358979323846 * a * M * M);
+}
 inline int fourier_terms(double a) {  // the odd M of the tail bound above; grows as a → 0
   int M = 1;
-  while (2 * std::exp(-a * M * M) / (3.14159265358979323846 * a * M * M) > 1e-13 && M < 1000001) M += 2;
+  while (fourier_tail(a, M) > 1e-13 && M < 1000001) M += 2;
   return M;
 }
 inline double hot_ends_fourier(double x, double t, double ell, double kappa) {
@@ -108,7 +112,9 @@ inline double hot_ends_images(double x, double t, double ell, double kappa) {
 inline double hot_ends(double x, double t, double ell, double kappa) {
   if (t <= 0) return (x <= 0 || x >= ell) ? 1 : 0;  // the initial state, ends already hot
   const double pi = 3.14159265358979323846;
-  if (fourier_terms(pi * pi / (ell * ell) * kappa * t) <= 199) return hot_ends_fourier(x, t, ell, kappa);  // ≤ 100 terms
+  // ≤ 100 terms (fourier_terms ≤ 199), decided by the bound at 199 itself: at a tiny t the count
+  // would run to hundreds of thousands of terms for every particle only to be discarded
+  if (fourier_tail(pi * pi / (ell * ell) * kappa * t, 199) <= 1e-13) return hot_ends_fourier(x, t, ell, kappa);
   return hot_ends_images(x, t, ell, kappa);
 }
 inline double T_exact(const Config& cfg, double x, double t) {
@@ -137,6 +143,22 @@ inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
   // (Eq. 17, datum gR).
   return sph::cspm_dxx(sph::Particles(x, h, cfg.kernel), cfg.weight, sph::End::free,
                        insulated ? sph::End::slope : sph::End::free);
+}
+
+// What building the System below costs, said before it is built (fig5_heat's estimate; the
+// march's own is counted once the system gives its time step). W the neighbours of a row. Eq. 12
+// and fd: their kernel sums, about 0.3 + 0.05 W µs a particle, and the operator, 8 B a coefficient
+// (folded from its mirrors in place) and 32 B a row (the positions, the row's start); sbp and
+// sbp2: their construction (methods::sbp_build_cost), then D·Z·D, about 2W wide, W² products a
+// row at about 5 ns. Measured: tests/test_estimates.cpp.
+inline methods::BuildCost build_cost(const Config& cfg) {
+  const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
+  methods::BuildCost c{N * (24 + 8 * W + 8), N * (0.3e-6 + 0.05e-6 * W)};
+  if (own_ends(cfg)) {
+    const methods::BuildCost b = ex::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
+    c = {b.bytes + N * (100 + 16 * W + 8), b.seconds + N * W * W * 5e-9, b.threads};
+  }
+  return c;
 }
 
 // The assembled semi-discrete system of Eq. 16 on n particles, built once.

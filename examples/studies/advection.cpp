@@ -75,16 +75,21 @@ Options parse(int argc, char** argv) {
 }
 
 // The work, estimated first: rk4 evaluates the rate four times a step, each a pass over the
-// band of neighbours (about 2·support·h/Δx + 1 of them).
+// band of neighbours (about 2·support·h/Δx + 1 of them); sbp's and sbp2's construction before
+// the first step (methods::sbp_build_cost: it grows as (h/Δx)³ a particle).
 void estimate_work(const advection::Config& cfg, const std::string& output) {
   const double dt = advection::time_step(cfg);
   const std::size_t steps = ex::step_count(cfg.t_end, dt, "--t-end / --cfl") + std::size_t(cfg.profiles);
   const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
   const double rates = cfg.integrator == advection::Integrator::rk4 ? 4 : 1;  // rate evaluations a step
   const double cost = N * double(steps) * rates * W / 5;
-  // memory: the operators being built; the state; the profiles
-  const double memory = ex::operator_bytes(N, W) * 3 + N * 8 * (8 + 2.0 * cfg.profiles);
-  ex::Work(cost, N * cfg.profiles, 4, memory).no_progress_flag().check("advection", output);
+  methods::BuildCost build;
+  if (methods::own_ends(cfg.method))
+    build = ex::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
+  // memory: the operators being built (or sbp's construction); the state; the profiles
+  const double memory = std::max(ex::operator_bytes(N, W) * 3, build.bytes) + N * 8 * (8 + 2.0 * cfg.profiles);
+  ex::Work(cost, N * cfg.profiles, 4, memory).no_progress_flag()
+      .plus(build.seconds, "building the " + cfg.method + " operator").check("advection", output);
 }
 
 // A warning when the step is above the predicted limit (rk4, leapfrog) or the integrator cannot

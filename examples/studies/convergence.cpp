@@ -317,6 +317,7 @@ struct Study {
   // The work of one level at n, in kernel sums or particle-steps (about 10 ns each), said
   // before any level runs (ex::Work) and counted off as they finish (ex::Progress).
   std::function<double(std::size_t)> cost;
+  double bytes = 0;  // the most one level holds at the finest n beyond its operators (sbp's construction)
 };
 std::size_t level_n(std::size_t first, long level) { return (first - 1) * (std::size_t(1) << level) + 1; }  // N − 1 doubling
 
@@ -364,18 +365,25 @@ void add_scene_studies(std::vector<Study>& studies, const Setup& setup, long sl)
 }
 
 // Every study that --figures names. Figs. 2–3: an operator of band width W built and applied
-// per estimate, about 4 n (W + 20) kernel sums (MSPH twice that).
+// per estimate, about 4 n (W + 20) kernel sums (MSPH twice that); sbp's and sbp2's construction
+// as methods::sbp_build_cost counts it (its seconds in the same 10-ns units; it grows as
+// (h/Δx)³ a particle, the whole cost of a large --h-ratio).
 std::vector<Study> plan_studies(const Options& o, double W) {
   const Setup& setup = o.setup;
   std::vector<Study> studies;
   for (const Estimate& e : estimates()) {
     const double h = e.own_h ? methods::sbp2_h_ratio(setup.kernel) : o.h_ratio;
     const double We = e.own_h ? 2 * setup.kernel.support * h + 3 : W;  // its own band width
+    const int degree = e.method == "sbp" ? 1 : e.method.compare(0, 4, "sbp2") == 0 ? 2 : 0;  // 0: not built by sbp.cpp
+    const auto build = [degree, h, setup](std::size_t n) {
+      return degree ? ex::sbp_build_cost(setup.layout, n, h, setup.kernel, degree) : methods::BuildCost{};
+    };
     studies.push_back({e.figure, e.method, std::size_t(o.n0), o.levels, h,
                        [e, h, setup](std::size_t n) { return estimate_errors(e, n, h, setup); },
-                       [We, setup, twice = e.method == "msph" || e.method == "sbp" || e.own_h](std::size_t n) {
-                         return (twice ? 8 : 4) * double(n) * (We + 20) * double(setup.seeds);  // sbp: S⁰, the band solve, H
-                       }});
+                       [We, setup, build, twice = e.method == "msph" || e.method == "sbp" || e.own_h](std::size_t n) {
+                         return ((twice ? 8 : 4) * double(n) * (We + 20) + build(n).seconds * 1e8) * double(setup.seeds);
+                       },
+                       build(level_n(std::size_t(o.n0), o.levels - 1)).bytes});
   }
   if (o.scene_levels > 0) add_scene_studies(studies, setup, o.scene_levels);
   studies.erase(std::remove_if(studies.begin(), studies.end(),
@@ -388,8 +396,8 @@ std::vector<Study> plan_studies(const Options& o, double W) {
 
 // The work, estimated before the first level: the sum of every level's cost; the CSV's rows
 // (one per study, region and level); the memory of the finest level of Figs. 2–3, where MSPH
-// holds four operators of n rows at once (its pair, returned by copy), N − 1 doubling from
-// --n0 up to (n0 − 1)·2^(levels − 1) + 1. Returns the cost of every level, in the order they run.
+// holds four operators of n rows at once (its pair, returned by copy) or sbp's construction more
+// (Study::bytes), N − 1 doubling from --n0 up to (n0 − 1)·2^(levels − 1) + 1. Returns the cost of every level, in the order they run.
 std::vector<double> check_work(const Options& o, const std::vector<Study>& studies, double W) {
   std::vector<double> costs;
   double total = 0, csv_rows = 0;
@@ -400,7 +408,9 @@ std::vector<double> check_work(const Options& o, const std::vector<Study>& studi
       csv_rows += st.figure.compare(0, 4, "fig4") == 0 ? 3 : 2;
     }
   const double finest = double(level_n(std::size_t(o.n0), o.levels - 1));
-  ex::Work(total, csv_rows, 8, 4 * ex::operator_bytes(finest, W) + 100 * finest)
+  double held = 4 * ex::operator_bytes(finest, W);
+  for (const Study& st : studies) held = std::max(held, st.bytes);
+  ex::Work(total, csv_rows, 8, held + 100 * finest)
       .counted_in("kernel sums and particle-steps")
       .check("convergence", o.output);
   return costs;

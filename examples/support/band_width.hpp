@@ -1,11 +1,12 @@
 // band_width.hpp — an operator's size before it is built, for the work estimates of the programs
 // that build operators of their own (Figs. 2, 3 and 5, the studies): the neighbours of its widest
-// row, and its bytes.
+// row, its bytes, and what building sbp or sbp2 takes.
 #pragma once
 #include <algorithm>
 #include <cstddef>
 
 #include "examples/operators/layout.hpp"
+#include "examples/operators/sbp.hpp"
 #include "sph.hpp"
 
 namespace ex {
@@ -27,9 +28,18 @@ inline std::size_t band_width(const sph::Particles& P) {
 // The same before any particle is placed: n particles placed by layout, h = h_ratio × the mean
 // spacing, kernel K. Counted on the layout itself, at up to 100001 particles: h scales with the
 // spacing, so beyond that the count no longer grows with n. Costs O(n log n) for n ≤ 100001.
-inline std::size_t band_width(const methods::Layout& layout, std::size_t n, double h_ratio, const sph::Kernel& K) {
+inline sph::Particles sample_of(const methods::Layout& layout, std::size_t n, double h_ratio, const sph::Kernel& K) {
   const sph::Vec x = layout.on(0, 1, std::min<std::size_t>(n, 100001));
-  return band_width(sph::Particles(x, h_ratio * sph::mean_spacing(x), K));
+  return sph::Particles(x, h_ratio * sph::mean_spacing(x), K);
+}
+inline std::size_t band_width(const methods::Layout& layout, std::size_t n, double h_ratio, const sph::Kernel& K) {
+  return band_width(sample_of(layout, n, h_ratio, K));
+}
+// The bytes and seconds of building sbp (degree 1) or sbp2 (degree 2) on those n particles
+// (methods::sbp_build_cost), counted on the same sample of the layout.
+inline methods::BuildCost sbp_build_cost(const methods::Layout& layout, std::size_t n, double h_ratio,
+                                         const sph::Kernel& K, int degree) {
+  return methods::sbp_build_cost(sample_of(layout, n, h_ratio, K), n, degree);
 }
 
 }  // namespace ex

@@ -12,9 +12,13 @@
 //   for (std::size_t k = 0; k < steps; ++k) { ...; progress.tick(double(k + 1)); }
 //
 // The limits are the machine's own: the memory available now (MemAvailable in /proc/meminfo,
-// or the cgroup limit when lower), the free space of the output's file system. Estimates are
-// estimates: a check refuses only what certainly cannot fit.
+// or the cgroup limit or the address space left under ulimit -v when lower), the free space of
+// the file system the output lands on. Estimates are estimates: a check refuses only what
+// certainly cannot fit. What a run costs is counted where it is known: a scene's march and
+// operators by the scene (bar::run_cost), sbp's and sbp2's construction by sbp.cpp
+// (methods::sbp_build_cost); tests/test_estimates.cpp measures both against the runs.
 #pragma once
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -92,9 +96,21 @@ inline std::size_t step_count(double t_end, double dt, const std::string& flags)
   return std::size_t(std::floor(r));
 }
 
+// The address space this process may still map under its limit (ulimit -v: RLIMIT_AS, less
+// the size it has, /proc/self/statm's first field), or -1 when there is no limit.
+inline double address_space_left() {
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return -1;
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0;
+  statm >> pages;
+  return std::max(0.0, double(limit.rlim_cur) - pages * double(::sysconf(_SC_PAGESIZE)));
+}
+
 // The memory this process could still get, in bytes: MemAvailable (/proc/meminfo), or the
 // free physical pages (sysconf) where that is missing, lowered to the cgroup v2 limit
-// (memory.max − memory.current) when there is one. 0 if nothing can be read.
+// (memory.max − memory.current) and to the address space left (address_space_left) when
+// there is one. 0 if nothing can be read.
 inline double available_memory() {
   std::ifstream meminfo("/proc/meminfo");
   std::string key, rest;
@@ -108,7 +124,26 @@ inline double available_memory() {
   std::ifstream max_in("/sys/fs/cgroup/memory.max"), cur_in("/sys/fs/cgroup/memory.current");
   double max = 0, cur = 0;
   if (max_in >> max && cur_in >> cur && max > cur && (avail <= 0 || max - cur < avail)) avail = max - cur;
+  const double space = address_space_left();
+  if (space >= 0 && (avail <= 0 || space < avail)) avail = std::max(space, 1.0);  // (0 would mean unknown)
   return avail;
+}
+
+// Where a write to path lands: the final target of a symbolic link (a link to a link followed,
+// a relative target read from the link's directory, at most 40 hops), else path itself. The free
+// space that counts is the target's file system's, not the link's.
+inline std::string link_target(std::string p) {
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat st;
+    char buf[4096];
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
+    const ssize_t n = ::readlink(p.c_str(), buf, sizeof buf);
+    if (n <= 0 || std::size_t(n) >= sizeof buf) return p;
+    std::string t(buf, std::size_t(n));
+    const auto slash = p.rfind('/');
+    p = t[0] != '/' && slash != std::string::npos ? p.substr(0, slash + 1) + t : t;
+  }
+  return p;
 }
 
 // Free bytes (for an unprivileged user) of the file system holding path, or of its nearest
@@ -134,6 +169,7 @@ inline double free_bytes(const std::string& path) {
 // needs it, and check() ends it: ex::Work(...).counted_in("kernel terms").check(program, output).
 struct Work {
   double particle_steps = 0, rows = 0, bytes = 0, memory = 0;
+  double other_seconds = 0;  // work that is not counted in units (plus): an operator's construction
   std::vector<std::pair<std::string, double>> other_outputs;  // path and bytes (also_writing)
   const char* unit = "particle-steps";
   double ns = 10;
@@ -160,6 +196,13 @@ struct Work {
     progress_flag = "";
     return *this;
   }
+  // Seconds of work besides the units (what building sbp's operator takes: methods::sbp_build_cost),
+  // named in the announcement ("building sbp2: 3.5 min") unless what is "".
+  Work& plus(double seconds, const std::string& what = "") {
+    other_seconds += seconds;
+    if (!what.empty() && seconds >= 0.5) note += (note.empty() ? "" : "; ") + what + ": " + human_seconds(seconds);
+    return *this;
+  }
   // A second file (path "" for none): its rows count with the others, its bytes in the time and
   // against the free space of its own file system.
   Work& also_writing(const std::string& path, double csv_rows, double columns) {
@@ -172,7 +215,7 @@ struct Work {
   double seconds() const {
     double all = bytes;
     for (const auto& o : other_outputs) all += o.second;
-    return (particle_steps * ns + all * ns_per_byte) * 1e-9;
+    return (particle_steps * ns + all * ns_per_byte) * 1e-9 + other_seconds;
   }
 
   // Bytes of a CSV of rows × columns numbers at 17 significant digits (about 24 characters each).
@@ -180,10 +223,10 @@ struct Work {
 
   // Before computing: throws std::runtime_error (run() prints it, status 2) when the memory
   // estimate exceeds available_memory(), or when an output certainly cannot fit in the free
-  // space of its file system: only the floor of its size, 2 characters a number (a digit and a
-  // comma: bytes / 12, where the estimate counts 24), is held against the space (not for "-" or
-  // an existing device, fifo or socket). Prints one line to stderr when the estimated time is
-  // above 10 s:
+  // space of the file system it lands on (a symbolic link's final target's): only the floor of
+  // its size, 2 characters a number (a digit and a comma: bytes / 12, where the estimate counts
+  // 24), is held against the space (not for "-" or an existing device, fifo or socket). Prints
+  // one line to stderr when the estimated time is above 10 s:
   //   "program: about 25 s of work (2.5e+09 particle-steps, 1000 rows, 0.1 MB); --progress shows progress"
   // (with the unit, the note and the progress flag of this Work).
   void check(const std::string& program, const std::string& output_path) const {
@@ -197,8 +240,9 @@ struct Work {
       if (!(size > 0) || path.empty() || path == "-") continue;
       struct stat st;
       const bool special = ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
-      const auto slash = path.find_last_of('/');
-      const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+      const std::string target = link_target(path);
+      const auto slash = target.find_last_of('/');
+      const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : target.substr(0, slash);
       const double space = special ? -1 : free_bytes(dir), least = size / 12;
       if (space >= 0 && least > space)
         throw std::runtime_error("'" + path + "' would be at least " + human_bytes(least) + " (about " + human_bytes(size) +
