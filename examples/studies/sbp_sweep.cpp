@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -137,17 +138,20 @@ struct Options {
   long seeds = 24;              // seeds 1..seeds of each jitter > 0
   double h_ratio = 0;           // h/Δx; 0: sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio
   bool no_graded = false, quick = false, progress = false;
-  double time_build = 0;        // > 0: only time the operator's build at this many particles
+  long time_build = 0;          // > 0: only time the operator's build at this many particles
   std::string output = "out/sbp_sweep.csv";
   std::vector<double> levels;   // the jitters, each once, in the order given
 };
 
-// Refusals of flag combinations and of values the flags' ranges let through.
-void refuse(const ex::Cli& cli, const Options& o) {
+// Refusals of flag combinations and of values the flags' ranges let through. --time-build builds
+// at its own N, seed 1, once per method and kernel: the sweep's size flags (given: their names)
+// would be ignored, so they are refused with it.
+void refuse(const ex::Cli& cli, const Options& o, const std::vector<std::string>& given) {
   if (o.time_build > 0) {
     if (o.method == "both" || o.kernel == "all") cli.error("--time-build times one --method (sbp or sbp2) with one --kernel");
-    if (o.time_build < 11) cli.error("--time-build expects 0 or at least 11 particles, got '" + ex::fmt(o.time_build, 6) + "'");
-    return;
+    if (o.time_build < 11) cli.error("--time-build expects 0 or at least 11 particles, got '" + std::to_string(o.time_build) + "'");
+    for (const std::string& flag : given)
+      cli.error(flag + " is not used with --time-build (it builds at its own N particles, seed 1, the first jitter)");
   }
   for (double j : o.jitters)
     if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
@@ -174,12 +178,15 @@ Options parse(int argc, char** argv) {
   cli.real("--h-ratio", o.h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");
   cli.flag("--quick", o.quick, "a small sweep of a few seconds: n = 101, seeds 2, jitter 0,0.3,0.45 (flags given win)");
   cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
-  cli.real("--time-build", o.time_build, 0, 1e7,
+  cli.integer("--time-build", o.time_build, 0, 10000000,
            "N > 0: only time the build of the method (not both) at N particles on the first jitter, seed 1, "
            "the kernel's own h, three times (the median, and the process's peak memory a particle)");
   cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
   cli.parse(argc, argv);
-  refuse(cli, o);
+  std::vector<std::string> given;  // the sweep's own flags, refused with --time-build
+  for (const char* flag : {"--n", "--seeds", "--no-graded", "--quick"})
+    if (ex::given(argc, argv, flag)) given.push_back(flag);
+  refuse(cli, o, given);
   if (o.quick && o.time_build == 0) {
     if (!ex::given(argc, argv, "--n")) o.n = 101;
     if (!ex::given(argc, argv, "--seeds")) o.seeds = 2;
@@ -190,12 +197,18 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// --time-build: what a long bar costs to set up (docs/speed.md: make bench runs it).
-void time_the_build(const Options& o) {
+// --time-build: what a long bar costs to set up (docs/speed.md: make bench runs it), estimated
+// first (three builds: methods::sbp_build_cost); one CSV row, its line of summary.
+void time_the_build(const Options& o, ex::Output& out) {
   const sph::Kernel& K = sph::kernel_named(o.kernel);
   const std::size_t N = std::size_t(o.time_build);
-  const sph::Vec x = o.jitters[0] > 0 ? sph::jittered_layout(0, 1, N, o.jitters[0], 1) : sph::uniform_layout(0, 1, N);
+  methods::Layout layout;
+  layout.jitter = o.jitters[0];
   const double ratio = o.h_ratio > 0 ? o.h_ratio : o.method == "sbp2" ? methods::sbp2_h_ratio(K) : 1.2;
+  const methods::BuildCost cost = ex::sbp_build_cost(layout, N, ratio, K, o.method == "sbp2" ? 2 : 1);
+  ex::Work(3, 1, 9, cost.bytes + 16 * double(N)).counted_in("builds").ns_each(0).no_progress_flag()
+      .plus(3 * cost.seconds, "building " + o.method + " three times").check("sbp_sweep", o.output);
+  const sph::Vec x = layout.on(0, 1, N);
   const sph::Particles P(x, ratio * sph::mean_spacing(x), K);
   std::vector<double> seconds;
   for (int k = 0; k < 3; ++k) {
@@ -206,10 +219,14 @@ void time_the_build(const Options& o) {
   std::sort(seconds.begin(), seconds.end());
   rusage use{};
   getrusage(RUSAGE_SELF, &use);
-  std::printf("%s, kernel %s, h = %g dx, %zu particles, jitter %g (seed 1): built in %.2f s (median of 3, on %zu threads); "
-              "peak memory %.0f B a particle (the process: the layout, the particles and the operator)\n",
-              o.method.c_str(), K.name, ratio, N, o.jitters[0], seconds[1], methods::worker_threads(),
-              double(use.ru_maxrss) * 1024 / double(N));
+  const double per_particle = double(use.ru_maxrss) * 1024 / double(N), threads = double(methods::worker_threads());
+  out.line("method,kernel,h_ratio,n,jitter,seed,threads,seconds,bytes_per_particle");
+  out.row({ratio, double(N), layout.jitter, 1, threads, seconds[1], per_particle}, o.method + "," + K.name);
+  const std::string path = out.commit();
+  std::fprintf(out.report(), "%s, kernel %s, h = %g dx, %zu particles, jitter %g (seed 1): built in %.2f s (median of 3, on %g threads); "
+               "peak memory %.0f B a particle (the process: the layout, the particles and the operator)\n",
+               o.method.c_str(), K.name, ratio, N, layout.jitter, seconds[1], threads, per_particle);
+  if (path != "-") std::fprintf(out.report(), "wrote %s\n", path.c_str());
 }
 
 // The rows: per method and kernel the uniform layout once, each jitter with each seed, graded.
@@ -233,19 +250,27 @@ std::vector<Row> sweep_rows(const Options& o) {
 }
 
 // The work, before any row runs: per row the three runs (n × steps each, 150 µs twice and
-// 20 transits once) and stable_cfl's power iteration (500 × 2n × the band width, counted on
-// the uniform layout: a jittered one is a little wider). The rows run on every core.
+// 20 transits once), stable_cfl's power iteration (500 × 2n × the band width, counted on
+// the uniform layout: a jittered one is a little wider) and the operator's three builds
+// (methods::sbp_build_cost, its CPU seconds in the same 10-ns units; counted on seed 1 of each
+// layout: the seeds differ little). The rows run on every core, a row's memory on each.
 void check_work(const std::vector<Row>& rows, std::size_t n, std::size_t steps, std::size_t long_steps,
                 const std::string& output) {
   const double N = double(n), threads = double(methods::worker_threads());
-  double cost = 0, width = 1;
+  double cost = 0, width = 1, build_bytes = 0;
+  std::map<std::string, methods::BuildCost> builds;  // by method, kernel, h and layout
   for (const Row& r : rows) {
     const double w = double(ex::band_width(methods::Layout{}, n, r.h_ratio, *r.K));
-    cost += N * double(2 * steps + long_steps) + 500 * 2 * N * w;
+    methods::Layout first = r.layout;
+    first.seed = 1;
+    const std::string key = r.method + r.K->name + ex::fmt(r.h_ratio) + first.describe();
+    if (!builds.count(key)) builds[key] = ex::sbp_build_cost(first, n, r.h_ratio, *r.K, r.method == "sbp2" ? 2 : 1);
+    const methods::BuildCost& b = builds[key];
+    cost += N * double(2 * steps + long_steps) + 500 * 2 * N * w + 3 * b.seconds * b.threads * 1e8;
     width = std::max(width, w);
+    build_bytes = std::max(build_bytes, b.bytes);
   }
-  // memory: a row per thread
-  const double memory = threads * (10 * ex::operator_bytes(N, 2 * width) + 1000 * N + 24 * double(long_steps));
+  const double memory = threads * (10 * ex::operator_bytes(N, 2 * width) + build_bytes + 1000 * N + 24 * double(long_steps));
   ex::Work(cost, double(rows.size()), 15, memory)
       .ns_each(10 / threads).noting("on " + ex::human_count(threads) + " threads")
       .check("sbp_sweep", output);
@@ -348,11 +373,11 @@ void print_summary(std::FILE* f, const std::vector<Row>& rows, const Options& o,
 
 int main(int argc, char** argv) {
   return ex::run("sbp_sweep", [&] {
-    // 1. Parameters; --time-build times one build and stops there.
+    // 1. Parameters; --time-build times one build (after step 2) and stops there.
     const Options o = parse(argc, argv);
-    if (o.time_build > 0) { time_the_build(o); return; }
     // 2. Outputs: opened now, so that a path that cannot be written fails before the work.
     ex::Output out(o.output);
+    if (o.time_build > 0) return time_the_build(o, out);
     // 3. The rows, per method, kernel and layout; every row's bar: the paper's 150 µs (steps)
     //    and 20 transits (long_steps) at the same Δt; the work, estimated before any row runs.
     std::vector<Row> rows = sweep_rows(o);
