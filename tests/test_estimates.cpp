@@ -127,7 +127,7 @@ TEST_CASE("sbp_build_cost: the construction's CPU time and peak memory over h, n
     CAPTURE(c.jitter);
     CAPTURE(c.degree);
     CAPTURE(c.K->name);
-    const methods::BuildCost est = ex::sbp_build_cost(jittered(c.jitter), c.n, c.h_ratio, *c.K, c.degree);
+    const ex::BuildCost est = methods::sbp_build_cost(jittered(c.jitter), c.n, c.h_ratio, *c.K, c.degree);
     sph::Vec x;
     const Measured m = in_child([&] { x = jittered(c.jitter).on(0, 1, c.n); }, [&] {
       const sph::Particles P(x, c.h_ratio * sph::mean_spacing(x), *c.K);
@@ -139,15 +139,15 @@ TEST_CASE("sbp_build_cost: the construction's CPU time and peak memory over h, n
 
 TEST_CASE("sbp_build_cost grows as the issue's runs did: h cubed a particle, refused where it cannot fit") {
   // n = 10⁵, sbp2, h = 10 dx, quintic: measured 6.7 GB over 5 minutes; it was estimated at 12 MB
-  const methods::BuildCost big = ex::sbp_build_cost(methods::Layout{}, 100000, 10, sph::quintic, 2);
+  const ex::BuildCost big = methods::sbp_build_cost(methods::Layout{}, 100000, 10, sph::quintic, 2);
   CHECK(big.bytes > 4e9);
   CHECK(big.seconds * big.threads > 300);
   // the paper's h: a few hundred bytes a particle, and a second per million particles or so
-  const methods::BuildCost small = ex::sbp_build_cost(methods::Layout{}, 1000000, 1.2, sph::cubic, 1);
+  const ex::BuildCost small = methods::sbp_build_cost(methods::Layout{}, 1000000, 1.2, sph::cubic, 1);
   CHECK(small.bytes / 1e6 < 400);
   CHECK(small.seconds * small.threads < 5);
   // fig2's n = 2000 at h = 100 dx (bad_alloc after 8 s): far beyond any machine's memory
-  CHECK(ex::sbp_build_cost(methods::Layout{}, 2000, 100, sph::cubic, 1).bytes > 1e11);
+  CHECK(methods::sbp_build_cost(methods::Layout{}, 2000, 100, sph::cubic, 1).bytes > 1e11);
 }
 
 TEST_CASE("bar::run_cost: the operators' build and the march of fig4_stress_wave over h, layout and method") {
@@ -203,7 +203,7 @@ TEST_CASE("rod::build_cost: fig5_heat's systems over h, layout and method") {
     cfg.h_ratio = c.h_ratio;
     cfg.layout = jittered(c.jitter);
     cfg.method = c.method;
-    const methods::BuildCost est = rod::build_cost(cfg);
+    const ex::BuildCost est = rod::build_cost(cfg);
     check_against(est.seconds * est.threads, est.bytes, in_child([] {}, [&] { const rod::System S(cfg); }));
   }
 }

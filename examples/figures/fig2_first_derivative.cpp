@@ -92,8 +92,8 @@ void estimate(const sph::Particles& P, const methods::Layout& layout, double h_r
               const std::string& output) {
   const double W = double(ex::band_width(P)), rows = double(P.size()), Nv = double(P.size() + 2 * K);
   const double sums = 16 * rows * (W + 20) + (K > 0 ? 4 * Nv * (W + 20) : 0);
-  const methods::BuildCost sbp = ex::sbp_build_cost(layout, P.size(), h_ratio, P.K, 1),
-                           sbp2 = ex::sbp_build_cost(layout, P.size(), std::max(h_ratio, methods::sbp2_h_ratio(P.K)), P.K, 2);
+  const ex::BuildCost sbp = methods::sbp_build_cost(layout, P.size(), h_ratio, P.K, 1),
+                           sbp2 = methods::sbp_build_cost(layout, P.size(), std::max(h_ratio, methods::sbp2_h_ratio(P.K)), P.K, 2);
   const double held = std::max({4 * ex::operator_bytes(rows, W), sbp.bytes, sbp2.bytes});  // one estimate at a time
   ex::Work(sums, rows, K > 0 ? 8 : 7, held + 200 * rows)  // + positions, cells, u, the columns
       .counted_in("kernel sums").ns_each(5).no_progress_flag()

@@ -132,7 +132,7 @@ void check_build(const Options& o) {
   double bytes = 0, seconds = 0, kept = 0;
   for (const auto& c : o.cases) {
     cfg.ends = c.second;
-    const methods::BuildCost b = rod::build_cost(cfg);
+    const ex::BuildCost b = rod::build_cost(cfg);
     bytes = std::max(bytes, b.bytes);
     seconds += b.seconds;
     kept += double(cfg.n) * (rod::own_ends(cfg) ? 16 : 8) * double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "examples/support/band_width.hpp"
 #include "sph.hpp"
 
 namespace methods {
@@ -185,11 +186,13 @@ SBP sbp_build(const sph::Particles& P, const Weights& mu, int degree, std::size_
 // laid out as the n to be built (all of them, or the first of a longer layout: the graph is local,
 // so its counts per particle carry over). Measured against the construction (CPU time and peak
 // memory over h, n, layout and degree): tests/test_estimates.cpp.
-struct BuildCost {
-  double bytes = 0, seconds = 0;
-  double threads = 1;  // on which the seconds are spent at once (so seconds × threads of CPU time)
-};
+using ex::BuildCost;
 BuildCost sbp_build_cost(const sph::Particles& P, std::size_t n, int degree);
+// The same before any particle is placed: n particles by layout, h = h_ratio × the mean spacing,
+// kernel K, counted on a sample of the layout (ex::sample_of).
+inline BuildCost sbp_build_cost(const Layout& layout, std::size_t n, double h_ratio, const sph::Kernel& K, int degree) {
+  return sbp_build_cost(ex::sample_of(layout, n, h_ratio, K), n, degree);
+}
 inline SBP sbp(const sph::Particles& P, const Weights& mu = {}) { return sbp_build(P, mu, 1); }
 inline sph::Operator sbp_dx(const sph::Particles& P) { return sbp(P).D; }
 inline SBP sbp2(const sph::Particles& P, const Weights& mu = Weights2{}) { return sbp_build(P, mu, 2); }

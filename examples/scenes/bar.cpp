@@ -389,7 +389,7 @@ Cost run_cost(const Config& cfg) {
   Cost c{(stencil ? 1 : 1 + 0.6 * W) + viscous * 0.9 * W + 400 / N, 0.17e-6 * W * N,
          N * (100 + copies * (8 * W + 8) + viscous * 12 * W)};
   if (own_ends(cfg)) {
-    const methods::BuildCost b = ex::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
+    const ex::BuildCost b = own_ends_build_cost(cfg);
     c.build_seconds += b.seconds;
     c.bytes += b.bytes;
   }

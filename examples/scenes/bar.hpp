@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "examples/operators/layout.hpp"
+#include "examples/support/band_width.hpp"
 #include "examples/support/fast.hpp"
 #include "sph.hpp"
 
@@ -309,6 +310,8 @@ struct Cost {
   double bytes = 0;          // at the peak, the history and the snapshots aside
 };
 Cost run_cost(const Config& cfg);
+// sbp's or sbp2's construction (methods::sbp_build_cost; in bar_methods.cpp, with the methods).
+ex::BuildCost own_ends_build_cost(const Config& cfg);
 
 // riemann's own march (bar_riemann.cpp): its one-pass steps, level(n, t, v, σ, between) after
 // each (between: σ at the probe's two values, for a level inside one sweep of several steps),

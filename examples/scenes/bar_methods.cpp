@@ -26,5 +26,8 @@ sph::Operator derivative_beyond(const Config& cfg, const Vec& x, Field f, Vec* n
 
 const std::vector<std::string>& method_names() { return methods::dx_names(); }
 double sbp2_h_ratio(const sph::Kernel& K) { return methods::sbp2_h_ratio(K); }
+ex::BuildCost own_ends_build_cost(const Config& cfg) {
+  return methods::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
+}
 
 }  // namespace bar

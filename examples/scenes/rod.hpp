@@ -151,15 +151,7 @@ inline sph::Operator second_derivative(const Config& cfg, const Vec& x) {
 // (folded from its mirrors in place) and 32 B a row (the positions, the row's start); sbp and
 // sbp2: their construction (methods::sbp_build_cost), then D·Z·D, about 2W wide, W² products a
 // row at about 5 ns. Measured: tests/test_estimates.cpp.
-inline methods::BuildCost build_cost(const Config& cfg) {
-  const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
-  methods::BuildCost c{N * (24 + 8 * W + 8), N * (0.3e-6 + 0.05e-6 * W)};
-  if (own_ends(cfg)) {
-    const methods::BuildCost b = ex::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
-    c = {b.bytes + N * (100 + 16 * W + 8), b.seconds + N * W * W * 5e-9, b.threads};
-  }
-  return c;
-}
+ex::BuildCost build_cost(const Config& cfg);  // (rod_methods.cpp: sbp's construction is counted there)
 
 // The assembled semi-discrete system of Eq. 16 on n particles, built once.
 class System {

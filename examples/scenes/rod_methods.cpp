@@ -22,4 +22,14 @@ sph::Operator second_derivative_beyond(const Config& cfg, const Vec& x) {
 const std::vector<std::string>& method_names() { return methods::dxx_names(); }
 double sbp2_h_ratio(const sph::Kernel& K) { return methods::sbp2_h_ratio(K); }
 
+ex::BuildCost build_cost(const Config& cfg) {
+  const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
+  ex::BuildCost c{N * (24 + 8 * W + 8), N * (0.3e-6 + 0.05e-6 * W)};
+  if (own_ends(cfg)) {
+    const ex::BuildCost b = methods::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
+    c = {b.bytes + N * (100 + 16 * W + 8), b.seconds + N * W * W * 5e-9, b.threads};
+  }
+  return c;
+}
+
 }  // namespace rod

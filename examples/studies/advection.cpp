@@ -88,9 +88,9 @@ void estimate_work(const advection::Config& cfg, const std::string& output) {
   const double N = double(cfg.n), W = double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
   const double rates = cfg.integrator == advection::Integrator::rk4 ? 4 : 1;  // rate evaluations a step
   const double cost = N * double(steps) * rates * W / 5;
-  methods::BuildCost build;
+  ex::BuildCost build;
   if (methods::own_ends(cfg.method))
-    build = ex::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
+    build = methods::sbp_build_cost(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel, cfg.method == "sbp2" ? 2 : 1);
   // memory: the operators being built (or sbp's construction); the state; the profiles
   const double memory = std::max(ex::operator_bytes(N, W) * 3, build.bytes) + N * 8 * (8 + 2.0 * cfg.profiles);
   ex::Work(cost, N * cfg.profiles, 4, memory).no_progress_flag()

@@ -383,7 +383,7 @@ std::vector<Study> plan_studies(const Options& o, double W) {
     const double We = e.own_h ? 2 * setup.kernel.support * h + 3 : W;  // its own band width
     const int degree = e.method == "sbp" ? 1 : e.method.compare(0, 4, "sbp2") == 0 ? 2 : 0;  // 0: not built by sbp.cpp
     const auto build = [degree, h, setup](std::size_t n) {
-      return degree ? ex::sbp_build_cost(setup.layout, n, h, setup.kernel, degree) : methods::BuildCost{};
+      return degree ? methods::sbp_build_cost(setup.layout, n, h, setup.kernel, degree) : ex::BuildCost{};
     };
     studies.push_back({e.figure, e.method, std::size_t(o.n0), o.levels, h,
                        [e, h, setup](std::size_t n) { return estimate_errors(e, n, h, setup); },

@@ -205,7 +205,7 @@ void time_the_build(const Options& o, ex::Output& out) {
   methods::Layout layout;
   layout.jitter = o.jitters[0];
   const double ratio = o.h_ratio > 0 ? o.h_ratio : o.method == "sbp2" ? methods::sbp2_h_ratio(K) : 1.2;
-  const methods::BuildCost cost = ex::sbp_build_cost(layout, N, ratio, K, o.method == "sbp2" ? 2 : 1);
+  const ex::BuildCost cost = methods::sbp_build_cost(layout, N, ratio, K, o.method == "sbp2" ? 2 : 1);
   ex::Work(3, 1, 9, cost.bytes + 16 * double(N)).counted_in("builds").ns_each(0).no_progress_flag()
       .plus(3 * cost.seconds, "building " + o.method + " three times").check("sbp_sweep", o.output);
   const sph::Vec x = layout.on(0, 1, N);
@@ -258,14 +258,14 @@ void check_work(const std::vector<Row>& rows, std::size_t n, std::size_t steps, 
                 const std::string& output) {
   const double N = double(n), threads = double(methods::worker_threads());
   double cost = 0, width = 1, build_bytes = 0;
-  std::map<std::string, methods::BuildCost> builds;  // by method, kernel, h and layout
+  std::map<std::string, ex::BuildCost> builds;  // by method, kernel, h and layout
   for (const Row& r : rows) {
     const double w = double(ex::band_width(methods::Layout{}, n, r.h_ratio, *r.K));
     methods::Layout first = r.layout;
     first.seed = 1;
     const std::string key = r.method + r.K->name + ex::fmt(r.h_ratio) + first.describe();
-    if (!builds.count(key)) builds[key] = ex::sbp_build_cost(first, n, r.h_ratio, *r.K, r.method == "sbp2" ? 2 : 1);
-    const methods::BuildCost& b = builds[key];
+    if (!builds.count(key)) builds[key] = methods::sbp_build_cost(first, n, r.h_ratio, *r.K, r.method == "sbp2" ? 2 : 1);
+    const ex::BuildCost& b = builds[key];
     cost += N * double(2 * steps + long_steps) + 500 * 2 * N * w + 3 * b.seconds * b.threads * 1e8;
     width = std::max(width, w);
     build_bytes = std::max(build_bytes, b.bytes);

@@ -1,15 +1,21 @@
 // band_width.hpp — an operator's size before it is built, for the work estimates of the programs
 // that build operators of their own (Figs. 2, 3 and 5, the studies): the neighbours of its widest
-// row, its bytes, and what building sbp or sbp2 takes.
+// row, its bytes, and the form of what a build costs (sbp's and sbp2's: methods::sbp_build_cost).
 #pragma once
 #include <algorithm>
 #include <cstddef>
 
 #include "examples/operators/layout.hpp"
-#include "examples/operators/sbp.hpp"
 #include "sph.hpp"
 
 namespace ex {
+
+// What building an operator costs, said before it is built: the bytes held at the peak and the
+// wall time.
+struct BuildCost {
+  double bytes = 0, seconds = 0;
+  double threads = 1;  // on which the seconds are spent at once (so seconds × threads of CPU time)
+};
 
 // The bytes of a banded operator of rows × width coefficients (8 B each, plus the row's first
 // index), as sph::Operator stores it.
@@ -35,11 +41,4 @@ inline sph::Particles sample_of(const methods::Layout& layout, std::size_t n, do
 inline std::size_t band_width(const methods::Layout& layout, std::size_t n, double h_ratio, const sph::Kernel& K) {
   return band_width(sample_of(layout, n, h_ratio, K));
 }
-// The bytes and seconds of building sbp (degree 1) or sbp2 (degree 2) on those n particles
-// (methods::sbp_build_cost), counted on the same sample of the layout.
-inline methods::BuildCost sbp_build_cost(const methods::Layout& layout, std::size_t n, double h_ratio,
-                                         const sph::Kernel& K, int degree) {
-  return methods::sbp_build_cost(sample_of(layout, n, h_ratio, K), n, degree);
-}
-
 }  // namespace ex
