@@ -15,7 +15,8 @@
 // corrected Laplacian is exact for quadratics everywhere (--function quadratic: round-off at every
 // particle), second order inside the lattice and first order near the edges and off the lattice.
 // --levels K repeats the run at n, 2n − 1, 4n − 3, … (K sizes) and prints the observed orders per
-// kind of particle; the CSV is that of the finest.
+// kind of particle; the CSV is that of the finest, or with --csv errors the table itself (the
+// largest error per method, size and kind of particle: what scripts/gnuplot/plate_errors.gp draws).
 //
 // Build and run:   make && ./examples/plate_derivatives
 // Sample runs:     ./examples/plate_derivatives --figure 3 --levels 4
@@ -23,6 +24,7 @@
 //                  ./examples/plate_derivatives --figure 2 --function linear --layout scattered -o -
 // Writes CSV:      where,x,y,exact_x,exact_y,sph_x,sph_y,cspm_x,cspm_y  (--figure 2, one row per particle)
 //                  where,x,y,exact,sph,corrected,pair                   (--figure 3)
+//                  method,n,N,where,error          (--csv errors: one row per method, size, kind)
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -69,7 +71,7 @@ Field field(int figure, const std::string& name) {
 struct Options {
   long figure = 2, n = 21, levels = 1;
   double h_ratio = 1.5;
-  std::string function = "paper", output = "out/plate_derivatives.csv";
+  std::string function = "paper", csv = "particles", output = "out/plate_derivatives.csv";
   ex::PlaneFlags flags;
 };
 
@@ -131,6 +133,8 @@ ex::Cli command_line(Options& o) {
   cli.choice("--function", o.function, {"paper", "linear", "quadratic"},
              "the field: the figure's (paper), 2 + 3x - 5y (CSPM's gradient must be exact) or a quadratic (the corrected Laplacian must be)");
   cli.integer("--levels", o.levels, 1, 6, "sizes n, 2n - 1, 4n - 3, ...: the observed orders per kind of particle");
+  cli.choice("--csv", o.csv, {"particles", "errors"},
+             "what the CSV holds: every particle of the finest size, or the largest error per method, size and kind of particle");
   o.flags.add(cli);
   cli.text("--output", o.output, "FILE", "CSV file to write (of the finest size), - for standard output", "-o");
   return cli;
@@ -148,6 +152,17 @@ void estimate(const Options& o) {
   }
   ex::Work(sums, N, o.figure == 2 ? 9 : 7, 4 * ex::sparse_bytes(N, W) + 200 * N)
       .counted_in("kernel terms").ns_each(2).no_progress_flag().check("plate_derivatives", o.output);
+}
+
+// --csv errors: the summary's table as rows (a method's short name, as the plots spell it).
+void error_rows(ex::Output& out, const Options& o, const std::vector<Level>& levels) {
+  const std::vector<std::string> names = o.figure == 2 ? std::vector<std::string>{"sph", "cspm"}
+                                                       : std::vector<std::string>{"sph", "corrected", "pair"};
+  for (std::size_t m = 0; m < names.size(); ++m)
+    for (const Level& lv : levels)
+      for (std::size_t w = 0; w < 4; ++w)
+        out.line(names[m] + "," + std::to_string(lv.n) + "," + std::to_string(lv.N) + "," + ex::where_name(ex::Where(w)) +
+                 "," + ex::fmt(lv.error[m][w]));
 }
 
 void summary(std::FILE* r, const Options& o, const std::vector<Level>& levels) {
@@ -183,13 +198,16 @@ int main(int argc, char** argv) {
     ex::Output out(o.output);  // opened now: a path that cannot be written fails before the work
     estimate(o);
 
-    // 2. Each size in turn; the finest writes its rows.
-    out.line(o.figure == 2 ? "where,x,y,exact_x,exact_y,sph_x,sph_y,cspm_x,cspm_y" : "where,x,y,exact,sph,corrected,pair");
+    // 2. Each size in turn; the finest writes its rows (or, --csv errors, every size its errors).
+    const bool particles = o.csv == "particles";
+    out.line(!particles ? "method,n,N,where,error"
+             : o.figure == 2 ? "where,x,y,exact_x,exact_y,sph_x,sph_y,cspm_x,cspm_y" : "where,x,y,exact,sph,corrected,pair");
     std::vector<Level> levels;
     for (long k = 0; k < o.levels; ++k) {
       const std::size_t n = std::size_t(o.n - 1) * (std::size_t(1) << k) + 1;
-      levels.push_back(evaluate(o, n, k + 1 == o.levels ? &out : nullptr));
+      levels.push_back(evaluate(o, n, particles && k + 1 == o.levels ? &out : nullptr));
     }
+    if (!particles) error_rows(out, o, levels);
 
     // 3. The CSV, and how far each method is from the exact derivative.
     const std::string path = out.commit();
