@@ -124,7 +124,10 @@ double check_work(const Options& o, const std::vector<Run>& runs) {
     const double N = double(r.S->P.size()), W = double(r.S->K.col.size()) / N;
     const double steps = steps_of(r.S->cfg, r.S->cfg.dt_factor * r.dt_safe);
     total += steps;
-    cost += N * W * (rates * steps + 1000) / 10;  // 10 ns a particle-step at ~30 neighbours; ρ: 1000 products
+    // 10 ns a particle-step at ~30 neighbours; ρ: 1000 products, each half as dear again as a step
+    // (System::linear copies its input first); the build, about 5 us a particle, and the exact
+    // product at every output time, 2.5 us a particle (measured at 10⁶ particles: docs/speed.md)
+    cost += N * W * (rates * steps + 1500) / 10 + 500 * N + 250 * N * double(r.S->cfg.times.size());
     if (o.measure_limit) cost += N * W * 4000 * 12 / 10;
     rows = double(o.cfg.times.size()) * N;
   }

@@ -256,10 +256,16 @@ Neighbours brute_force(const Vec& x, const Vec& y, std::size_t rows, double radi
 
 void Sparse::apply(const Vec& u, Vec& out, double g) const {
   out.resize(rows());
-  for (std::size_t I = 0; I < rows(); ++I) {
-    double s = b[I] * g;
-    for (std::size_t k = first[I]; k < first[I + 1]; ++k) s += c[k] * u[col[k]];
-    out[I] = s;
+  // Raw pointers, read once: a store to out[I] could otherwise alias the vectors' own storage
+  // for the compiler, which would reload every one of them at each row (the march's hot loop).
+  const std::size_t* f = first.data();
+  const Index* j = col.data();
+  const double *cc = c.data(), *bb = b.data(), *uu = u.data();
+  double* o = out.data();
+  for (std::size_t I = 0, n = rows(); I < n; ++I) {
+    double s = bb[I] * g;
+    for (std::size_t k = f[I], end = f[I + 1]; k < end; ++k) s += cc[k] * uu[j[k]];
+    o[I] = s;
   }
 }
 Vec Sparse::apply(const Vec& u, double g) const {
