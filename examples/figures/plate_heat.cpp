@@ -10,7 +10,7 @@
 // time, along the edges where the front is steepest. On the lattice the error falls at order 2
 // (--levels 4: n = 21 to 161); off it (--layout jittered, scattered) the corrected Laplacian's
 // truncation is first order, yet the field still converges at about order 2 (docs/findings.md,
-// finding 9); --method pair is stable by construction but off the lattice converges to the wrong
+// finding 10); --method pair is stable by construction but off the lattice converges to the wrong
 // answer; --method sph (Eq. 11) is not even consistent on the lattice.
 // Δt is --dt-factor times the largest stable step 2/ρ(κ∇²), ρ by power iteration on the assembled
 // operator (Gershgorin's bound first, for the cost estimate); --dt-factor above 1 and --integrator
