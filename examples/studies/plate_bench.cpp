@@ -21,7 +21,10 @@
 //            same T to round-off (the output says how close);
 //   memory — the peak resident memory of this process during the size's build and march, above
 //            what it held before, per particle (Linux: the peak is reset before each size).
-// What to look at: march / fused (the aim: within 1.5×); ns per particle-step from 10⁴ to 10⁶
+// What to look at: march / fused (the aim: within 1.5×; it comes out near or below 1, for a row's
+// 29 products are summed in order, one dependent chain of additions: the sum's latency, not the
+// memory, bounds both loops, and no loop that keeps the sum's order (the project's rule: the same
+// bits at every optimisation level) can do much better); ns per particle-step from 10⁴ to 10⁶
 // (flat within 1.3×: the rows stream from memory at every size above the caches); the search
 // at 10⁶ (seconds at most); bytes per particle at 10⁶ (at most 1 kB).
 //
