@@ -10,7 +10,7 @@
 // time, along the edges where the front is steepest. On the lattice the error falls at order 2
 // (--levels 4: n = 21 to 161); off it (--layout jittered, scattered) the corrected Laplacian's
 // truncation is first order, yet the field still converges at about order 2 (docs/findings.md,
-// finding 9); --method pair is stable by construction but off the lattice converges to the wrong
+// finding 10); --method pair is stable by construction but off the lattice converges to the wrong
 // answer; --method sph (Eq. 11) is not even consistent on the lattice.
 // Δt is --dt-factor times the largest stable step 2/ρ(κ∇²), ρ by power iteration on the assembled
 // operator (Gershgorin's bound first, for the cost estimate); --dt-factor above 1 and --integrator
@@ -124,7 +124,10 @@ double check_work(const Options& o, const std::vector<Run>& runs) {
     const double N = double(r.S->P.size()), W = double(r.S->K.col.size()) / N;
     const double steps = steps_of(r.S->cfg, r.S->cfg.dt_factor * r.dt_safe);
     total += steps;
-    cost += N * W * (rates * steps + 1000) / 10;  // 10 ns a particle-step at ~30 neighbours; ρ: 1000 products
+    // 10 ns a particle-step at ~30 neighbours; ρ: 1000 products, each half as dear again as a step
+    // (System::linear copies its input first); the build, about 5 us a particle, and the exact
+    // product at every output time, 2.5 us a particle (measured at 10⁶ particles: docs/speed.md)
+    cost += N * W * (rates * steps + 1500) / 10 + 500 * N + 250 * N * double(r.S->cfg.times.size());
     if (o.measure_limit) cost += N * W * 4000 * 12 / 10;
     rows = double(o.cfg.times.size()) * N;
   }
