@@ -232,6 +232,9 @@ Neighbours neighbours(const Vec& x, const Vec& y, std::size_t rows, double radiu
   N.first.reserve(rows + 1);
   N.first.push_back(0);
   for (std::size_t I = 0; I < rows; ++I) {
+    // (room for all rows at the first rows' mean and a tenth more: growth by doubling would hold
+    // up to three times the list at its peak, the old array and the new)
+    if (I == 64) N.J.reserve(std::size_t(1.1 * double(N.J.size()) / double(I) * double(rows)) + 64);
     cells.around(x[I], y[I], [&](Index J) {
       if ((x[J] - x[I]) * (x[J] - x[I]) + (y[J] - y[I]) * (y[J] - y[I]) < radius * radius) N.J.push_back(J);
     });
@@ -332,6 +335,9 @@ Cloud with_mirrors(const Plate& P, double h, const sph::Kernel& K, unsigned odd_
 
 Sparse fold(const Cloud& C, Sparse D) {
   Sparse F;
+  F.first.reserve(D.rows() + 1);
+  F.col.reserve(D.col.size());  // (at most D's entries: a mirror's merge into its source only removes)
+  F.c.reserve(D.col.size());
   F.first.push_back(0);
   F.b = D.b;
   std::vector<std::pair<Index, double>> row;
