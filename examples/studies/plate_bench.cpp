@@ -26,7 +26,8 @@
 // memory, bounds both loops, and no loop that keeps the sum's order (the project's rule: the same
 // bits at every optimisation level) can do much better); ns per particle-step from 10⁴ to 10⁶
 // (flat within 1.3×: the rows stream from memory at every size above the caches); the search
-// at 10⁶ (seconds at most); bytes per particle (at most 1 kB at every size: the neighbour lists and the folded operator are reserved, not grown by doubling).
+// at 10⁶ (seconds at most); bytes per particle (at most 1 kB at every size: the neighbour lists
+// and the folded operator are reserved, not grown by doubling).
 //
 // Build and run:   make && ./examples/plate_bench        (make bench runs it into docs/speed.md)
 // Sample runs:     ./examples/plate_bench --sizes 101 --repeats 3 -o -    (a second: a smoke test)
