@@ -35,6 +35,21 @@
 
 namespace {
 
+// Under AddressSanitizer (make sanitize) the builds run at -O1 with shadow memory and red zones,
+// several times slower and larger than the programs a user runs, and an address-space limit
+// starves the sanitizer itself: the measured comparisons are the optimised build's to make.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool sanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool sanitized = true;
+#else
+constexpr bool sanitized = false;
+#endif
+#else
+constexpr bool sanitized = false;
+#endif
+
 struct Measured {
   double cpu = 0, bytes = 0;  // CPU seconds of all threads; the rise of the peak resident memory
 };
@@ -91,6 +106,7 @@ Measured in_child(const std::function<void()>& prepare, const std::function<void
 void check_against(double est_cpu, double est_bytes, const Measured& m) {
   INFO("estimated " << est_cpu << " s CPU, " << est_bytes / 1e6 << " MB; measured " << m.cpu << " s, " << m.bytes / 1e6
                     << " MB");
+  if (sanitized) return;  // (what was measured is the sanitizer's cost: not the estimate's subject)
   if (m.cpu > 0.05) {
     CHECK(est_cpu <= 3 * m.cpu);
     CHECK(est_cpu >= m.cpu / 3);
@@ -227,6 +243,7 @@ TEST_CASE("The exact heat solution chooses its series by the bound at 199 terms,
 }
 
 TEST_CASE("available_memory: under ulimit -v, the address space left is the limit") {
+  if (sanitized) return;  // (AddressSanitizer's shadow needs more address space than any such limit)
   const Measured m = in_child([] {}, [] {
     rlimit limit{};
     ::getrlimit(RLIMIT_AS, &limit);
