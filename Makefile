@@ -137,7 +137,7 @@ sanitize: | doctest
 	  '$(CXX) $(WARN) $(SAN) -I. {}.cpp build-san/sph.o $(SAN_SHARED) -o build-san/examples/$$(basename {})'
 	$(CXX) $(WARN) $(SAN) -I. $(TEST_SRC) build-san/sph.o $(SAN_SHARED) -o build-san/run_tests
 	$(SAN_ENV) EXAMPLES=build-san/examples ./build-san/run_tests
-	$(SAN_ENV) EXAMPLES=build-san/examples scripts/smoke
+	$(SAN_ENV) SANITIZED=1 EXAMPLES=build-san/examples scripts/smoke
 
 clean:
 	rm -f sph.o examples/*/*.o $(TEST_OBJ) tests/run_tests $(TEST_LIST) tests/std.hpp.gch $(EXAMPLES) *.d examples/*/*.d tests/*.d
