@@ -146,6 +146,26 @@ TEST_CASE("CSPM: Eq. 5 exact on constants, Eq. 10 in 2D on linears, the correcte
     }
 }
 
+TEST_CASE("the corrected Laplacian at larger sizes and smaller h: exact to the round-off of its terms, not to a fixed 1e-10") {
+  // Off the lattice at h = 1.2 dx some rows' 5 × 5 systems are nearly singular, and their terms
+  // reach 1e10: the sum is still exact to a few ε of them (an absolute error of 1e-9 to 1e-6 there,
+  // measured on graded β = 0.8 at n = 129 and jitter 0.45 at n = 65, seeds none of this chose).
+  const auto quad = [](double x, double y) { return 0.3 + 0.5 * x - 0.2 * y + 1.1 * x * x - 0.6 * x * y + 0.9 * y * y; };
+  std::vector<plane::Layout> layouts(2);
+  layouts[0].kind = plane::Kind::graded;
+  layouts[0].beta = 0.8;
+  layouts[1].kind = plane::Kind::jittered;
+  layouts[1].jitter = 0.45;
+  layouts[1].seed = 4242;
+  for (const plane::Layout& lay : layouts)
+    for (const double h_ratio : {1.2, 1.5}) {
+      const plane::Plate P = plane::make_plate(1, 65, lay);
+      const plane::Cloud C(P, h_ratio * P.dx, sph::cubic);
+      INFO(lay.describe() << ", h = " << h_ratio << " dx");
+      CHECK(check(P, plane::corrected_lap(C), sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 512).exact);
+    }
+}
+
 TEST_CASE("SPH loses the truncated kernel: Eq. 3 gives 1/4 of a constant at a corner, 1/2 on an edge; Eq. 6 1/4 of the slope at a corner") {
   // Σ_J w_IJ ΔV_J → ∫ w dA over the part of the support inside the square: a quarter disc at a
   // corner, half a disc on an edge. Eq. 6 for u = x at the corner (0, 0): −Σ x_J ∂_x w ΔV_J →

@@ -99,13 +99,18 @@ struct Run {
   plate::Result R;
 };
 
-// The memory before anything is built (the operator with its mirrors, 12 B a neighbour, twice
-// while folding; the fields), then, once the systems are, the steps with Gershgorin's step, a
-// lower bound of the stable one: an upper bound of the work.
+// The memory and the build before anything is built (the operator with its mirrors, 12 B a
+// neighbour, twice while folding; the fields; the build about 5 us a particle of every size and
+// case), then, once the systems are, the steps with Gershgorin's step, a lower bound of the
+// stable one: an upper bound of the work.
 void check_memory(const Options& o) {
   const double n = double(o.n - 1) * std::pow(2.0, double(o.levels - 1)) + 1, N = n * n * 1.2;  // with the mirrors
   const double W = ex::plane_row_width(o.cfg.h_ratio, o.cfg.kernel);
-  ex::Work(0, 0, 0, 3 * ex::sparse_bytes(N, W) + 200 * N).no_progress_flag().check("plate_heat", o.output);
+  double built = 0;  // particles built, over the sizes and the cases
+  for (long k = 0; k < o.levels; ++k) built += std::pow(double(o.n - 1) * std::pow(2.0, double(k)) + 1, 2);
+  ex::Work(0, 0, 0, 3 * ex::sparse_bytes(N, W) + 200 * N)
+      .plus(5e-6 * built * double(o.cases.size()), "building the systems, before the march is estimated")
+      .no_progress_flag().check("plate_heat", o.output);
 }
 double steps_of(const plate::Config& cfg, double dt) {
   if (!(dt > 0) || cfg.times.back() / dt > ex::max_steps)

@@ -249,11 +249,14 @@ struct Work {
                                  " estimated), more than the " + human_bytes(space) +
                                  " free on its file system; write fewer rows");
     }
-    if (seconds() > 10) {
-      std::fprintf(stderr, "%s: about %s of work (%s %s, %s rows, %s%s%s)%s%s\n", program.c_str(),
-                   human_seconds(seconds()).c_str(), human_count(particle_steps).c_str(), unit,
-                   human_count(rows).c_str(), human_bytes(bytes).c_str(), note.empty() ? "" : "; ", note.c_str(),
-                   progress_flag.empty() ? "" : "; ", progress_flag.empty() ? "" : (progress_flag + " shows progress").c_str());
+    if (seconds() > 10) {  // (the parts that are there: a build alone has no steps and no rows)
+      std::string parts = particle_steps > 0 || rows > 0
+                              ? human_count(particle_steps) + " " + unit + ", " + human_count(rows) + " rows, " + human_bytes(bytes)
+                              : "";
+      if (!note.empty()) parts += (parts.empty() ? "" : "; ") + note;
+      std::fprintf(stderr, "%s: about %s of work (%s)%s%s\n", program.c_str(), human_seconds(seconds()).c_str(),
+                   parts.c_str(), progress_flag.empty() ? "" : "; ",
+                   progress_flag.empty() ? "" : (progress_flag + " shows progress").c_str());
       std::fflush(stderr);
     }
   }
