@@ -250,7 +250,7 @@ TEST_CASE("available_memory: under ulimit -v, the address space left is the limi
     limit.rlim_cur = rlim_t(3e9);
     if (::setrlimit(RLIMIT_AS, &limit) != 0) ::_exit(2);
     const double left = ex::available_memory();
-    if (!(left > 0 && left < 3e9)) ::_exit(3);
+    if (!(left > 0 && left <= 3e9 / 1.25)) ::_exit(3);  // (a run's address space is ~1.2 times its resident peak)
     ex::Work w(0, 0, 1, 3.5e9);  // more than the limit: refused before any allocation
     if (files::error_of([&] { w.check("t", "-"); }).find("of memory") == std::string::npos) ::_exit(4);
   });

@@ -192,6 +192,18 @@ TEST_CASE("a write-protected file is refused, and no set-user-ID bit is ever cop
     out.commit();
   }
   CHECK((info(ro).st_mode & 07777) == 0755);
+  // root replacing another user's file keeps its owner, as a shell's > would
+  if (::geteuid() == 0) {
+    REQUIRE(::chown(ro.c_str(), 65534, 65534) == 0);
+    {
+      ex::Output out(ro);
+      out.line("root's");
+      out.commit();
+    }
+    CHECK(info(ro).st_uid == 65534);
+    CHECK(info(ro).st_gid == 65534);
+    CHECK(slurp(ro) == "root's\n");
+  }
 }
 
 TEST_CASE("a file that cannot be replaced is found before the work") {

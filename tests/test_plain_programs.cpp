@@ -204,6 +204,9 @@ TEST_CASE("the plain programs replace only a new file or a regular one the user 
     CHECK(run(p + " -o " + d + "/p.csv 2>" + d + "/nul").status == 2);  // its temporary's name is taken
     CHECK(cat("p.csv.tmp") == "mine\n");
     CHECK(run("test -e " + d + "/p.csv").status == 1);
+    CHECK(run("echo linked > " + d + "/h1.csv && ln -f " + d + "/h1.csv " + d + "/h2.csv").status == 0);
+    CHECK(run(p + " -o " + d + "/h1.csv 2>" + d + "/nul").status == 2);  // a replacement would split the two names
+    CHECK(cat("h2.csv") == "linked\n");
     CHECK(run(p + " -o " + d + "/k.csv > " + d + "/full 2>" + d + "/nul").status == 2);  // the summary lost
     CHECK(run("test -e " + d + "/k.csv").status == 1);
     if (run("id -u").out == "0\n") {  // as an unprivileged user, a write-protected file

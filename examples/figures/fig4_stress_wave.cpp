@@ -119,8 +119,8 @@ void configure(Options& o, const ex::Cli& cli, int argc, char** argv) {
       if (ex::given(argc, argv, flag))
         cli.error(std::string(flag) + " does not apply to --method riemann (its own one-pass MUSCL-Hancock steps, "
                   "its ends closed by their Riemann states): drop it");
-  if (o.method == "fd" || o.method == "riemann")
-    ex::refuse_unread(cli, argc, argv, o.method, {"--h-ratio", "--kernel"}, "it uses no kernel: " +
+  if ((o.method == "fd" || o.method == "riemann") && cfg.viscosity == 0)  // (the viscosity's pairs take h and the kernel)
+    ex::refuse_unread(cli, argc, argv, o.method, {"--h-ratio", "--kernel"}, "it uses no kernel, unless --viscosity: " +
                       std::string(o.method == "fd" ? "its differences reach the nearest neighbours" : "a flux between neighbouring cells"));
   if (o.method == "sbp" || o.method == "sbp2")
     ex::refuse_unread(cli, argc, argv, o.method, {"--boundary"}, "its ends are its own, built into the operator");
@@ -249,9 +249,14 @@ void energy_summary(std::FILE* r, const bar::Result& R, const Options& o) {
 void summary(std::FILE* r, const bar::Result& R, const Options& o) {
   const bar::Config& cfg = o.cfg;
   const std::string& method = o.method;
-  std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), h = %g dx%s, %s kernel, c*dt/dx = %g "
+  const bool kernel_free = method == "fd" || method == "riemann";  // (only their viscosity takes h and a kernel)
+  const std::string h = kernel_free && cfg.viscosity == 0
+                            ? "no kernel"
+                            : "h = " + ex::fmt(cfg.h_ratio, 6) + " dx" + (o.own_h ? " (sbp2's own)" : "") + ", " +
+                                  cfg.kernel.name + " kernel" + (kernel_free ? " (the viscosity's)" : "");
+  std::fprintf(r, "Fig. 4: stress at x = %g m, %s pulse; %zu particles (%s), %s, c*dt/dx = %g "
                "(dt = %.4g ns), %s, %s ends, %s\n", cfg.probe, o.pulse.c_str(), cfg.n, cfg.layout.describe().c_str(),
-               cfg.h_ratio, o.own_h ? " (sbp2's own)" : "", cfg.kernel.name, cfg.cfl, R.dt * 1e9, o.integrator.c_str(),
+               h.c_str(), cfg.cfl, R.dt * 1e9, o.integrator.c_str(),
                bar::own_ends(cfg) ? "summation-by-parts" : method == "riemann" ? "Riemann-state" : o.boundary.c_str(),
                (method + (method == "riemann" ? " (" + cfg.limiter + ")" : "") +
                 (method == "riemann" && cfg.primitive ? ", primitive variables" : "") +

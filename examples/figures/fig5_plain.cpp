@@ -130,20 +130,20 @@ int main(int argc, char** argv) {
   // 7. How far CSPM is from the exact answer (fig5_heat prints the same numbers).
   std::printf("Fig. 5: %zu particles, h = %g dx, cubic kernel, |dw/dx| weight, mirror ends, euler, cspm\n%s", n,
               h_ratio, summary.c_str());
-  // 8. The CSV, written whole to a new temporary and then moved into place (never half a file);
-  //    only a new file or a regular one this user may write (fig5_heat -o writes the rest).
+  // 8. The CSV, whole to a new temporary, then moved into place; a new file or a regular one of yours.
   std::error_code e;  // (a missing directory is made; a failure shows at the fopen)
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), e);
   const std::string tmp = path + ".tmp";
   std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
-  const bool replaceable = old ? std::fclose(old) == 0 : !std::filesystem::exists(path, e);  // (ours to write?)
+  const bool replaceable = old ? std::fclose(old) == 0 && std::filesystem::hard_link_count(path, e) == 1
+                                : !std::filesystem::exists(path, e);  // (ours to write, and its one name?)
   std::FILE* f = replaceable ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
   const bool opened = f != nullptr, written = opened && std::fputs(csv.c_str(), f) >= 0;
   const bool closed = !opened || std::fclose(f) == 0;
   if (!written || !closed || std::fflush(stdout) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
     if (opened) std::remove(tmp.c_str());
-    std::fprintf(stderr, "fig5_plain: cannot write '%s' (a new file, or a regular one of yours with no '%s' beside it) "
-                 "or the summary\n", path.c_str(), tmp.c_str());
+    std::fprintf(stderr, "fig5_plain: cannot write '%s' (not new, nor a regular file of yours with one name; or '%s' is "
+                 "there) or the summary (fig5_heat -o writes the rest)\n", path.c_str(), tmp.c_str());
     return 2;
   }
   std::printf("wrote %s\n", path.c_str());

@@ -106,10 +106,17 @@ struct Run {
 void check_memory(const Options& o) {
   const double n = double(o.n - 1) * std::pow(2.0, double(o.levels - 1)) + 1, N = n * n * 1.2;  // with the mirrors
   const double W = ex::plane_row_width(o.cfg.h_ratio, o.cfg.kernel);
-  double built = 0;  // particles built, over the sizes and the cases
-  for (long k = 0; k < o.levels; ++k) built += std::pow(double(o.n - 1) * std::pow(2.0, double(k)) + 1, 2);
-  ex::Work(0, 0, 0, 3 * ex::sparse_bytes(N, W) + 200 * N)
-      .plus(5e-6 * built * double(o.cases.size()), "building the systems, before the march is estimated")
+  double built = 0, spectra = 0;  // particles built, over the sizes, and --growth-rate's N³ (its dense QR)
+  for (long k = 0; k < o.levels; ++k) {
+    const double Nk = std::pow(double(o.n - 1) * std::pow(2.0, double(k)) + 1, 2);
+    built += Nk;
+    spectra += o.growth_rate ? Nk * Nk * Nk : 0;
+  }
+  const double finest = n * n, dense = o.growth_rate ? 3 * 8 * finest * finest : 0;  // (the matrix, its copies)
+  const double cases = double(o.cases.size());
+  ex::Work(0, 0, 0, 3 * ex::sparse_bytes(N, W) + 200 * N + dense)
+      .plus(5e-6 * built * cases, "building the systems, before the march is estimated")
+      .plus(2e-9 * spectra * cases, "the dense spectra of --growth-rate")  // (1.7 ns an N³ measured at N = 3969)
       .no_progress_flag().check("plate_heat", o.output);
 }
 double steps_of(const plate::Config& cfg, double dt) {

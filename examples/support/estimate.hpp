@@ -124,7 +124,10 @@ inline double available_memory() {
   std::ifstream max_in("/sys/fs/cgroup/memory.max"), cur_in("/sys/fs/cgroup/memory.current");
   double max = 0, cur = 0;
   if (max_in >> max && cur_in >> cur && max > cur && (avail <= 0 || max - cur < avail)) avail = max - cur;
-  const double space = address_space_left();
+  // A run's address space is about 1.2 times its resident peak (the allocator's arenas, threads'
+  // stacks, the mapped program: measured on fig4's sbp builds), so a limit on it holds 1/1.25 of
+  // its bytes of what the estimates count.
+  const double space = address_space_left() / 1.25;
   if (space >= 0 && (avail <= 0 || space < avail)) avail = std::max(space, 1.0);  // (0 would mean unknown)
   return avail;
 }

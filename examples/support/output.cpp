@@ -446,8 +446,10 @@ bool Output::create_temporary(const struct stat* replaced, const std::string& na
       return write_in_place_because("its directory takes no new file, so it cannot be replaced whole");
     if (err != EEXIST) fail(std::string(std::strerror(err)) + " (a temporary file is written next to it, then renamed)");
   }
-  // the permissions of the file it replaces, never its set-user-ID or set-group-ID bits
+  // the permissions of the file it replaces, never its set-user-ID or set-group-ID bits, and (as
+  // root, who may) its owner, as a shell's > keeps them
   if (replaced) (void)::fchmod(fd, replaced->st_mode & 0777);
+  if (replaced && ::geteuid() == 0) (void)::fchown(fd, replaced->st_uid, replaced->st_gid);
   attach(fd);
   return true;
 }
