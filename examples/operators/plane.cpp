@@ -304,7 +304,13 @@ Cloud::Cloud(const Plate& P, double h_, const sph::Kernel& K_) : x(P.x), y(P.y),
 Cloud with_mirrors(const Plate& P, double h, const sph::Kernel& K, unsigned odd_edges) {
   Cloud C(P, h, K);
   const double R = C.support(), L = P.L;
-  if (R > L) fail("the support " + num(R) + " exceeds the side L = " + num(L) + ": mirrors would need mirrors; use a smaller h");
+  if (R > L) {  // (worded for ex::run, which then names the flags that set h and the particles)
+    std::ostringstream os;
+    os.precision(4);
+    os << "the support " << R << " exceeds the side L = " << L << ": mirrors would need mirrors; use h <= "
+       << L / K.support << " (h/dx <= " << L / (K.support * P.dx) << " at dx = " << P.dx << "), or more particles";
+    fail(os.str());
+  }
   const auto sigma = [&](unsigned e) { return (odd_edges & e) ? -1.0 : 1.0; };
   // The cells of the extended cloud: a particle on an edge is its own image there, so its cell is
   // its clipped cell and that cell's mirror image, twice the clipped one; at a corner four times.

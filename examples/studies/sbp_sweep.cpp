@@ -151,8 +151,9 @@ void refuse(const ex::Cli& cli, const Options& o, const std::vector<std::string>
     if (o.method == "both" || o.kernel == "all") cli.error("--time-build times one --method (sbp or sbp2) with one --kernel");
     if (o.time_build < 11) cli.error("--time-build expects 0 or at least 11 particles, got '" + std::to_string(o.time_build) + "'");
     for (const std::string& flag : given)
-      cli.error(flag + " is not used with --time-build (it builds at its own N particles, seed 1, the first jitter)");
+      cli.error(flag + " is not used with --time-build (it builds at its own N particles, seed 1, one jitter)");
   }
+  if (o.h_ratio > 10) cli.error("--h-ratio expects 0 (each method's own) or a number in [0.5, 10], got '" + ex::fmt(o.h_ratio, 6) + "'");
   for (double j : o.jitters)
     if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
   if (o.h_ratio != 0 && o.h_ratio < 0.5)
@@ -175,18 +176,20 @@ Options parse(int argc, char** argv) {
             "jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, once");
   cli.integer("--seeds", o.seeds, 1, 10000, "seeds 1..N of each jitter > 0");
   cli.flag("--no-graded", o.no_graded, "leave out the graded layout (finer near both ends; once per method and kernel)");
-  cli.real("--h-ratio", o.h_ratio, 0, 10, "h/dx; 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");
+  cli.real("--h-ratio", o.h_ratio, 0, 1e9, "h/dx in [0.5, 10], or 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");
   cli.flag("--quick", o.quick, "a small sweep of a few seconds: n = 101, seeds 2, jitter 0,0.3,0.45 (flags given win)");
   cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
   cli.integer("--time-build", o.time_build, 0, 10000000,
-           "N > 0: only time the build of the method (not both) at N particles on the first jitter, seed 1, "
-           "the kernel's own h, three times (the median, and the process's peak memory a particle)");
+           "N > 0: only time the build of the method (not both) at N particles on one --jitter, seed 1, "
+           "at --h-ratio (0: the method's own), three times (the median, and the process's peak memory a particle)");
   cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
   cli.parse(argc, argv);
   std::vector<std::string> given;  // the sweep's own flags, refused with --time-build
   for (const char* flag : {"--n", "--seeds", "--no-graded", "--quick"})
     if (ex::given(argc, argv, flag)) given.push_back(flag);
   refuse(cli, o, given);
+  if (o.time_build > 0 && ex::given(argc, argv, "--jitter") && o.jitters.size() > 1)  // (without it: the first of the sweep's)
+    cli.error("--time-build builds on one --jitter, got " + std::to_string(o.jitters.size()));
   if (o.quick && o.time_build == 0) {
     if (!ex::given(argc, argv, "--n")) o.n = 101;
     if (!ex::given(argc, argv, "--seeds")) o.seeds = 2;
