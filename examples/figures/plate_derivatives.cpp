@@ -150,8 +150,12 @@ void estimate(const Options& o) {
     N = n * n;
     sums += 40 * N * W;
   }
-  ex::Work(sums, N, o.figure == 2 ? 9 : 7, 4 * ex::sparse_bytes(N, W) + 200 * N)
-      .counted_in("kernel terms").ns_each(2).no_progress_flag().check("plate_derivatives", o.output);
+  const double memory = 4 * ex::sparse_bytes(N, W) + 200 * N;
+  // (and the kernel's first touch of that memory, about 1.5 s a GB on this machine: 6.7 s of
+  // system time at 4.3 GB, measured, with a quintic at h = 4 dx)
+  ex::Work(sums, N, o.figure == 2 ? 9 : 7, memory)
+      .counted_in("kernel terms").ns_each(2).plus(1.5e-9 * memory, "the pages of its memory").no_progress_flag()
+      .check("plate_derivatives", o.output);
 }
 
 // --csv errors: the summary's table as rows (a method's short name, as the plots spell it).
