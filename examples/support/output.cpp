@@ -293,8 +293,10 @@ void Output::open() {
     if (real.empty()) fail(errno);
     target_ = real + (real == "/" ? "" : "/") + name;
     struct stat ds;
-    if (::stat(dir.c_str(), &ds) != 0 && errno == ENOENT && attempt < 8) continue;
-    if (::stat(dir.c_str(), &ds) != 0) fail(errno);
+    if (::stat(dir.c_str(), &ds) != 0) {  // (once: a second look could fail where the first did not)
+      if (errno == ENOENT && attempt < 8) continue;
+      fail(errno);
+    }
     if (inode_flags(dir) & FS_IMMUTABLE_FL)
       fail("its directory '" + dir + "' is immutable (chattr +i): no file can be created, replaced or removed there; "
            "choose another directory");
