@@ -12,12 +12,10 @@ namespace sph {
 namespace {
 const double pi = 3.14159265358979323846;
 
-// 17 digits: a number in a message can be pasted back.
-std::string num(double v) { std::ostringstream os; os.precision(17); os << v; return os.str(); }
-std::string short_num(double v) {  // a remedy's bound: four digits, rounded down so that it holds
-  const double scale = std::pow(10.0, 3 - std::floor(std::log10(v)));
-  std::ostringstream os; os.precision(4); os << std::floor(v * scale) / scale; return os.str();
-}
+std::string num(double v, int digits = 17) {  // 17 digits: a number in a message can be pasted back
+  std::ostringstream os; os.precision(digits); os << v; return os.str(); }
+std::string bound(double v) {  // a remedy's bound: four digits, rounded down so that it holds
+  double s = std::pow(10, 3 - std::floor(std::log10(v))); return num(std::floor(v * s) / s, 4); }
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("sph: " + what); }
 double pos(double a) { return a > 0 ? a : 0; }  // (a)₊
 double p2(double a) { return a * a; }
@@ -434,7 +432,7 @@ std::size_t ghosts_needed(const Vec& x, double support, bool left) {
   // need mirrors of mirrors, and cutting it short breaks the scheme's energy identity.
   if (!(support <= x[N - 1] - x[0]))
     fail("the kernel's support " + num(support) + " is longer than the layout (" +
-         num(x[N - 1] - x[0]) + "): mirror particles cannot cover it; use a smaller h");
+         num(x[N - 1] - x[0]) + "): its mirrors cannot cover it; use a smaller h");
   // The mirrors closer than the support to the end, plus one, so that the outermost ghost's half
   // cell lies outside the support of every real particle.
   std::size_t k = 0;
@@ -497,10 +495,9 @@ void fold_into(Operator& E, std::size_t kL, std::size_t kR, Reflect left, Reflec
 Particles with_mirrors(const Vec& x, double h, const Kernel& K, std::size_t& kL, std::size_t& kR) {
   const double r = K.support * h, length = x.back() - x.front();
   if (!(r <= length))
-    fail("the support " + short_num(r) + " of the " + K.name + " kernel is longer than the layout (" +
-         short_num(length) + "): mirror particles cannot cover it; use h <= " + short_num(length / K.support) + " (h/dx <= " +
-         short_num((x.size() - 1) / K.support) + " at the mean spacing dx of these " + std::to_string(x.size()) +
-         " particles), or more particles");
+    fail("the support " + bound(r) + " of the " + K.name + " kernel is longer than the layout (" +
+         bound(length) + "): its mirrors cannot cover it; use h <= " + bound(length / K.support) +
+         " (h/dx <= " + bound((x.size() - 1) / K.support) + "), or more particles");
   kL = ghosts_needed(x, r, true); kR = ghosts_needed(x, r, false);
   return Particles(mirrored(x, kL, kR), h, K);
 }

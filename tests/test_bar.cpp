@@ -340,7 +340,7 @@ TEST_CASE("bar, n = 3: the limit 2 sqrt 2 by hand, bounded below it, growing abo
   }
   // h = 1.2Δx: the support 2.4Δx is longer than the bar (2Δx): one reflection cannot cover it.
   b.h_ratio = 1.2;
-  CHECK_THROWS_WITH_AS(bar::run(b), doctest::Contains("mirror particles cannot cover it"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bar::run(b), doctest::Contains("its mirrors cannot cover it"), std::invalid_argument);
 }
 
 TEST_CASE("bar, 2h = L: mirrors still cover the support and the identity holds; the paper's ends grow and stop finite") {

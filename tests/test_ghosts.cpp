@@ -25,7 +25,7 @@ TEST_CASE("ghosts_needed by hand: the mirrors closer than the support, plus the 
   CHECK(sph::ghosts_needed(j, 0.55, false) == 3);  // 0.2, 0.5 < 0.55
   CHECK(sph::ghosts_needed(j, 0.45, false) == 2);  // 0.2 only
   CHECK_THROWS_WITH_AS(sph::ghosts_needed(x, 2.5, true),
-                       doctest::Contains("support 2.5 is longer than the layout (2): mirror particles cannot cover it"),
+                       doctest::Contains("support 2.5 is longer than the layout (2): its mirrors cannot cover it"),
                        std::invalid_argument);
 }
 

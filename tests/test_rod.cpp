@@ -228,7 +228,7 @@ TEST_CASE("rod, 2h = L with mirrors and h = L with the paper's ends: bounded and
   rod::Config r;
   r.n = 11;
   r.h_ratio = 10;  // 2h = 2L with mirrors: one reflection cannot cover it
-  CHECK_THROWS_WITH_AS(rod::System{r}, doctest::Contains("mirror particles cannot cover it"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(rod::System{r}, doctest::Contains("its mirrors cannot cover it"), std::invalid_argument);
 }
 
 TEST_CASE("rod, n = 3: one unknown, dt = dx^2 by hand; Euler lands on the steady state at half of it and grows past 10 at step 57 above it") {
@@ -254,7 +254,7 @@ TEST_CASE("rod, n = 3: one unknown, dt = dx^2 by hand; Euler lands on the steady
   REQUIRE_FALSE(below.blew_up);
   CHECK(std::abs(below.profiles[0].T[1] - 1) <= std::pow(0.96, double(below.steps - 1)) * (1 + 1e-9));
   r.h_ratio = 1.5;  // 2h = 3Δx is longer than the rod
-  CHECK_THROWS_WITH_AS(rod::dt_stable(r), doctest::Contains("mirror particles cannot cover it"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(rod::dt_stable(r), doctest::Contains("its mirrors cannot cover it"), std::invalid_argument);
 }
 
 TEST_CASE("rod with mirrors: where the off-diagonal entries of kappa T_xx turn negative, as docs/stability.md and rod.hpp quote") {

@@ -48,6 +48,27 @@ double sigma_modal(double x, double t) {
   return sum;
 }
 
+// 6. The CSV, whole to a new temporary, then moved into place once the summary is out (never half
+//    a file); only a new file or a regular one of yours.
+bool put_in_place(const std::string& path, const std::string& csv) {
+  std::error_code e;  // (a missing directory is made; a failure shows at the fopen)
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), e);
+  const std::string tmp = path + ".tmp";
+  std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
+  const bool replaceable = old ? std::fclose(old) == 0 && std::filesystem::hard_link_count(path, e) == 1
+                                : !std::filesystem::exists(path, e);  // (ours to write, and its one name?)
+  std::FILE* f = replaceable ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
+  const bool opened = f != nullptr, written = opened && std::fputs(csv.c_str(), f) >= 0;
+  const bool closed = !opened || std::fclose(f) == 0;
+  if (!written || !closed || std::fflush(stdout) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    if (opened) std::remove(tmp.c_str());
+    std::fprintf(stderr, "fig4_plain: cannot write '%s' (not new, nor a regular file of yours with one name; or '%s' is "
+                 "there) or the summary (fig4_stress_wave -o writes the rest)\n", path.c_str(), tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
 int main(int argc, char** argv) {
   std::string path = "out/fig4_plain.csv";  // -o FILE (a name, not a flag)
   const std::string a1 = argc > 1 ? argv[1] : "";
@@ -114,21 +135,6 @@ int main(int argc, char** argv) {
   std::printf("    cspm     %.4f\n    modal    %.4f  (%d modes)\n", err / norm, err_modal / norm, modes);
   std::printf("  largest |sigma| at the probe: %.4f GPa (exact %.4g); anywhere on the bar: %.4f GPa (exact %.4g, "
               "at the fixed end)\n", max_probe * 1e-9, std::abs(p0) * 1e-9, max_bar * 1e-9, 2 * std::abs(p0) * 1e-9);
-  // 6. The CSV, whole to a new temporary, then moved into place; a new file or a regular one of yours.
-  std::error_code e;  // (a missing directory is made; a failure shows at the fopen)
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), e);
-  const std::string tmp = path + ".tmp";
-  std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
-  const bool replaceable = old ? std::fclose(old) == 0 && std::filesystem::hard_link_count(path, e) == 1
-                                : !std::filesystem::exists(path, e);  // (ours to write, and its one name?)
-  std::FILE* f = replaceable ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
-  const bool opened = f != nullptr, written = opened && std::fputs(csv.c_str(), f) >= 0;
-  const bool closed = !opened || std::fclose(f) == 0;
-  if (!written || !closed || std::fflush(stdout) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    if (opened) std::remove(tmp.c_str());
-    std::fprintf(stderr, "fig4_plain: cannot write '%s' (not new, nor a regular file of yours with one name; or '%s' is "
-                 "there) or the summary (fig4_stress_wave -o writes the rest)\n", path.c_str(), tmp.c_str());
-    return 2;
-  }
+  if (!put_in_place(path, csv)) return 2;  // 6. the CSV
   std::printf("wrote %s\n", path.c_str());
 }
