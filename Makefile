@@ -58,6 +58,20 @@ FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4
 .PHONY: all run test check plots figures bench results sanitize clean doctest
 all: $(EXAMPLES) tests/run_tests
 
+# Every file but sph.cpp and tests/main.cpp reads the standard headers from a precompiled header
+# first (examples/support/std.hpp, with g++ only: clang takes a g++ .gch for an error): half a
+# second of each compile, a fifth of a fresh build. g++ takes from the folder std.hpp.gch/ one
+# whose options fit the file's (optimized.gch: the optimizing levels'; test.gch: the tests'
+# -O0), and reads std.hpp itself if none does. (sph.cpp reads its few headers itself: the core
+# builds alone, with nothing of examples/.)
+STD      := examples/support/std.hpp
+PCH      := $(if $(shell $(CXX) --version 2>/dev/null | grep -q -i clang || echo g++),$(STD).gch/optimized.gch $(STD).gch/test.gch)
+STD_FIRST = $(if $(PCH),-include $(STD))
+$(STD).gch/optimized.gch: $(STD)
+	$(Q)mkdir -p $(@D) && $(CXX) $(FLAGS) -x c++-header $< -o $@
+$(STD).gch/test.gch: $(STD)
+	$(Q)mkdir -p $(@D) && $(CXX) $(FLAGS) $(TEST_OPT) -x c++-header $< -o $@
+
 sph.o: sph.cpp
 	$(Q)$(CXX) $(FLAGS) $(DEP) -c $< -o $@
 
@@ -65,8 +79,8 @@ sph.o: sph.cpp
 # pages, into the test runner): every .cpp of scenes/, operators/ and support/.
 SHARED   := $(patsubst %.cpp,%.o,$(filter-out examples/support/huge_pages.cpp,$(wildcard examples/scenes/*.cpp examples/operators/*.cpp examples/support/*.cpp)))
 PAGES    := examples/support/huge_pages.o
-examples/%.o: examples/%.cpp
-	$(Q)$(CXX) $(FLAGS) $(if $(filter $(SHARED) $(PAGES) $(HOT_PROGRAMS),$@),,$(PROGRAM_OPT)) $(DEP) -I. -c $< -o $@
+examples/%.o: examples/%.cpp $(PCH)
+	$(Q)$(CXX) $(FLAGS) $(if $(filter $(SHARED) $(PAGES) $(HOT_PROGRAMS),$@),,$(PROGRAM_OPT)) $(STD_FIRST) $(DEP) -I. -c $< -o $@
 
 # A program is its own object linked with the shared ones: an edit of shared code recompiles that
 # code and relinks the programs, and recompiles only the programs that include what was edited.
@@ -83,16 +97,12 @@ $(foreach p,$(PROGRAM_SRC),$(eval $(call program,$(p))))
 doctest:
 	@scripts/need-doctest
 
-# The test files at TEST_OPT (above), each reading the standard headers from one precompiled
-# header first (tests/std.hpp, with g++ only: clang takes a g++ .gch for an error). Not main.cpp:
-# it compiles doctest's own code, and parses little else.
-PCH := $(if $(shell $(CXX) --version 2>/dev/null | grep -q -i clang || echo g++),tests/std.hpp.gch)
-tests/std.hpp.gch: tests/std.hpp
-	$(Q)$(CXX) $(FLAGS) $(TEST_OPT) -x c++-header $< -o $@
+# The test files at TEST_OPT (above). Not main.cpp: it compiles doctest's own code, and parses
+# little else.
 tests/main.o: tests/main.cpp | doctest
 	$(Q)$(CXX) $(FLAGS) $(TEST_OPT) $(DEP) -I. -c $< -o $@
 tests/%.o: tests/%.cpp $(PCH) | doctest
-	$(Q)$(CXX) $(FLAGS) $(TEST_OPT) $(if $(PCH),-include tests/std.hpp) $(DEP) -I. -c $< -o $@
+	$(Q)$(CXX) $(FLAGS) $(TEST_OPT) $(STD_FIRST) $(DEP) -I. -c $< -o $@
 
 # The list of test files, rewritten only when it changes: a test file deleted relinks the runner
 # (its remaining objects are all older than the runner, so make would keep the stale one).
@@ -140,7 +150,7 @@ sanitize: | doctest
 	$(SAN_ENV) SANITIZED=1 EXAMPLES=build-san/examples scripts/smoke
 
 clean:
-	rm -f sph.o examples/*/*.o $(TEST_OBJ) tests/run_tests $(TEST_LIST) tests/std.hpp.gch $(EXAMPLES) *.d examples/*/*.d tests/*.d
-	rm -rf out build-san plots
+	rm -f sph.o examples/*/*.o $(TEST_OBJ) tests/run_tests $(TEST_LIST) $(EXAMPLES) *.d examples/*/*.d tests/*.d
+	rm -rf out build-san plots $(STD).gch
 
 -include $(wildcard *.d examples/*/*.d tests/*.d)
