@@ -86,6 +86,19 @@ double stable_step(const Plate& S) {
   return 2 / std::exp(log_growth / (2 * 250));
 }
 
+int write_failed(const std::string& path) {
+  std::fprintf(stderr, "plate_plain: cannot write '%s' (not new, nor a regular file of yours with one name; or '%s.tmp' "
+               "is there) or the summary (plate_heat -o writes the rest)\n", path.c_str(), path.c_str());
+  return 2;
+}
+// The CSV's file: a new one, or a regular file of yours with one name (never a device, a fifo or
+// one of two hard links); asked before the work too, so that a bad -o fails at once.
+bool replaceable(const std::string& path) {
+  std::error_code e;
+  std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
+  return old ? std::fclose(old) == 0 && std::filesystem::hard_link_count(path, e) == 1 : !std::filesystem::exists(path, e);
+}
+
 int main(int argc, char** argv) {
   std::string path = "out/plate_plain.csv";  // -o FILE (a name, not a flag)
   const std::string a1 = argc > 1 ? argv[1] : "";
@@ -97,6 +110,7 @@ int main(int argc, char** argv) {
                  "(default out/plate_plain.csv); plate_heat has the flags\n", help ? "" : ("bad argument '" + a1 + "'; usage: ").c_str());
     return help ? 0 : 2;
   }
+  if (!replaceable(path) || std::filesystem::exists(path + ".tmp")) return write_failed(path);
   std::string csv = "case,t,x,y,T,T_exact\n", summary;
   for (const bool insulated : {false, true}) {
     const char* name = insulated ? "insulated" : "all-hot";
@@ -145,17 +159,12 @@ int main(int argc, char** argv) {
   std::error_code e;  // (a missing directory is made; a failure shows at the fopen)
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), e);
   const std::string tmp = path + ".tmp";
-  std::FILE* old = std::filesystem::is_regular_file(path, e) ? std::fopen(path.c_str(), "r+") : nullptr;
-  const bool replaceable = old ? std::fclose(old) == 0 && std::filesystem::hard_link_count(path, e) == 1
-                                : !std::filesystem::exists(path, e);  // (ours to write, and its one name?)
-  std::FILE* f = replaceable ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
+  std::FILE* f = replaceable(path) ? std::fopen(tmp.c_str(), "wx") : nullptr;  // (x: never another file of that name)
   const bool opened = f != nullptr, written = opened && std::fputs(csv.c_str(), f) >= 0;
   const bool closed = !opened || std::fclose(f) == 0;
   if (!written || !closed || std::fflush(stdout) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
     if (opened) std::remove(tmp.c_str());
-    std::fprintf(stderr, "plate_plain: cannot write '%s' (not new, nor a regular file of yours with one name; or '%s' is "
-                 "there) or the summary (plate_heat -o writes the rest)\n", path.c_str(), tmp.c_str());
-    return 2;
+    return write_failed(path);
   }
   std::printf("wrote %s\n", path.c_str());
 }
