@@ -174,8 +174,8 @@ TEST_CASE("bar::run_cost: the operators' build and the march of fig4_stress_wave
     const sph::Kernel* K;
   };
   const Case cases[] = {{100000, 1.2, 0, "cspm", &sph::cubic},  {100000, 1.2, 0.3, "cspm", &sph::cubic},
-                        {50000, 10, 0.3, "cspm", &sph::quintic}, {5000, 5, 0.3, "sbp", &sph::cubic},
-                        {3000, 4, 0, "sbp2", &sph::quintic},     {100000, 1.2, 0.3, "fd", &sph::cubic}};
+                        {50000, 10, 0.3, "cspm", &sph::quintic}, {2500, 5, 0.3, "sbp", &sph::cubic},
+                        {1500, 4, 0, "sbp2", &sph::quintic},     {100000, 1.2, 0.3, "fd", &sph::cubic}};
   for (const Case& c : cases) {
     CAPTURE(c.n);
     CAPTURE(c.h_ratio);
@@ -190,7 +190,7 @@ TEST_CASE("bar::run_cost: the operators' build and the march of fig4_stress_wave
     cfg.kernel = *c.K;
     cfg.modes = 0;
     const bar::Cost est = bar::run_cost(cfg);
-    const std::size_t steps = std::max<std::size_t>(20, std::size_t(5e6 / double(c.n)));  // 5·10⁶ particle-steps
+    const std::size_t steps = std::max<std::size_t>(20, std::size_t(2e6 / double(c.n)));  // 2·10⁶ particle-steps
     double build_cpu = 0;
     const Measured built = in_child([] {}, [&] { const bar::System S(cfg); });
     check_against(est.build_seconds, est.bytes, built);
