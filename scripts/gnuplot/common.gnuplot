@@ -46,9 +46,11 @@ mcolor(m) = m eq "sph" ? "#d62728" : (m eq "cspm" || m eq "cspm_ghost") ? "#1f77
 mpoint(m) = m eq "sph" ? 9 : (m eq "cspm" || m eq "cspm_ghost") ? 7 : m eq "msph" ? 5 : m eq "sbp" ? 13 : \
   m eq "sbp2" ? 11 : m eq "fd" ? 15 : m eq "cspm_virtual" ? 6 : m eq "cspm_kernel" ? 4 : m eq "cspm_paper" ? 8 : \
   m eq "riemann" ? 5 : m eq "riemann_superbee" ? 12 : m eq "riemann_first" ? 10 : m eq "literal" ? 4 : 1
-# colname(c): the name of column c of the CSV in (its header)
-colname(c) = system(sprintf("head -n 1 '%s' | cut -d, -f%d | tr -d '\\r\\n'", in, c))
-ncols = int(system("head -n 1 '".in."' | tr ',' '\\n' | wc -l"))
+# colname(c): the name of column c of the CSV in, from its header read once (a command a call
+# made the plots' check take seconds); the names hold no blanks, so word() splits them
+header = system(sprintf("head -n 1 '%s' | tr -d '\\r\\n' | tr ',' ' '", in))
+colname(c) = word(header, c)
+ncols = words(header)
 # Panels laid out by hand, so that one legend can sit below them all (set multiplot layout leaves
 # it no room). In screen fractions: line_h, one line of text; char_w, one character. A grid of
 # grid_nr x grid_nc panels fills the box grid_l .. grid_r, grid_b .. grid_t, with gaps grid_gx,
