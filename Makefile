@@ -30,14 +30,13 @@ CXXFLAGS ?= -O3 $(NATIVE)
 #   -O0 takes a fifth less to compile than -O1, and the suite about 1.5 s more to run;
 #   the programs' own files at -O1 (PROGRAM_OPT): they read options, call the library and write
 #   files, and their loops run in sph.o and the shared objects; a third less to compile, the same
-#   run times. Not bench (it times loops of its own: its baselines) nor stability (its eigenvalue
-#   solver, dense_eigen.hpp, runs in its object: a third slower at -O1).
+#   run times. Not bench: it times loops of its own (its baselines).
 # Every result is the same bits at any level (no -ffast-math: no reordering at any level).
 ifeq ($(origin CXXFLAGS),file)
 TEST_OPT    ?= -O0
 PROGRAM_OPT ?= -O1
 endif
-HOT_PROGRAMS := examples/studies/bench.o examples/studies/stability.o
+HOT_PROGRAMS := examples/studies/bench.o
 # Quiet unless V=1 (make V=1 shows every command): a compile prints nothing but its warnings.
 Q        := $(if $(V),,@)
 WARN     := -std=c++17 -Wall -Wextra -pedantic -ffp-contract=off
