@@ -116,7 +116,7 @@ run: $(EXAMPLES)
 # Every stage runs, whatever an earlier one gave; then the list of those that failed, if any.
 export VERBOSE
 test check: tests/run_tests $(EXAMPLES)
-	@scripts/test-stages
+	@SKELETON_FLAGS='$(FLAGS) $(TEST_OPT) $(STD_FIRST)' scripts/test-stages
 
 plots: $(EXAMPLES)
 	scripts/plots
