@@ -143,26 +143,43 @@ TEST_CASE("CSPM: Eq. 5 exact on constants, Eq. 10 in 2D on linears, the correcte
       CHECK(c.corner < 1e-9);  // the issue's 1e-10 on a plate of side 1 and Δx = 1/14 is
       CHECK(c.edge < 1e-9);    // ε·Σ|c u| ≈ 1e-16 · 1e3·10: round-off, well below
       CHECK(c.inside < 1e-9);
+      CHECK(check(P, plane::least_norm_lap(C), sample(P, quad), Vec(P.size(), 20), 512).exact);
     }
 }
 
-TEST_CASE("the corrected Laplacian at larger sizes and smaller h: exact to the round-off of its terms, not to a fixed 1e-10") {
-  // Off the lattice at h = 1.2 dx some rows' 5 × 5 systems are nearly singular, and their terms
-  // reach 1e10: the sum is still exact to a few ε of them (an absolute error of 1e-9 to 1e-6 there,
-  // measured on graded β = 0.8 at n = 129 and jitter 0.45 at n = 65, seeds none of this chose).
+TEST_CASE("the corrected Laplacian at larger sizes and smaller h: a nearly singular row is rebuilt least-norm, and every row is exact to round-off") {
+  // Off the lattice at h = 1.2 dx some rows' MSPH 5 × 5 systems are nearly singular: their terms
+  // reached 1e10 and the error on a quadratic 7.4e-6 (jitter 0.45, n = 65, seed 1234). Such a row
+  // takes the least-norm coefficients over the same neighbours (plane_estimates.cpp): no row's
+  // sum |c_J| h² is then above about 100 (the lattice's 12; MSPH's reached 4.4e6 here, 1.5e3 at
+  // a graded corner), and the error stays at the round-off of the
+  // sum, a few ε Σ|c_J||u_J| (under 1e-9 here; the issue's 1e-10 would need a smaller sum
+  // of terms than a pointwise second derivative at n = 65 has).
   const auto quad = [](double x, double y) { return 0.3 + 0.5 * x - 0.2 * y + 1.1 * x * x - 0.6 * x * y + 0.9 * y * y; };
-  std::vector<plane::Layout> layouts(2);
+  std::vector<plane::Layout> layouts(4);
   layouts[0].kind = plane::Kind::graded;
   layouts[0].beta = 0.8;
-  layouts[1].kind = plane::Kind::jittered;
-  layouts[1].jitter = 0.45;
-  layouts[1].seed = 4242;
+  for (std::size_t k = 1; k < layouts.size(); ++k) {
+    layouts[k].kind = plane::Kind::jittered;
+    layouts[k].jitter = 0.45;
+    layouts[k].seed = std::vector<unsigned>{4242, 1234, 77}[k - 1];
+  }
   for (const plane::Layout& lay : layouts)
     for (const double h_ratio : {1.2, 1.5}) {
       const plane::Plate P = plane::make_plate(1, 65, lay);
       const plane::Cloud C(P, h_ratio * P.dx, sph::cubic);
       INFO(lay.describe() << ", h = " << h_ratio << " dx");
-      CHECK(check(P, plane::corrected_lap(C), sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 512).exact);
+      const plane::Sparse D = plane::corrected_lap(C);
+      const Check c = check(P, D, sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 512);
+      CHECK(c.exact);
+      CHECK(std::max({c.corner, c.edge, c.inside}) < 1e-9);
+      double gain = 0;
+      for (std::size_t I = 0; I < P.size(); ++I) {
+        double row = 0;
+        for (std::size_t k = D.first[I]; k < D.first[I + 1]; ++k) row += D.col[k] == I ? 0 : std::abs(D.c[k]);
+        gain = std::max(gain, row * C.h * C.h);
+      }
+      CHECK(gain <= 150);
     }
 }
 

@@ -119,3 +119,35 @@ TEST_CASE("the spectrum: real and negative on the lattice; a growing mode on a d
   cfg.method = "pair";  // symmetric pairs: no growing mode on the same particles
   CHECK(plate::max_growth_rate(plate::System(cfg)) < 0);
 }
+
+TEST_CASE("the least-norm Laplacian: exact for quadratics, and no growing mode where the corrected one grows (held-out seeds)") {
+  // Seeds 1-30 and 5001-5030 were measured for the record; these (jitter 0.45, h = dx, n = 17)
+  // are others: the corrected form grows on some of them, the least-norm form on none, and its
+  // slowest rate stays within 2 % of the exact -2 pi^2 kappa / L^2.
+  plate::Config cfg;
+  cfg.n = 17;
+  cfg.layout.kind = plane::Kind::jittered;
+  cfg.layout.jitter = 0.45;
+  cfg.h_ratio = 1;
+  const double exact = -2 * pi * pi / (cfg.L * cfg.L);
+  int corrected_grew = 0;
+  for (long seed = 9101; seed <= 9120; ++seed) {
+    CAPTURE(seed);
+    cfg.layout.seed = seed;
+    cfg.method = "corrected";
+    corrected_grew += plate::max_growth_rate(plate::System(cfg)) > 0;
+    cfg.method = "least_norm";
+    CHECK(plate::max_growth_rate(plate::System(cfg)) == doctest::Approx(exact).epsilon(0.02));
+  }
+  CHECK(corrected_grew >= 1);  // the layouts are hard ones: the test could fail
+  // exact for quadratics at every particle, the corners included (round-off of its terms)
+  const auto q = [](double x, double y) { return 0.3 + 0.5 * x - 0.2 * y + 1.1 * x * x - 0.6 * x * y + 0.9 * y * y; };
+  const plane::Plate P = plane::make_plate(1, 17, cfg.layout);
+  const plane::Cloud C(P, 1.5 * P.dx, sph::cubic);  // (no mirrors here: a corner needs more than h = dx)
+  sph::Vec u(P.size());
+  for (std::size_t I = 0; I < P.size(); ++I) u[I] = q(P.x[I], P.y[I]);
+  const sph::Vec L = plane::least_norm_lap(C).apply(u);
+  double worst = 0;
+  for (double l : L) worst = std::max(worst, std::abs(l - (2 * 1.1 + 2 * 0.9)));
+  CHECK(worst < 1e-10);
+}

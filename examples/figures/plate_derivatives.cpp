@@ -4,7 +4,8 @@
 //   --figure 2: the gradient of u = 100 sin x sin y on [0, pi]²: SPH (Eq. 6) against CSPM (Eq. 10
 //               in 2D, the 2×2 moment matrix), exact ∇u = 100 (cos x sin y, sin x cos y).
 //   --figure 3: the Laplacian of u = (x − ½)⁴ + (y − ½)⁴ on [0, 1]²: SPH (Eq. 11) against the
-//               corrected Laplacian (MSPH in 2D: gradient and Hessian solved together) and the
+//               corrected Laplacian (MSPH in 2D: gradient and Hessian solved together), its
+//               least-norm form (GMLS: the same exactness, the smallest coefficients) and the
 //               symmetric pair form SPH codes use for conduction (Brookshaw), exact 12(x − ½)² + 12(y − ½)².
 //
 // What to look at: at a corner the kernel is cut to a quarter, and SPH keeps about a quarter of
@@ -12,8 +13,9 @@
 // the corner included, and its error is the next Taylor term, first order where the neighbours
 // lie on one side. For Fig. 3, SPH's Eq. 11 is wrong by O(1/Δx²) at the edges, the pair form by
 // O(1) (it assumes a whole support), and both lose their consistency off the lattice; the
-// corrected Laplacian is exact for quadratics everywhere (--function quadratic: round-off at every
-// particle), second order inside the lattice and first order near the edges and off the lattice.
+// corrected and least-norm Laplacians are exact for quadratics everywhere (--function quadratic:
+// round-off at every particle), second order inside the lattice and first order near the edges
+// and off the lattice.
 // --levels K repeats the run at n, 2n − 1, 4n − 3, … (K sizes) and prints the observed orders per
 // kind of particle; the CSV is that of the finest, or with --csv errors the table itself (the
 // largest error per method, size and kind of particle: what scripts/gnuplot/plate_errors.gp draws).
@@ -23,7 +25,7 @@
 //                  ./examples/plate_derivatives --figure 3 --layout jittered --seed 3 --levels 4
 //                  ./examples/plate_derivatives --figure 2 --function linear --layout scattered -o -
 // Writes CSV:      where,x,y,exact_x,exact_y,sph_x,sph_y,cspm_x,cspm_y  (--figure 2, one row per particle)
-//                  where,x,y,exact,sph,corrected,pair                   (--figure 3)
+//                  where,x,y,exact,sph,corrected,least_norm,pair        (--figure 3)
 //                  method,n,N,where,error          (--csv errors: one row per method, size, kind)
 #include <cmath>
 #include <cstdio>
@@ -82,7 +84,7 @@ struct Level {
 };
 std::vector<std::string> method_names(int figure) {
   return figure == 2 ? std::vector<std::string>{"SPH (Eq. 6)", "CSPM (Eq. 10)"}
-                     : std::vector<std::string>{"SPH (Eq. 11)", "corrected (MSPH)", "pair (Brookshaw)"};
+                     : std::vector<std::string>{"SPH (Eq. 11)", "corrected (MSPH)", "least-norm (GMLS)", "pair (Brookshaw)"};
 }
 
 // The estimates at n particles a side, their errors, and (for the finest size) the CSV rows.
@@ -103,7 +105,8 @@ Level evaluate(const Options& o, std::size_t n, ex::Output* out) {
     const plane::Gradient S = plane::sph_grad(C), G = plane::cspm_grad(C);
     cols = {ex_x, ex_y, S.x.apply(u), S.y.apply(u), G.x.apply(u), G.y.apply(u)};
   } else {
-    cols = {ex_l, plane::sph_lap(C).apply(u), plane::corrected_lap(C).apply(u), plane::pair_lap(C).apply(u)};
+    cols = {ex_l, plane::sph_lap(C).apply(u), plane::corrected_lap(C).apply(u), plane::least_norm_lap(C).apply(u),
+            plane::pair_lap(C).apply(u)};
   }
   const std::size_t per = o.figure == 2 ? 2 : 1, methods = cols.size() / per - 1;
   Level lv{n, P.size(), std::vector<std::vector<double>>(methods, std::vector<double>(4, 0))};
@@ -161,7 +164,7 @@ void estimate(const Options& o) {
 // --csv errors: the summary's table as rows (a method's short name, as the plots spell it).
 void error_rows(ex::Output& out, const Options& o, const std::vector<Level>& levels) {
   const std::vector<std::string> names = o.figure == 2 ? std::vector<std::string>{"sph", "cspm"}
-                                                       : std::vector<std::string>{"sph", "corrected", "pair"};
+                                                       : std::vector<std::string>{"sph", "corrected", "least_norm", "pair"};
   for (std::size_t m = 0; m < names.size(); ++m)
     for (const Level& lv : levels)
       for (std::size_t w = 0; w < 4; ++w)
@@ -205,7 +208,7 @@ int main(int argc, char** argv) {
     // 2. Each size in turn; the finest writes its rows (or, --csv errors, every size its errors).
     const bool particles = o.csv == "particles";
     out.line(!particles ? "method,n,N,where,error"
-             : o.figure == 2 ? "where,x,y,exact_x,exact_y,sph_x,sph_y,cspm_x,cspm_y" : "where,x,y,exact,sph,corrected,pair");
+             : o.figure == 2 ? "where,x,y,exact_x,exact_y,sph_x,sph_y,cspm_x,cspm_y" : "where,x,y,exact,sph,corrected,least_norm,pair");
     std::vector<Level> levels;
     for (long k = 0; k < o.levels; ++k) {
       const std::size_t n = std::size_t(o.n - 1) * (std::size_t(1) << k) + 1;

@@ -1,6 +1,7 @@
 // plane_estimates.cpp — the estimates of plane.hpp at the particles: the 2D forms of Eqs. 3, 5,
 // 6, 10 and 11, the corrected Laplacian (MSPH in 2D) and the symmetric pair Laplacian. Each
 // builds one row per particle I over its neighbours J (plane::Cloud::near, I itself included).
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -173,6 +174,39 @@ Sparse sph_lap(const Cloud& C) {
 // h: the 1D ends' story (Eq. 12 is exactly 0 at a 1D end). Solved together, that error is not made.
 // Scaled by h (distances r/h, derivatives h u_,x and h² u_,xx) so that A's entries are all O(1).
 // Only the row of the Laplacian is needed: c_IJ = zᵀ ψ_J ΔV_J with Aᵀ z = (e_xx + e_yy)/h².
+// The least-norm row of the Laplacian over I's neighbours (the generalized moving least squares
+// form): the c_J with the least Σ c_J²/ω_J, ω_J = w_IJ ΔV_J, that are exact for the quadratics,
+// Σ_J c_J q_m(r_IJ) = ∇²q_m for q = (X, Y, X²/2, XY, Y²/2), X = x/h, Y = y/h. Then c_J = ω_J Σ_m λ_m q_m(r_IJ)
+// with G λ = ∇²q, G = Σ_J ω_J q qᵀ the weighted Gram matrix of the quadratics: symmetric and
+// positive definite whenever five neighbours do not lie on one conic through I. False if it is
+// singular.
+bool least_norm_row(const Cloud& C, std::size_t I, Sparse& D) {
+  const double h = C.h;
+  std::vector<double> G(25, 0.0), z = {0, 0, 1 / (h * h), 0, 1 / (h * h)};
+  const auto quadratics = [h](const Pair& p, double q[5]) {
+    const double X = p.rx / h, Y = p.ry / h;
+    q[0] = X; q[1] = Y; q[2] = X * X / 2; q[3] = X * Y; q[4] = Y * Y / 2;
+  };
+  each_pair(C, I, [&](const Pair& p) {
+    double q[5];
+    quadratics(p, q);
+    for (int m = 0; m < 5; ++m)
+      for (int a = 0; a < 5; ++a) G[std::size_t(m * 5 + a)] += p.w * p.V * q[m] * q[a];
+  });
+  if (!solve(G, z, 5, 1e-12)) return false;
+  each_pair(C, I, [&](const Pair& p) {
+    if (p.r == 0) return;
+    double q[5], c = 0;
+    quadratics(p, q);
+    for (int m = 0; m < 5; ++m) c += z[std::size_t(m)] * q[m];
+    D.c[p.k] = c * p.w * p.V;
+  });
+  return true;
+}
+
+// Above this sum |c_J| h^2 a row of the corrected Laplacian is rebuilt least-norm (below).
+constexpr double max_gain = 100;
+
 Sparse corrected_lap(const Cloud& C) {
   Sparse D = skeleton(C);
   std::vector<double> A(25), z(5);
@@ -195,6 +229,7 @@ Sparse corrected_lap(const Cloud& C) {
     z = {0, 0, 1 / (h * h), 0, 1 / (h * h)};
     if (!solve(A, z, 5, 1e-10))
       fail("the corrected Laplacian's 5x5 system is singular at " + at(C, I) + " (too few neighbours); use a larger h");
+    double gain = 0;
     each_pair(C, I, [&](const Pair& p) {
       if (p.r == 0) return;
       double psi[5];
@@ -202,7 +237,22 @@ Sparse corrected_lap(const Cloud& C) {
       double c = 0;
       for (int a = 0; a < 5; ++a) c += z[std::size_t(a)] * psi[a];
       D.c[p.k] = c * p.V;
+      gain += std::abs(c * p.V);
     });
+    // A nearly singular system (the neighbours close to a conic through I: a graded lattice's
+    // corner, a jittered one at h = 1.2 dx) gives coefficients thousands of times the lattice's
+    // (sum |c| h^2 about 12 there): exact in exact arithmetic, but the round-off of the sum
+    // they weigh, eps sum |c| |u_J - u_I|, then swamps the estimate (7e-6 on a quadratic at
+    // jitter 0.45, seed 1234). Such a row takes the least-norm coefficients over the same
+    // neighbours instead when their sum is smaller (at most about 100 where measured, where
+    // MSPH's reached 4e6), exact for the same quadratics.
+    if (gain * h * h > max_gain) {
+      const std::vector<double> kept(D.c.begin() + long(C.near.first[I]), D.c.begin() + long(C.near.first[I + 1]));
+      double least = 0;
+      if (least_norm_row(C, I, D))
+        for (std::size_t k = C.near.first[I]; k < C.near.first[I + 1]; ++k) least += std::abs(D.c[k]);
+      if (!(least > 0 && least < gain)) std::copy(kept.begin(), kept.end(), D.c.begin() + long(C.near.first[I]));
+    }
     close_row(D, I);
   }
   return D;
@@ -226,15 +276,29 @@ Sparse pair_lap(const Cloud& C) {
   return D;
 }
 
+// Every row least-norm (least_norm_row above): exact for quadratics like the corrected form, and
+// on the disordered layouts tried without the growing modes the corrected form has at h = dx
+// (finding 10).
+Sparse least_norm_lap(const Cloud& C) {
+  Sparse D = skeleton(C);
+  for (std::size_t I = 0; I < C.rows; ++I) {
+    if (!least_norm_row(C, I, D))
+      fail("the least-norm Laplacian's 5x5 system is singular at " + at(C, I) + " (too few neighbours); use a larger h");
+    close_row(D, I);
+  }
+  return D;
+}
+
 const std::vector<std::string>& laplacian_names() {
-  static const std::vector<std::string> names = {"corrected", "pair", "sph"};
+  static const std::vector<std::string> names = {"corrected", "least_norm", "pair", "sph"};
   return names;
 }
 Sparse laplacian(const Cloud& C, const std::string& method) {
   if (method == "corrected") return corrected_lap(C);
+  if (method == "least_norm") return least_norm_lap(C);
   if (method == "pair") return pair_lap(C);
   if (method == "sph") return sph_lap(C);
-  fail("unknown Laplacian '" + method + "' (known: corrected, pair, sph)");
+  fail("unknown Laplacian '" + method + "' (known: corrected, least_norm, pair, sph)");
 }
 
 }  // namespace plane

@@ -47,7 +47,7 @@ struct Config {
   plane::Layout layout;             // where they sit (the square lattice)
   double h_ratio = 1.5;             // h/Δx, Δx = L/(n − 1)
   sph::Kernel kernel = sph::cubic;  // Eq. 4
-  std::string method = "corrected"; // ∇²: corrected (MSPH in 2D) | pair (Brookshaw) | sph (Eq. 11)
+  std::string method = "corrected"; // ∇²: corrected (MSPH in 2D) | least_norm (GMLS) | pair (Brookshaw) | sph (Eq. 11)
   double dt_factor = 0.5;           // Δt as a fraction of the largest stable step 2/ρ(κ∇²)
   Vec times = {1e-4, 5e-4, 1e-3, 2e-3, 5e-3};  // output times [s] (L²/(2π²κ) ≈ 0.5 ms)
   sph::Integrator integrator = sph::Integrator::euler;  // euler (the paper's) or heun (2nd order in time)

@@ -106,7 +106,7 @@ void summary(std::FILE* r, const Options& o, const std::vector<Cell>& cells) {
   std::fprintf(r, "%-10s %6s", "method", "h/dx");
   for (double j : o.jitters) std::fprintf(r, " %10s", (j == 0 ? std::string("lattice") : "J = " + ex::fmt(j, 3)).c_str());
   std::fprintf(r, "\n");
-  for (const char* m : {"corrected", "pair"})
+  for (const char* m : {"corrected", "least_norm", "pair"})
     for (double h : o.h_ratios) {
       std::fprintf(r, "%-10s %6g", m, h);
       for (double j : o.jitters) {
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
 
     // 2. Every method, h/dx, jitter and seed (the lattice once): every eigenvalue of each.
     std::vector<Cell> cells;
-    for (const char* m : {"corrected", "pair"})
+    for (const char* m : {"corrected", "least_norm", "pair"})
       for (double h : o.h_ratios)
         for (double j : o.jitters) {
           if (j == 0) cells.push_back(one(o, m, h, 0, 0));

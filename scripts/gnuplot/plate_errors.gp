@@ -13,8 +13,8 @@ kcolor(k) = word("#d62728 #ff7f0e #2ca02c #1f77b4", k)
 kpoint(k) = word("7 5 9 13", k) + 0
 kname(k) = k == 1 ? "at the 4 corners" : k == 2 ? "on an edge" : k == 3 ? "near an edge (within a support)" : "inside (the rest)"
 mtitle(m) = m eq "sph" ? (nm == 2 ? "SPH (Eq. 6)" : "SPH (Eq. 11)") : m eq "cspm" ? "CSPM (Eq. 10 in 2D)" : m eq "corrected" ? "the corrected Laplacian (MSPH)" : \
-  m eq "pair" ? "the pair Laplacian (Brookshaw)" : m
-# the figure, from the methods (the gradient has two, the Laplacian three)
+  m eq "least_norm" ? "its least-norm form (GMLS)" : m eq "pair" ? "the pair Laplacian (Brookshaw)" : m
+# the figure, from the methods (the gradient has two, the Laplacian four)
 what = nm == 2 ? "Fig. 2 on the square, the gradient of 100 sin x sin y" : "Fig. 3 on the square, the Laplacian of (x − ½)⁴ + (y − ½)⁴"
 # a panel's anchors: the first size's N, its corner and inside errors
 first(m, w) = real(system(sprintf("awk -F, -v m=%s -v w=%s 'NR > 1 && $1 == m && $4 == w {print $5; exit}' '%s'", m, w, in)))
