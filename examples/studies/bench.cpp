@@ -78,18 +78,14 @@
 #include "examples/support/output.hpp"
 #include "sph.hpp"
 #include "examples/support/estimate.hpp"
+#include "examples/studies/timing.hpp"
 
 namespace {
 
 using sph::Vec;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size();
-  return m % 2 ? v[m / 2] : (v[m / 2 - 1] + v[m / 2]) / 2;
-}
+using timing::Clock;
+using timing::median;
+using timing::seconds_since;
 // Times each task once per repeat, in turn; returns the median time of each. done() is called
 // after every timing (a progress display).
 std::vector<double> medians(const std::vector<std::function<void()>>& tasks, int repeats,

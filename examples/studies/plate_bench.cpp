@@ -53,18 +53,14 @@
 #include "examples/support/output.hpp"
 #include "examples/support/plane_cli.hpp"
 #include "sph.hpp"
+#include "examples/studies/timing.hpp"
 
 namespace {
 
 using sph::Vec;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size();
-  return m % 2 ? v[m / 2] : (v[m / 2 - 1] + v[m / 2]) / 2;
-}
+using timing::Clock;
+using timing::median;
+using timing::seconds_since;
 // This process's resident memory now and at its peak since the last reset (Linux's
 // /proc/self/status, VmRSS and VmHWM, in kB; writing 5 to /proc/self/clear_refs resets the peak
 // to the present). Elsewhere the peak is getrusage's, since the start, and the present 0.
