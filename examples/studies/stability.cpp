@@ -54,7 +54,7 @@
 //                  once, those two with seed empty)
 //                  failed, in both: empty, or why the row's eigenvalues are nan (the QR iteration
 //                  did not converge on its operator: the row is nan, the summary names it, and the
-//                  run goes on, exit status 0)
+//                  run goes on, exit status 0; in the map, "n/a: ..." where sbp2 refused the layout)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -641,7 +641,8 @@ std::string write_map(const Options& o, const std::vector<MapRow>& rows, ex::Out
     if (!r.written) continue;
     out.line(std::string("bar,") + r.method + "," + name(r.boundary) + "," + r.layout_name() + "," +
              ex::fmt(r.layout.jitter) + "," + (r.layout.jitter > 0 ? std::to_string(r.layout.seed) : "") + "," +
-             ex::fmt(r.h_ratio) + "," + std::to_string(o.n) + "," + ex::fmt(r.rate) + "," + r.failed);
+             ex::fmt(r.h_ratio) + "," + std::to_string(o.n) + "," + ex::fmt(r.rate) + "," +
+             (r.failed.empty() && std::isnan(r.rate) ? "n/a: sbp2 needs three neighbours on each side (a larger h/dx)" : r.failed));
   }
   return out.commit();
 }
