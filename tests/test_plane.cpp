@@ -150,9 +150,10 @@ TEST_CASE("CSPM: Eq. 5 exact on constants, Eq. 10 in 2D on linears, the correcte
 TEST_CASE("the corrected Laplacian at larger sizes and smaller h: a nearly singular row is rebuilt least-norm, and every row is exact to round-off") {
   // Off the lattice at h = 1.2 dx some rows' MSPH 5 × 5 systems are nearly singular: their terms
   // reached 1e10 and the error on a quadratic 7.4e-6 (jitter 0.45, n = 65, seed 1234). Such a row
-  // takes the least-norm coefficients over the same neighbours (plane_estimates.cpp): no row's
-  // sum |c_J| h² is then above about 100 (the lattice's 12; MSPH's reached 4.4e6 here, 1.5e3 at
-  // a graded corner), and the error stays at the round-off of the
+  // takes the least-norm coefficients over the same neighbours (plane_estimates.cpp), and every
+  // solve is refined against its own residual: no row's sum |c_J| h² is then above 200 here (the
+  // lattice's 12; MSPH's reached 4.4e6, 1.5e3 at a graded corner), and the error stays at the
+  // round-off of the
   // sum, a few ε Σ|c_J||u_J| (under 1e-9 here; the issue's 1e-10 would need a smaller sum
   // of terms than a pointwise second derivative at n = 65 has).
   const auto quad = [](double x, double y) { return 0.3 + 0.5 * x - 0.2 * y + 1.1 * x * x - 0.6 * x * y + 0.9 * y * y; };
@@ -179,8 +180,20 @@ TEST_CASE("the corrected Laplacian at larger sizes and smaller h: a nearly singu
         for (std::size_t k = D.first[I]; k < D.first[I + 1]; ++k) row += D.col[k] == I ? 0 : std::abs(D.c[k]);
         gain = std::max(gain, row * C.h * C.h);
       }
-      CHECK(gain <= 150);
+      CHECK(gain <= 200);
     }
+  // A corner with five neighbours: the system is square, the coefficients unique and large (sum
+  // |c_J| h² = 2232). A rebuild that took any smaller sum swapped in a least-norm row smaller only
+  // by round-off and left 4.5e-6 on the quadratic; the row now stays MSPH, at round-off.
+  plane::Layout corner;
+  corner.kind = plane::Kind::jittered;
+  corner.jitter = 0.49;
+  corner.seed = 600003;
+  const plane::Plate P = plane::make_plate(1, 17, corner);
+  const plane::Cloud C(P, 1.2 * P.dx, sph::wendland_c2);
+  const Check c = check(P, plane::corrected_lap(C), sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 512);
+  CHECK(c.exact);
+  CHECK(c.corner < 2e-8);
 }
 
 TEST_CASE("SPH loses the truncated kernel: Eq. 3 gives 1/4 of a constant at a corner, 1/2 on an edge; Eq. 6 1/4 of the slope at a corner") {

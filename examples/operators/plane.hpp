@@ -153,7 +153,7 @@ Gradient sph_grad(const Cloud& C);    // Eq. 6:  ∇u_I ≈ −Σ_J u_J ∇w_IJ 
 Gradient cspm_grad(const Cloud& C);   // Eq. 10 in 2D: the 2×2 moment matrix, exact for linears
 Sparse sph_lap(const Cloud& C);       // Eq. 11: ∇²u_I ≈ Σ_J u_J ∇²w_IJ ΔV_J
 Sparse corrected_lap(const Cloud& C); // MSPH in 2D: gradient and Hessian together, exact for quadratics
-Sparse least_norm_lap(const Cloud& C);// the least Σ c²/(w ΔV) exact for quadratics (GMLS): no growth seen
+Sparse least_norm_lap(const Cloud& C);// the least Σ c²/(w ΔV) exact for quadratics (GMLS): grows rarely
 Sparse pair_lap(const Cloud& C);      // Brookshaw's symmetric pair form: stable, not consistent off the lattice
 
 // The Laplacians by name (--method): corrected | least_norm | pair | sph.

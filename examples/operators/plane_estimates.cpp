@@ -174,34 +174,63 @@ Sparse sph_lap(const Cloud& C) {
 // h: the 1D ends' story (Eq. 12 is exactly 0 at a 1D end). Solved together, that error is not made.
 // Scaled by h (distances r/h, derivatives h u_,x and h² u_,xx) so that A's entries are all O(1).
 // Only the row of the Laplacian is needed: c_IJ = zᵀ ψ_J ΔV_J with Aᵀ z = (e_xx + e_yy)/h².
-// The least-norm row of the Laplacian over I's neighbours (the generalized moving least squares
-// form): the c_J with the least Σ c_J²/ω_J, ω_J = w_IJ ΔV_J, that are exact for the quadratics,
-// Σ_J c_J q_m(r_IJ) = ∇²q_m for q = (X, Y, X²/2, XY, Y²/2), X = x/h, Y = y/h. Then c_J = ω_J Σ_m λ_m q_m(r_IJ)
-// with G λ = ∇²q, G = Σ_J ω_J q qᵀ the weighted Gram matrix of the quadratics: symmetric and
-// positive definite whenever five neighbours do not lie on one conic through I. False if it is
+// q(r) = (X, Y, X²/2, XY, Y²/2), X = x/h, Y = y/h: the quadratics a corrected Laplacian must
+// be exact for, Σ_J c_J q_m(r_IJ) = ∇²q_m = (0, 0, 1/h², 0, 1/h²).
+void quadratics(const Pair& p, double h, double q[5]) {
+  const double X = p.rx / h, Y = p.ry / h;
+  q[0] = X; q[1] = Y; q[2] = X * X / 2; q[3] = X * Y; q[4] = Y * Y / 2;
+}
+// Row I of a Laplacian whose coefficients are c_J = s_J Σ_a z_a b_a(r_IJ) for five functions b
+// and a weight s (basis(p, b) returns s): the z that make it exact for the quadratics solve
+// M z = ∇²q, M_ma = Σ_J s_J b_a q_m. A nearly singular M leaves the computed c_J a residual
+// ∇²q − Σ_J c_J q far above its round-off (1e-8 of the terms at a corner with five
+// neighbours), so while it is above 16 ε Σ_J |c_J q_m| the correction M δ = residual is added
+// (at most three times; a row already exact is left as the first solve made it). False if M is
 // singular.
-bool least_norm_row(const Cloud& C, std::size_t I, Sparse& D) {
-  const double h = C.h;
-  std::vector<double> G(25, 0.0), z = {0, 0, 1 / (h * h), 0, 1 / (h * h)};
-  const auto quadratics = [h](const Pair& p, double q[5]) {
-    const double X = p.rx / h, Y = p.ry / h;
-    q[0] = X; q[1] = Y; q[2] = X * X / 2; q[3] = X * Y; q[4] = Y * Y / 2;
-  };
-  each_pair(C, I, [&](const Pair& p) {
-    double q[5];
-    quadratics(p, q);
-    for (int m = 0; m < 5; ++m)
-      for (int a = 0; a < 5; ++a) G[std::size_t(m * 5 + a)] += p.w * p.V * q[m] * q[a];
-  });
-  if (!solve(G, z, 5, 1e-12)) return false;
+constexpr double eps = 2.220446049250313e-16;  // the unit round-off of a double, times 2
+template <class Basis>
+bool exact_row(const Cloud& C, std::size_t I, Sparse& D, Basis basis, double tol) {
+  const double h = C.h, target[5] = {0, 0, 1 / (h * h), 0, 1 / (h * h)};
+  std::vector<double> M(25, 0.0), z(5, 0.0), r(target, target + 5);
   each_pair(C, I, [&](const Pair& p) {
     if (p.r == 0) return;
-    double q[5], c = 0;
-    quadratics(p, q);
-    for (int m = 0; m < 5; ++m) c += z[std::size_t(m)] * q[m];
-    D.c[p.k] = c * p.w * p.V;
+    double b[5], q[5];
+    const double s_J = basis(p, b);
+    quadratics(p, h, q);
+    for (int a = 0; a < 5; ++a)
+      for (int m = 0; m < 5; ++m) M[std::size_t(m * 5 + a)] += b[a] * q[m] * s_J;
   });
+  for (int pass = 0; pass < 4; ++pass) {
+    if (!solve(M, r, 5, tol)) return false;
+    for (int a = 0; a < 5; ++a) z[std::size_t(a)] += r[std::size_t(a)];
+    double scale[5] = {0, 0, 0, 0, 0};
+    r.assign(target, target + 5);
+    each_pair(C, I, [&](const Pair& p) {
+      if (p.r == 0) return;
+      double b[5], q[5], c = 0;
+      const double s_J = basis(p, b);
+      for (int a = 0; a < 5; ++a) c += z[std::size_t(a)] * b[a];
+      D.c[p.k] = c * s_J;
+      quadratics(p, h, q);
+      for (int m = 0; m < 5; ++m) {
+        r[std::size_t(m)] -= D.c[p.k] * q[m];
+        scale[m] += std::abs(D.c[p.k] * q[m]);
+      }
+    });
+    bool exact = true;
+    for (int m = 0; m < 5; ++m) exact = exact && std::abs(r[std::size_t(m)]) <= 16 * eps * (scale[m] + std::abs(target[m]));
+    if (exact) break;
+  }
   return true;
+}
+
+// The least-norm row (the generalized moving least squares form): the c_J with the least
+// Σ c_J²/ω_J, ω_J = w_IJ ΔV_J, exact for the quadratics: c_J = ω_J Σ_m λ_m q_m(r_IJ) with
+// G λ = ∇²q, G = Σ_J ω_J q qᵀ the weighted Gram matrix of the quadratics, symmetric and
+// positive definite whenever five neighbours do not lie on one conic through I.
+bool least_norm_row(const Cloud& C, std::size_t I, Sparse& D) {
+  const double h = C.h;
+  return exact_row(C, I, D, [h](const Pair& p, double b[5]) { quadratics(p, h, b); return p.w * p.V; }, 1e-12);
 }
 
 // Above this sum |c_J| h^2 a row of the corrected Laplacian is rebuilt least-norm (below).
@@ -209,49 +238,33 @@ constexpr double max_gain = 100;
 
 Sparse corrected_lap(const Cloud& C) {
   Sparse D = skeleton(C);
-  std::vector<double> A(25), z(5);
   const double h = C.h;
-  const auto weights = [h](const Pair& p, double psi[5]) {
+  const auto weights = [h](const Pair& p, double psi[5]) {  // ψ, and ΔV_J: c_J = ΔV_J Σ_a z_a ψ_a
     const double nx = p.rx / p.r, ny = p.ry / p.r;
     psi[0] = h * p.wx; psi[1] = h * p.wy;
     psi[2] = p.w * nx * nx; psi[3] = p.w * nx * ny; psi[4] = p.w * ny * ny;
+    return p.V;
   };
   for (std::size_t I = 0; I < C.rows; ++I) {
-    std::fill(A.begin(), A.end(), 0.0);
-    each_pair(C, I, [&](const Pair& p) {
-      if (p.r == 0) return;
-      double psi[5];
-      weights(p, psi);
-      const double X = p.rx / h, Y = p.ry / h, q[5] = {X, Y, X * X / 2, X * Y, Y * Y / 2};
-      for (int a = 0; a < 5; ++a)
-        for (int m = 0; m < 5; ++m) A[std::size_t(m * 5 + a)] += psi[a] * q[m] * p.V;  // Aᵀ, by rows
-    });
-    z = {0, 0, 1 / (h * h), 0, 1 / (h * h)};
-    if (!solve(A, z, 5, 1e-10))
+    if (!exact_row(C, I, D, weights, 1e-10))
       fail("the corrected Laplacian's 5x5 system is singular at " + at(C, I) + " (too few neighbours); use a larger h");
-    double gain = 0;
-    each_pair(C, I, [&](const Pair& p) {
-      if (p.r == 0) return;
-      double psi[5];
-      weights(p, psi);
-      double c = 0;
-      for (int a = 0; a < 5; ++a) c += z[std::size_t(a)] * psi[a];
-      D.c[p.k] = c * p.V;
-      gain += std::abs(c * p.V);
-    });
     // A nearly singular system (the neighbours close to a conic through I: a graded lattice's
     // corner, a jittered one at h = 1.2 dx) gives coefficients thousands of times the lattice's
-    // (sum |c| h^2 about 12 there): exact in exact arithmetic, but the round-off of the sum
-    // they weigh, eps sum |c| |u_J - u_I|, then swamps the estimate (7e-6 on a quadratic at
-    // jitter 0.45, seed 1234). Such a row takes the least-norm coefficients over the same
-    // neighbours instead when their sum is smaller (at most about 100 where measured, where
-    // MSPH's reached 4e6), exact for the same quadratics.
+    // (sum |c| h^2 about 12 there), and the round-off of the sum they weigh, eps sum |c| |u_J|,
+    // then swamps the estimate. Such a row takes the least-norm coefficients over the same
+    // neighbours instead when their sum is less than half (4.4e6 down to 14 at jitter 0.45,
+    // seed 1234); where the system has as many neighbours as unknowns the two are the same row,
+    // and it stays.
+    const auto row_sum = [&] {
+      double sum = 0;
+      for (std::size_t k = C.near.first[I]; k < C.near.first[I + 1]; ++k) sum += C.near.J[k] == I ? 0 : std::abs(D.c[k]);
+      return sum;
+    };
+    const double gain = row_sum();
     if (gain * h * h > max_gain) {
       const std::vector<double> kept(D.c.begin() + long(C.near.first[I]), D.c.begin() + long(C.near.first[I + 1]));
-      double least = 0;
-      if (least_norm_row(C, I, D))
-        for (std::size_t k = C.near.first[I]; k < C.near.first[I + 1]; ++k) least += std::abs(D.c[k]);
-      if (!(least > 0 && least < gain)) std::copy(kept.begin(), kept.end(), D.c.begin() + long(C.near.first[I]));
+      if (!(least_norm_row(C, I, D) && row_sum() < gain / 2))
+        std::copy(kept.begin(), kept.end(), D.c.begin() + long(C.near.first[I]));
     }
     close_row(D, I);
   }
@@ -277,8 +290,8 @@ Sparse pair_lap(const Cloud& C) {
 }
 
 // Every row least-norm (least_norm_row above): exact for quadratics like the corrected form, and
-// on the disordered layouts tried without the growing modes the corrected form has at h = dx
-// (finding 10).
+// on disordered layouts far more rarely with a growing mode (34 of 1,455 layouts against 153:
+// finding 10), though not never.
 Sparse least_norm_lap(const Cloud& C) {
   Sparse D = skeleton(C);
   for (std::size_t I = 0; I < C.rows; ++I) {

@@ -161,8 +161,8 @@ std::string blowup_cause(const Config& cfg) {
   if (cfg.dt_factor > 0.99)
     return "dt at the stability limit, which power iteration over-estimates slightly; lower --dt-factor to 0.99 or less";
   return "growth below the limit: the operator has eigenvalues with a positive real part (off the lattice the corrected "
-         "Laplacian is not symmetrisable; plate_heat --growth-rate finds them); --method least_norm did not grow on any "
-         "layout tried, --method pair is stable on any layout (not consistent off the lattice)";
+         "Laplacian is not symmetrisable; plate_heat --growth-rate finds them); --method least_norm grows far more rarely "
+         "(finding 10), --method pair is stable on any layout (not consistent off the lattice)";
 }
 
 }  // namespace plate
