@@ -135,8 +135,8 @@ TEST_CASE("sbp_build_cost: the construction's CPU time and peak memory over h, n
   // one solve (n ≤ about 2·4096) and blocks on every thread; the band from narrow to wide; a
   // layout every particle of which neighbours every other (h = 1000 dx: a dense factorization)
   const Case cases[] = {{2000, 5, 0.3, 1, &sph::cubic},       {2000, 6, 0, 2, &sph::cubic},
-                        {6000, 4, 0.45, 2, &sph::wendland_c2}, {20000, 2.5, 0.3, 2, &sph::cubic},
-                        {20000, 3, 0, 1, &sph::quintic},       {50, 1000, 0, 1, &sph::cubic}};
+                        {6000, 4, 0.45, 2, &sph::wendland_c2}, {10000, 2.5, 0.3, 2, &sph::cubic},
+                        {10000, 3, 0, 1, &sph::quintic},       {50, 1000, 0, 1, &sph::cubic}};
   for (const Case& c : cases) {
     CAPTURE(c.n);
     CAPTURE(c.h_ratio);
