@@ -58,8 +58,8 @@ FIGURES  := fig1_interpolation fig2_first_derivative fig3_second_derivative fig4
 all: $(EXAMPLES) tests/run_tests
 
 # Every file but sph.cpp and tests/main.cpp reads the standard headers from a precompiled header
-# first (examples/support/std.hpp, with g++ only: clang takes a g++ .gch for an error): half a
-# second of each compile, a fifth of a fresh build. g++ takes from the folder std.hpp.gch/ one
+# first (examples/support/std.hpp, with g++ only: clang takes a g++ .gch for an error): about
+# 0.35 s of each compile, a fifth of a fresh build. g++ takes from the folder std.hpp.gch/ one
 # whose options fit the file's (optimized.gch: the optimizing levels'; test.gch: the tests'
 # -O0), and reads std.hpp itself if none does. (sph.cpp reads its few headers itself: the core
 # builds alone, with nothing of examples/.)

@@ -149,5 +149,5 @@ TEST_CASE("the least-norm Laplacian: exact for quadratics, and no growing mode w
   const sph::Vec L = plane::least_norm_lap(C).apply(u);
   double worst = 0;
   for (double l : L) worst = std::max(worst, std::abs(l - (2 * 1.1 + 2 * 0.9)));
-  CHECK(worst < 1e-10);
+  CHECK(worst < 2e-11);  // 3e-12 measured: exactness lost would be O(1)
 }

@@ -3,6 +3,7 @@
 // builds one row per particle I over its neighbours J (plane::Cloud::near, I itself included).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -161,19 +162,6 @@ Sparse sph_lap(const Cloud& C) {
   return D;
 }
 
-// The corrected Laplacian: MSPH (Zhang & Batra, the paper's reference [3]; sph::msph_dx_dxx is
-// its 1D form) in 2D. Eq. 8 to the quadratic term,
-//   u_J − u_I = r_x u_,x + r_y u_,y + ½ r_x² u_,xx + r_x r_y u_,xy + ½ r_y² u_,yy   (r = r_IJ),
-// is weighted with five functions ψ: the two components of ∇w_IJ (the weights of Eq. 10, as in
-// 1D) and w_IJ n_x², w_IJ n_x n_y, w_IJ n_y² (n = r/|r|; in 1D these three are w alone), and summed:
-// five equations A D = Σ_J (u_J − u_I) ψ ΔV_J for the five derivatives D, solved together. Any
-// quadratic satisfies them exactly, so the Laplacian D_xx + D_yy is exact for quadratics at every
-// particle, corners included, on any layout where A is regular. Why not Chen and Beraun's order
-// (Eq. 10's gradient first, then Eq. 12 with it): Eq. 10's gradient is exact only for linears, and
-// where the neighbours lie on one side (an edge, a corner) its O(h) error enters Eq. 12 divided by
-// h: the 1D ends' story (Eq. 12 is exactly 0 at a 1D end). Solved together, that error is not made.
-// Scaled by h (distances r/h, derivatives h u_,x and h² u_,xx) so that A's entries are all O(1).
-// Only the row of the Laplacian is needed: c_IJ = zᵀ ψ_J ΔV_J with Aᵀ z = (e_xx + e_yy)/h².
 // q(r) = (X, Y, X²/2, XY, Y²/2), X = x/h, Y = y/h: the quadratics a corrected Laplacian must
 // be exact for, Σ_J c_J q_m(r_IJ) = ∇²q_m = (0, 0, 1/h², 0, 1/h²).
 void quadratics(const Pair& p, double h, double q[5]) {
@@ -187,7 +175,7 @@ void quadratics(const Pair& p, double h, double q[5]) {
 // neighbours), so while it is above 16 ε Σ_J |c_J q_m| the correction M δ = residual is added
 // (at most three times; a row already exact is left as the first solve made it). False if M is
 // singular.
-constexpr double eps = 2.220446049250313e-16;  // the unit round-off of a double, times 2
+constexpr double eps = std::numeric_limits<double>::epsilon();
 template <class Basis>
 bool exact_row(const Cloud& C, std::size_t I, Sparse& D, Basis basis, double tol) {
   const double h = C.h, target[5] = {0, 0, 1 / (h * h), 0, 1 / (h * h)};
@@ -236,6 +224,19 @@ bool least_norm_row(const Cloud& C, std::size_t I, Sparse& D) {
 // Above this sum |c_J| h^2 a row of the corrected Laplacian is rebuilt least-norm (below).
 constexpr double max_gain = 100;
 
+// The corrected Laplacian: MSPH (Zhang & Batra, the paper's reference [3]; sph::msph_dx_dxx is
+// its 1D form) in 2D. Eq. 8 to the quadratic term,
+//   u_J − u_I = r_x u_,x + r_y u_,y + ½ r_x² u_,xx + r_x r_y u_,xy + ½ r_y² u_,yy   (r = r_IJ),
+// is weighted with five functions ψ: the two components of ∇w_IJ (the weights of Eq. 10, as in
+// 1D) and w_IJ n_x², w_IJ n_x n_y, w_IJ n_y² (n = r/|r|; in 1D these three are w alone), and summed:
+// five equations A D = Σ_J (u_J − u_I) ψ ΔV_J for the five derivatives D, solved together. Any
+// quadratic satisfies them exactly, so the Laplacian D_xx + D_yy is exact for quadratics at every
+// particle, corners included, on any layout where A is regular. Why not Chen and Beraun's order
+// (Eq. 10's gradient first, then Eq. 12 with it): Eq. 10's gradient is exact only for linears, and
+// where the neighbours lie on one side (an edge, a corner) its O(h) error enters Eq. 12 divided by
+// h: the 1D ends' story (Eq. 12 is exactly 0 at a 1D end). Solved together, that error is not made.
+// Scaled by h (distances r/h, derivatives h u_,x and h² u_,xx) so that A's entries are all O(1).
+// Only the row of the Laplacian is needed: c_IJ = zᵀ ψ_J ΔV_J with Aᵀ z = (e_xx + e_yy)/h².
 Sparse corrected_lap(const Cloud& C) {
   Sparse D = skeleton(C);
   const double h = C.h;
@@ -255,9 +256,9 @@ Sparse corrected_lap(const Cloud& C) {
     // neighbours instead when their sum is less than half (4.4e6 down to 14 at jitter 0.45,
     // seed 1234); where the system has as many neighbours as unknowns the two are the same row,
     // and it stays.
-    const auto row_sum = [&] {
+    const auto row_sum = [&] {  // (the diagonal is still 0: close_row sets it below)
       double sum = 0;
-      for (std::size_t k = C.near.first[I]; k < C.near.first[I + 1]; ++k) sum += C.near.J[k] == I ? 0 : std::abs(D.c[k]);
+      for (std::size_t k = C.near.first[I]; k < C.near.first[I + 1]; ++k) sum += std::abs(D.c[k]);
       return sum;
     };
     const double gain = row_sum();

@@ -1,8 +1,9 @@
 // plate_stability — the 2D stability map: how fast the plate's semi-discrete heat equation can
 // grow, max Re λ of κ∇² on the unknowns (examples/scenes/plate.hpp, plate::max_growth_rate: every
 // eigenvalue, by the dense solver), against the disorder of the layout (--jitter, --seeds) and
-// h/Δx (--h-ratios), for the corrected Laplacian (MSPH in 2D, exact for quadratics) and the pair
-// form (Brookshaw's, symmetric). The 1D counterpart is `stability --map` (the bar's).
+// h/Δx (--h-ratios), for the corrected Laplacian (MSPH in 2D, exact for quadratics), its
+// least-norm form (the same exactness, the smallest coefficients) and the pair form (Brookshaw's,
+// symmetric). The 1D counterpart is `stability --map` (the bar's).
 //
 // Units: max Re λ divided by the exact plate's slowest decay rate 2π²κ/L² (case (a)): −1 on a
 // fine lattice, a little above −1 on a coarse one; a positive value is a mode that grows at any
@@ -15,7 +16,8 @@
 // graph Laplacian: real, non-positive spectrum); the corrected form's, −1 on the lattice and
 // near it while h/Δx ≥ 1.2, positive (growth) at h = Δx once the jitter reaches about 0.4; and
 // how far the pair form's rate is from −1 off the lattice (it is not consistent there: the plate
-// cools at the wrong rate). docs/findings.md, finding 10, shows the table.
+// cools at the wrong rate); the least-norm form's, near −1 where the corrected one grows at
+// J = 0.45, though not on every layout (h = 0.9 Δx, J = 0.49). docs/findings.md, finding 10.
 //
 // Build and run:   make && ./examples/plate_stability
 // Sample runs:     ./examples/plate_stability --n 13 --h-ratios 1,1.5 --jitter 0,0.45 --seeds 1 -o -
@@ -25,6 +27,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,10 +54,15 @@ struct Cell {
   double rate;  // max Re λ / (2π²κ/L²); NaN when singular
 };
 
+// The Laplacians mapped, in the table's order (plane::laplacian but SPH's Eq. 11, inconsistent
+// even on the lattice).
+const char* const laplacians[] = {"corrected", "least_norm", "pair"};
+
 ex::Cli command_line(Options& o) {
   ex::Cli cli("plate_stability",
-              "The 2D stability map: max Re(lambda) of the plate's corrected and pair Laplacians (every eigenvalue, dense)\n"
-              "against the layout's jitter and h/dx, in units of the exact slowest decay rate 2 pi^2 kappa / L^2.\n"
+              "The 2D stability map: max Re(lambda) of the plate's corrected, least-norm and pair Laplacians (every\n"
+              "eigenvalue, dense) against the layout's jitter and h/dx, in units of the exact slowest decay rate\n"
+              "2 pi^2 kappa / L^2.\n"
               "Usage: plate_stability [options]");
   cli.integer("--n", o.n, 5, 63, "particles a side (N = n^2 at most 3969: the dense solver)");
   cli.reals("--h-ratios", o.h_ratios, 0.5, 5, "smoothing lengths h / dx");
@@ -65,7 +73,7 @@ ex::Cli command_line(Options& o) {
 }
 
 // Refusals the Cli's ranges do not say, then the work: a dense eigenproblem of about N² unknowns'
-// entries per layout, 10 N³ flops (about 1 ns each), two methods each.
+// entries per layout, 10 N³ flops (about 1 ns each), for each method.
 void check(const Options& o) {
   for (double j : o.jitters)
     if (!(j < 0.5)) throw std::runtime_error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
@@ -73,7 +81,8 @@ void check(const Options& o) {
     if (s != std::floor(s)) throw std::runtime_error("--seeds expects whole numbers, got '" + ex::fmt(s, 6) + "'");
   const double N = double(o.n * o.n), J = double(o.jitters.size()), S = double(o.seeds.size());
   const double layouts = double(o.h_ratios.size()) * (std::count(o.jitters.begin(), o.jitters.end(), 0.0) + (J - std::count(o.jitters.begin(), o.jitters.end(), 0.0)) * S);
-  ex::Work(2 * layouts * N * N * N, 2 * layouts, 8, 16 * N * N).counted_in("flops").ns_each(1).no_progress_flag().check("plate_stability", o.output);
+  const double M = double(std::size(laplacians));
+  ex::Work(M * layouts * N * N * N, M * layouts, 8, 16 * N * N).counted_in("flops").ns_each(1).no_progress_flag().check("plate_stability", o.output);
 }
 
 Cell one(const Options& o, const std::string& method, double h, double jitter, long seed) {
@@ -106,7 +115,7 @@ void summary(std::FILE* r, const Options& o, const std::vector<Cell>& cells) {
   std::fprintf(r, "%-10s %6s", "method", "h/dx");
   for (double j : o.jitters) std::fprintf(r, " %10s", (j == 0 ? std::string("lattice") : "J = " + ex::fmt(j, 3)).c_str());
   std::fprintf(r, "\n");
-  for (const char* m : {"corrected", "least_norm", "pair"})
+  for (const char* m : laplacians)
     for (double h : o.h_ratios) {
       std::fprintf(r, "%-10s %6g", m, h);
       for (double j : o.jitters) {
@@ -140,7 +149,7 @@ int main(int argc, char** argv) {
 
     // 2. Every method, h/dx, jitter and seed (the lattice once): every eigenvalue of each.
     std::vector<Cell> cells;
-    for (const char* m : {"corrected", "least_norm", "pair"})
+    for (const char* m : laplacians)
       for (double h : o.h_ratios)
         for (double j : o.jitters) {
           if (j == 0) cells.push_back(one(o, m, h, 0, 0));

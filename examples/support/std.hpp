@@ -1,6 +1,6 @@
 // std.hpp — the standard headers the examples and the tests use, compiled once a level of -O into
 // precompiled headers (std.hpp.gch/, by the Makefile, with g++) and read first by every file of
-// examples/ and tests/ but tests/main.cpp: half a second of each compile, a fifth of a fresh build.
+// examples/ and tests/ but tests/main.cpp: about 0.35 s of each compile, a fifth of a fresh build.
 // It is not a header to include: each file still includes what it uses, and `make sanitize`, which
 // builds without it, checks that. (No #pragma once: the header is compiled as a file of its own,
 // and read once, by -include.)
