@@ -30,6 +30,7 @@
 #include "examples/scenes/rod.hpp"
 #include "examples/support/band_width.hpp"
 #include "examples/support/estimate.hpp"
+#include "examples/support/output.hpp"
 #include "files.hpp"
 #include "sph.hpp"
 
@@ -265,7 +266,7 @@ TEST_CASE("Work::check holds an output behind a symbolic link against its target
   REQUIRE(::mkdir(small.c_str(), 0700) == 0);
   REQUIRE(::symlink("small/out.csv", link.c_str()) == 0);
   REQUIRE(::symlink("link.csv", chain.c_str()) == 0);  // a link to the link
-  CHECK(ex::link_target(chain) == d / "small/out.csv");
+  CHECK(ex::final_target(chain) == d / "small/out.csv");
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {

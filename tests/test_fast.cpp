@@ -178,3 +178,35 @@ TEST_CASE("fast::Operator: the reported maximum is nan for a value that is not f
   CHECK(big == fast::max_abs(out));
   CHECK(fast::max_abs({1, -3, 2}) == 3);
 }
+
+TEST_CASE("bar::System: the speed layer is a drop-in (the same march to round-off), taken from Config::fast_from particles on") {
+  // The kick's and the drift's operators through sph::Operator (fast_from above n) and through
+  // fast::Operator (fast_from 0): the same history at the probe and the same energy ledger.
+  for (const char* method : {"cspm", "sbp"})
+    for (const double jitter : {0.0, 0.3}) {
+      bar::Config cfg;
+      cfg.n = 201;
+      cfg.method = method;
+      cfg.layout.jitter = jitter;
+      cfg.modes = 0;
+      cfg.t_end = 40e-6;
+      CAPTURE(method);
+      CAPTURE(jitter);
+      const bar::System plain(cfg);
+      CHECK((!plain.fast_v && !plain.fast_sigma && plain.A_v.rows() == cfg.n));
+      cfg.fast_from = 0;
+      const bar::System quick(cfg);
+      CHECK((quick.fast_v && quick.fast_sigma && quick.A_v.rows() == 0));
+      const bar::Result a = bar::run(plain, bar::steps_to(cfg)), b = bar::run(quick, bar::steps_to(cfg));
+      REQUIRE(a.sigma.size() == b.sigma.size());
+      double d = 0;
+      for (std::size_t k = 0; k < a.sigma.size(); ++k) d = std::max(d, std::abs(a.sigma[k] - b.sigma[k]));
+      // measured: 2e-14 |p0| for cspm, 3.4e-12 for sbp on the lattice (fast::Operator takes rows that
+      // agree to 1e-12 as one stencil), 0 for sbp off it (its rows kept as they are)
+      CHECK(d < 1e-10 * std::abs(cfg.p0));
+      CHECK(std::abs(a.dissipated - b.dissipated) < 1e-12 * a.work);
+      CHECK(a.max_bar == doctest::Approx(b.max_bar).epsilon(1e-12));
+    }
+  bar::Config paper;  // the paper's 501 particles march through the core's operator
+  CHECK(paper.n < paper.fast_from);
+}

@@ -1,5 +1,5 @@
-// bar.cpp — the bar of Fig. 4 (bar.hpp): the derivatives, the assembled system, run() and the
-// stable step, compiled once and linked into every program and the tests.
+// bar.cpp — the bar of Fig. 4 (bar.hpp): the derivatives, the assembled system, run() and what
+// a run costs, compiled once and linked into every program and the tests.
 #include "bar.hpp"
 
 #include <cstdio>
@@ -28,11 +28,15 @@ System::System(const Config& cfg_)
     build_riemann();
     return;
   }
-  // One operator at a time, each kept only in its fast form: at 10⁶ particles a full operator
-  // is 48 MB, so the peak holds one of them, not two.
+  // One operator at a time (at 10⁶ particles a full operator is 48 MB, so the peak holds one
+  // of them, not two), each kept as it is or, from cfg.fast_from particles on, in its fast form.
+  const auto keep = [this](const sph::Operator& D, sph::Operator& plain, std::shared_ptr<const fast::Operator>& fast) {
+    if (cfg.n >= cfg.fast_from) fast = fast_form(D);
+    else plain = D;
+  };
   sph::Operator D = derivative(cfg, x, Field::sigma, &norm);
   const double g_v = methods::gershgorin_bound(D.scale(1 / cfg.rho));
-  A_v = fast::Operator(D);
+  keep(D, A_v, fast_v);
   // (the rows that can read σ_1 lie within a window's width of it; an end row's window may
   // start past it, as when its coefficient of σ_1 vanishes)
   for (std::size_t I = 0; I < std::min(D.rows(), 2 * D.width + D.bL.size()); ++I)
@@ -43,8 +47,28 @@ System::System(const Config& cfg_)
   }
   D.scale(one_operator(cfg) ? cfg.rho * cfg.E : cfg.E);                          // D_v·E
   const double g_sigma = methods::gershgorin_bound(D);
-  A_sigma = fast::Operator(D);
+  keep(D, A_sigma, fast_sigma);
   omega_bound = std::sqrt(g_v * g_sigma);  // ρ(M)² = ρ(M²) ≤ ‖A_v A_σ‖∞ for M = [[0, A_v], [A_σ, 0]]
+}
+
+// max_I |u_I|, nan when one is not finite
+static double max_abs(const Vec& u) {
+  double m = 0;
+  for (double x : u) {
+    if (x != x) return NAN;
+    m = std::max(m, std::abs(x));
+  }
+  return m;
+}
+
+void System::apply_v(const Vec& sigma, Vec& out, double a, double g) const {
+  if (fast_v) fast_apply(*fast_v, sigma, out, a, g, false);
+  else A_v.apply_add(sigma, out, a, g, 0);
+}
+double System::apply_sigma(const Vec& v, Vec& sigma, double a) const {
+  if (fast_sigma) return fast_apply(*fast_sigma, v, sigma, a, 0, true);  // max |σ| as it writes σ
+  A_sigma.apply_add(v, sigma, a);
+  return max_abs(sigma);
 }
 
 void System::kick(double t, const Vec& sigma, double a, Vec& v) const {  // v += a·(D_σ σ)/ρ
@@ -52,10 +76,10 @@ void System::kick(double t, const Vec& sigma, double a, Vec& v) const {  // v +=
   // (bar_viscosity.cpp says why); leapfrog's opening and closing half kicks (a = Δt/2) take the
   // force alone: the opening's velocity at the level is the bar at rest, which a viscous step
   // leaves as it is, and the closing's would begin a step that is not taken.
-  if (viscous.empty() || a < 0.75 * dt) return A_v.apply_add(sigma, v, a, p(cfg, t), 0);
+  if (viscous.empty() || a < 0.75 * dt) return apply_v(sigma, v, a, p(cfg, t));
   thread_local Vec force;
   force.assign(v.size(), 0);
-  A_v.apply_add(sigma, force, 1, p(cfg, t), 0);
+  apply_v(sigma, force, 1, p(cfg, t));
   for (std::size_t I = 0; I < v.size(); ++I) v[I] += a / 2 * force[I];
   v.back() = 0;  // the fixed end, as the viscous step must see it
   viscous_kick(a, v);
@@ -66,7 +90,7 @@ sph::TwoFields System::fields() const {
   sph::TwoFields S;
   S.kick = [this](double t, const Vec& sigma, double a, Vec& v) { kick(t, sigma, a, v); };
   S.drift = [this](double, const Vec& v, double a, Vec& sigma) {  // σ += a·E·(D_v v)
-    sigma_max = A_sigma.apply_add_max(v, sigma, a, 0, 0);
+    sigma_max = apply_sigma(v, sigma, a);
   };
   S.fix_p = [](double, Vec& v) { v.back() = 0; };                     // fixed at x = L
   S.fix_q = [this](double t, Vec& sigma) { sigma[0] = p(cfg, t); };  // σ(0, t) = p(t)
@@ -110,7 +134,7 @@ struct Ledger {
 
   double energy_leapfrog(const Vec& v_half, const Vec& sig, double t) {  // E^n
     w = v_half;  // v^{n+½} as the kick without viscosity makes it: the energy leapfrog keeps
-    S.A_v.apply_add(sig, w, S.dt, p(cfg, t), 0);
+    S.apply_v(sig, w, S.dt, p(cfg, t));
     w.back() = 0;
     double e = 0;
     for (std::size_t I = 0; I < N; ++I) e += H[I] * (0.5 * cfg.rho * v_half[I] * w[I] + sig[I] * sig[I] / (2 * cfg.E));
@@ -124,7 +148,7 @@ struct Ledger {
   double energy_at_rest(const Vec& sig, double t) {  // E⁰: v^{±½} = ±(Δt/2) g, g = A_v σ⁰ + bL p⁰ (v⁰ = 0)
     Vec& g = w;  // (w's memory, needed later anyway: a fresh array is a first touch at 10⁶)
     g.assign(N, 0);
-    S.A_v.apply_add(sig, g, 1, p(cfg, t), 0);
+    S.apply_v(sig, g, 1, p(cfg, t));
     g.back() = 0;
     double e = 0;
     for (std::size_t I = 0; I < N; ++I) e += H[I] * (-0.5 * cfg.rho * S.dt * S.dt / 4 * g[I] * g[I] + sig[I] * sig[I] / (2 * cfg.E));
@@ -228,7 +252,7 @@ struct Recorder {
   bool symplectic_grew(std::size_t n, double t, const Vec& v, const Vec& sigma) {
     thread_local Vec rate;
     rate.assign(N, 0);
-    S.A_v.apply_add(sigma, rate, 1, p(cfg, t), 0);
+    S.apply_v(sigma, rate, 1, p(cfg, t));
     double q = 0;
     for (std::size_t I = 0; I < N; ++I)
       q += S.norm[I] * (cfg.rho * v[I] * v[I] / 2 + sigma[I] * sigma[I] / (2 * cfg.E) + S.dt / 2 * cfg.rho * v[I] * rate[I]);
@@ -251,7 +275,7 @@ struct Recorder {
     pending.clear();
     // max |σ|: the drift that made this level found it while writing σ (no pass of its own), bar σ_1 = p(t)
     double largest = between ? S.sigma_max : std::max(S.sigma_max, std::abs(sigma[0]));
-    if (!between && (n == 0 || S.sigma_max != S.sigma_max)) largest = fast::max_abs(sigma);
+    if (!between && (n == 0 || S.sigma_max != S.sigma_max)) largest = max_abs(sigma);
     if (grown(n, largest, t, v, sigma)) return stop(n, t, R.energy_grew);
     if (R.ledger && !ledger.book(R, n, t, v, sigma)) return stop(n, t, true);
     R.max_bar = std::max(R.max_bar, largest);
@@ -312,78 +336,13 @@ Result run(const System& S, std::size_t steps, const std::function<void(std::siz
   return rec.finish(v);
 }
 
-// --- The stable step ------------------------------------------------------------------------
-
-std::function<void(const Vec&, Vec&)> linear_rhs(const System& S) {
-  return [&S](const Vec& in, Vec& out) {
-    const std::size_t N = S.x.size();
-    thread_local Vec v, sigma;
-    v.assign(in.begin(), in.begin() + long(N));
-    sigma.assign(in.begin() + long(N), in.end());
-    // prescribed values carry no unknown
-    v.back() = 0;
-    sigma[0] = 0;
-    out.assign(2 * N, 0);
-    thread_local Vec d;
-    d.assign(N, 0);
-    S.A_v.apply_add(sigma, d, 1);
-    std::copy(d.begin(), d.end() - 1, out.begin());
-    d.assign(N, 0);
-    S.A_sigma.apply_add(v, d, 1);
-    std::copy(d.begin() + 1, d.end(), out.begin() + long(N) + 1);
-  };
-}
-
-double stable_cfl(const System& S) {
-  if (S.cfg.integrator == sph::Integrator::euler) return 0;
-  return 2 * S.c / (methods::spectral_radius(linear_rhs(S), 2 * S.cfg.n) * spacing(S.cfg));
-}
-double safe_cfl(const System& S) {
-  return S.cfg.integrator == sph::Integrator::euler ? 0 : 2 * S.c / (S.omega_bound * spacing(S.cfg));
-}
-
-std::string blowup_cause(const Config& cfg) {
-  char buf[200];
-  if (is_riemann(cfg)) {  // its own one-pass step: a cell passes on at most what it holds
-    const double smallest = riemann_smallest_cell(System(cfg));
-    std::snprintf(buf, sizeof buf, "c*dt = %.3g of the smallest cell (%.3g dx): above 1 the upwind step passes on more "
-                  "than a cell holds; use --cfl %.3g or less", cfg.cfl / smallest, smallest, three_digits_below(smallest));
-    if (cfg.cfl > smallest * (1 + 1e-12)) return buf;
-    return "growth of the upwind step with c*dt within its smallest cell: not expected";
-  }
-  if (cfg.integrator == sph::Integrator::euler)
-    return "forward Euler is unstable on an undamped wave for any dt; use --integrator symplectic or leapfrog";
-  const double limit = stable_cfl(cfg);
-  std::snprintf(buf, sizeof buf, "dt above the stability limit c*dt/dx <= %.4g (dt*omega_max <= 2) at h/dx = %g; lower --cfl",
-                limit, cfg.h_ratio);
-  if (cfg.cfl > limit) return buf;
-  if (cfg.viscosity > 0) {
-    const System S(cfg);
-    if (const double number = S.viscous_number(); number > 2) {
-      std::snprintf(buf, sizeof buf, "the explicit viscous step above its limit, dt*rho(N) = %.3g > 2 (--viscosity %g): "
-                    "lower --viscosity to %.3g or less, or --cfl", number, cfg.viscosity, three_digits_below(cfg.viscosity * 2 / number));
-      return buf;
-    }
-  }
-  if (cfg.boundary == Boundary::paper)
-    return "the paper's one-sided end rows give eigenvalues with positive real part for h/dx > 1, a growth no dt "
-           "removes; use --boundary ghost (or --h-ratio 1)";
-  if (!cfg.layout.uniform() && !own_ends(cfg))
-    return "on an irregular layout (" + cfg.layout.describe() + ") method " + cfg.method +
-           " loses summation by parts: the operator has eigenvalues with positive real part, a growth no dt "
-           "removes; use --method sbp";
-  if (cfg.cfl > 0.99 * limit)
-    return "dt at the stability limit, which power iteration over-estimates slightly; lower --cfl";
-  return "growth with a stable integrator, a dt below the limit and ghost boundaries: not expected";
-}
-
 // --- What a run costs (bar.hpp says where the numbers come from) -----------------------------
 
 Cost run_cost(const Config& cfg) {
   const double N = double(cfg.n);
   if (is_riemann(cfg)) return {3 + 400 / N, 0.3e-6 * N, 100 * N};
   const double W = cfg.method == "fd" ? 3 : double(ex::band_width(cfg.layout, cfg.n, cfg.h_ratio, cfg.kernel));
-  const bool stencil = cfg.layout.uniform() && cfg.method != "sbp2" && W <= 11;
+  const bool stencil = cfg.n >= cfg.fast_from && cfg.layout.uniform() && cfg.method != "sbp2" && W <= 11;
   // (sbp's own operator is counted with its construction)
   const double copies = (stencil || cfg.method == "fd" ? 1 : W <= 15 ? 3 : 4) - (own_ends(cfg) ? 1 : 0), viscous = cfg.viscosity > 0 ? 1 : 0;
   Cost c{(stencil ? 1 : 1 + 0.6 * W) + viscous * 0.9 * W + 400 / N, 0.17e-6 * W * N,

@@ -12,7 +12,8 @@
 // solutions (images, modal sum), the two derivatives, the assembled system (System), run(), and
 // the stable time step. Nothing here writes a file. The bodies are in bar.cpp; the branches the
 // paper's run does not take each live in a file named for them: bar_methods.cpp (fd, sbp, sbp2),
-// bar_riemann.cpp (the Riemann flux), bar_viscosity.cpp (artificial viscosity).
+// bar_riemann.cpp (the Riemann flux), bar_viscosity.cpp (artificial viscosity), bar_stability.cpp
+// (the stable step by power iteration), bar_fast.cpp (the speed layer, for large bars).
 // Boundaries: paper — the end particle carries the prescribed value (σ_1 = p(t), v_N = 0), the
 // rows near the ends are one-sided; ghost — mirror particles (sph::assemble): σ odd about p(t)
 // and v even at x = 0, v odd about 0 and σ even at x = L (the wave equation's reflection
@@ -31,10 +32,10 @@
 
 #include "examples/operators/layout.hpp"
 #include "examples/support/band_width.hpp"
-#include "examples/support/fast.hpp"
 #include "sph.hpp"
 
 namespace riemann { class Acoustic; }  // --method riemann only: examples/operators/riemann.hpp
+namespace fast { class Operator; }     // large bars only: examples/support/fast.hpp, bar_fast.cpp
 
 namespace bar {
 
@@ -79,6 +80,7 @@ struct Config {
   int modes = 100;            // fixed–free modes in the modal reference (0: skip it)
   Vec snapshots;              // times [s] at which the whole bar is kept (nearest step)
   double blowup = 10;         // stop when |σ| > blowup·|p0| or σ is not finite
+  std::size_t fast_from = 1000;  // from this many particles on, the speed layer's operators (System)
 };
 
 inline double wave_speed(const Config& cfg) { return std::sqrt(cfg.E / cfg.rho); }  // Eq. 14
@@ -204,17 +206,19 @@ struct ViscousPair {
 };
 
 // The assembled semi-discrete system of Eq. 13, built once (the particles do not move).
-// The speed layer enters here, and only here: each operator is kept as a fast::Operator
-// (examples/support/fast.hpp), which computes what sph::Operator::apply_add computes (to
-// round-off; tests/test_fast.cpp) but stores a uniform layout's equal interior rows once, so a
-// step at 10⁶ particles streams a few kB of coefficients instead of 50 MB. A reader can take
-// A_v.apply_add for D.apply_add: the method is the same.
+// The speed layer enters here, and only here: from fast_from particles on, each operator is kept
+// as a fast::Operator instead (bar_fast.cpp, examples/support/fast.hpp), which computes what
+// sph::Operator::apply_add computes (to round-off; tests/test_fast.cpp) but stores a uniform
+// layout's equal interior rows once, so that a step at 10⁶ particles streams a few kB of
+// coefficients instead of 50 MB. Below (Config::fast_from), at the paper's 501 particles, the
+// core's sph::Operator marches them: what a reader of the scene sees is what runs.
 class System {
  public:
   Config cfg;
   double c, dt;
   Vec x;                         // particle positions [m]
-  fast::Operator A_v, A_sigma;   // D_σ/ρ and E·D_v: the whole per-step work (not for riemann)
+  sph::Operator A_v, A_sigma;    // D_σ/ρ and E·D_v: the whole per-step work (not for riemann)
+  std::shared_ptr<const fast::Operator> fast_v, fast_sigma;  // the same, from cfg.fast_from particles on
   double omega_bound = 0;        // Gershgorin: every frequency ω ≤ √(‖D_σ/ρ‖∞ ‖E D_v‖∞)
   mutable double sigma_max = 0;  // max |σ| as the last drift left it (nan if any is not finite)
   std::vector<ViscousPair> viscous;  // --viscosity > 0 only (its volumes: norm, below)
@@ -228,6 +232,11 @@ class System {
   explicit System(const Config& cfg_);
   System(const System&) = delete;  // fields() refers to *this
   System& operator=(const System&) = delete;
+
+  // out += a·(A_v σ + bL g), g the datum p(t), through whichever form of A_v is kept.
+  void apply_v(const Vec& sigma, Vec& out, double a, double g = 0) const;
+  // σ += a·A_σ v; returns max |σ_I| over the rows (nan when one is not finite).
+  double apply_sigma(const Vec& v, Vec& sigma, double a) const;
 
   void build_riemann();  // the faces instead of operators (bar_riemann.cpp)
   void viscous_pairs();  // the approaching pairs' coefficients (--viscosity > 0)
@@ -243,6 +252,11 @@ class System {
   // entering the mirrors, the drift σ += a·E v_,x; the end particles carry the data (Eq. 14–15).
   sph::TwoFields fields() const;
 };
+
+// bar_fast.cpp: D in fast form, and out += a·(F u + bL g) through it (returning max |out_I|, nan
+// when one is not finite, if track; else 0).
+std::shared_ptr<const fast::Operator> fast_form(const sph::Operator& D);
+double fast_apply(const fast::Operator& F, const Vec& u, Vec& out, double a, double g, bool track);
 
 // ---------------------------------------------------------------------------------------
 // A march of the bar from rest, and what it returns.
@@ -324,9 +338,9 @@ Vec riemann_centres(const System& S);        // where riemann's values belong: i
 double riemann_smallest_cell(const System& S);  // its smallest inner cell, in mean spacings
 
 // ---------------------------------------------------------------------------------------
-// The stable time step (docs/stability.md). An explicit update is stable while Δt·λ lies in the
-// integrator's region for every eigenvalue λ: on the imaginary axis up to |Δt·λ| ≤ 2 for
-// symplectic Euler and leapfrog (λ = ±iω); forward Euler's region misses the axis.
+// The stable time step (docs/stability.md; bar_stability.cpp). An explicit update is stable while
+// Δt·λ lies in the integrator's region for every eigenvalue λ: on the imaginary axis up to
+// |Δt·λ| ≤ 2 for symplectic Euler and leapfrog (λ = ±iω); forward Euler's region misses the axis.
 // The linear right-hand side with zero boundary data on the state (v, σ) (2n unknowns), rows of
 // the prescribed values (σ_1, v_N) zero: its eigenvalues are ±iω for a bounded scheme.
 std::function<void(const Vec&, Vec&)> linear_rhs(const System& S);
@@ -335,7 +349,9 @@ std::function<void(const Vec&, Vec&)> linear_rhs(const System& S);
 // safe_cfl is the same from the Gershgorin bound: never above the true limit, and cheap.
 double stable_cfl(const System& S);
 inline double stable_cfl(const Config& cfg) { return stable_cfl(System(cfg)); }
-double safe_cfl(const System& S);
+inline double safe_cfl(const System& S) {
+  return S.cfg.integrator == sph::Integrator::euler ? 0 : 2 * S.c / (S.omega_bound * spacing(S.cfg));
+}
 // The largest n whose growth rate stability --map takes from every eigenvalue (growth.hpp).
 constexpr std::size_t max_exact_n = 600;
 // The likely reason a run grew, in words a user can act on.

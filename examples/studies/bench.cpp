@@ -74,6 +74,7 @@
 #include <vector>
 
 #include "examples/scenes/bar.hpp"
+#include "examples/support/fast.hpp"
 #include "examples/support/cli.hpp"
 #include "examples/support/output.hpp"
 #include "sph.hpp"

@@ -17,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "examples/support/output.hpp"  // fmt
+#include "examples/support/output.hpp"  // fmt, final_target
 
 namespace ex {
 
@@ -99,20 +99,6 @@ double available_memory() {
   return avail;
 }
 
-std::string link_target(std::string p) {
-  for (int hops = 0; hops < 40; ++hops) {
-    struct stat st;
-    char buf[4096];
-    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
-    const ssize_t n = ::readlink(p.c_str(), buf, sizeof buf);
-    if (n <= 0 || std::size_t(n) >= sizeof buf) return p;
-    std::string t(buf, std::size_t(n));
-    const auto slash = p.rfind('/');
-    p = t[0] != '/' && slash != std::string::npos ? p.substr(0, slash + 1) + t : t;
-  }
-  return p;
-}
-
 double free_bytes(const std::string& path) {
   std::string p = path.empty() ? "." : path;
   for (;;) {
@@ -135,7 +121,7 @@ void Work::check(const std::string& program, const std::string& output_path) con
     if (!(size > 0) || path.empty() || path == "-") continue;
     struct stat st;
     const bool special = ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
-    const std::string target = link_target(path);
+    const std::string target = final_target(path);
     const auto slash = target.find_last_of('/');
     const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : target.substr(0, slash);
     const double space = special ? -1 : free_bytes(dir), least = size / 12;

@@ -58,11 +58,6 @@ double address_space_left();
 // there is one. 0 if nothing can be read.
 double available_memory();
 
-// Where a write to path lands: the final target of a symbolic link (a link to a link followed,
-// a relative target read from the link's directory, at most 40 hops), else path itself. The free
-// space that counts is the target's file system's, not the link's.
-std::string link_target(std::string p);
-
 // Free bytes (for an unprivileged user) of the file system holding path, or of its nearest
 // existing ancestor directory when path does not exist yet; -1 when unknown.
 double free_bytes(const std::string& path);
@@ -131,8 +126,8 @@ struct Work {
 
   // Before computing: throws std::runtime_error (run() prints it, status 2) when the memory
   // estimate exceeds available_memory(), or when an output certainly cannot fit in the free
-  // space of the file system it lands on (a symbolic link's final target's): only the floor of
-  // its size, 2 characters a number (a digit and a comma: bytes / 12, where the estimate counts
+  // space of the file system it lands on (a symbolic link's final target's: ex::final_target):
+  // only the floor of its size, 2 characters a number (a digit and a comma: bytes / 12, where the estimate counts
   // 24), is held against the space (not for "-" or an existing device, fifo or socket). Prints
   // one line to stderr when the estimated time is above 10 s:
   //   "program: about 25 s of work (2.5e+09 particle-steps, 1000 rows, 0.1 MB); --progress shows progress"

@@ -49,29 +49,6 @@ std::vector<Pending>& pending() {
   return v;
 }
 
-// Writes size bytes over the file target (truncated first); 0, or the errno of the failure.
-int write_over(const std::string& target, const char* data, std::size_t size) {
-  const int fd = ::open(target.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-  if (fd < 0) return errno;
-  for (std::size_t left = size; left > 0;) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : EIO;
-      ::close(fd);
-      return err;
-    }
-    data += n;
-    left -= std::size_t(n);
-  }
-  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS && errno != ENOTSUP) {
-    const int err = errno;
-    ::close(fd);
-    return err;
-  }
-  return ::close(fd) == 0 ? 0 : errno;
-}
-
 // The inode flags of a file or directory (chattr: FS_IMMUTABLE_FL, FS_APPEND_FL), 0 where unknown.
 int inode_flags(const std::string& p) {
   int flags = 0;
@@ -297,12 +274,7 @@ void Output::open() {
       if (errno == ENOENT && attempt < 8) continue;
       fail(errno);
     }
-    if (inode_flags(dir) & FS_IMMUTABLE_FL)
-      fail("its directory '" + dir + "' is immutable (chattr +i): no file can be created, replaced or removed there; "
-           "choose another directory");
-    if (inode_flags(dir) & FS_APPEND_FL)
-      fail("its directory '" + dir + "' is append-only (chattr +a): a file can be created there but not moved into "
-           "place or removed; choose another directory");
+    check_directory(dir);
     dir_id_ = identity(ds) + "/" + name;
     if (attempt == 0) enlist();
     if (create_temporary(exists ? &st : nullptr, name)) return;
@@ -341,26 +313,17 @@ void Output::check_replaceable(const std::string& p, const struct stat& st, cons
                 "would leave on the old contents";
 }
 
-void Output::use_standard(Mode m) {
-  mode_ = m;
-  file_ = m == Mode::standard_output ? stdout : stderr;
-  enlist();
+// A directory whose inode flags (chattr) forbid what a replacement does: refused before the work.
+void Output::check_directory(const std::string& dir) const {
+  if (inode_flags(dir) & FS_IMMUTABLE_FL)
+    fail("its directory '" + dir + "' is immutable (chattr +i): no file can be created, replaced or removed there; "
+         "choose another directory");
+  if (inode_flags(dir) & FS_APPEND_FL)
+    fail("its directory '" + dir + "' is append-only (chattr +a): a file can be created there but not moved into "
+         "place or removed; choose another directory");
 }
 
-// A device, a fifo, a socket: written through, never replaced. A fifo is opened without
-// blocking: with no reader, opening it would wait for one forever before any work; it fails at
-// once instead (ENXIO, said as such).
-void Output::open_direct(const std::string& p, bool fifo) {
-  mode_ = Mode::direct;
-  enlist();
-  const int fd = ::open(p.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
-  if (fd < 0 && fifo && errno == ENXIO) fail("it is a fifo that no process reads (start its reader first)");
-  if (fd < 0) fail(errno);
-  if (fifo) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // then written as any file
-  attach(fd);
-}
-
-std::string Output::follow(std::string p) const {
+std::string final_target(std::string p, std::string* why) {
   for (int hops = 0;; ++hops) {
     struct stat st;
     if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
@@ -368,17 +331,23 @@ std::string Output::follow(std::string p) const {
       const std::string real = real_path(p);
       return real.empty() ? p : real;
     }
-    if (hops == 40) fail(std::strerror(ELOOP));
     char buf[path_max];
-    const ssize_t n = ::readlink(p.c_str(), buf, sizeof buf);
-    if (n <= 0 || std::size_t(n) >= sizeof buf) fail(n < 0 ? std::strerror(errno) : "unreadable symbolic link");
-    std::string t(buf, std::size_t(n));
-    if (t[0] != '/') {
-      const auto slash = p.rfind('/');
-      if (slash != std::string::npos) t = p.substr(0, slash + 1) + t;
+    const ssize_t n = hops == 40 ? -1 : ::readlink(p.c_str(), buf, sizeof buf);
+    if (n <= 0 || std::size_t(n) >= sizeof buf) {
+      if (why) *why = hops == 40 ? std::strerror(ELOOP) : n < 0 ? std::strerror(errno) : "unreadable symbolic link";
+      return p;
     }
-    p = t;
+    std::string t(buf, std::size_t(n));
+    const auto slash = p.rfind('/');
+    p = t[0] != '/' && slash != std::string::npos ? p.substr(0, slash + 1) + t : t;
   }
+}
+
+std::string Output::follow(const std::string& p) const {
+  std::string why;
+  const std::string target = final_target(p, &why);
+  if (!why.empty()) fail(why);
+  return target;
 }
 
 void Output::enlist() {
@@ -454,25 +423,6 @@ bool Output::create_temporary(const struct stat* replaced, const std::string& na
   if (replaced && ::geteuid() == 0) (void)::fchown(fd, replaced->st_uid, replaced->st_gid);
   attach(fd);
   return true;
-}
-
-// In place (a read-only or sticky directory, a hard-linked file): the CSV is kept in memory until
-// commit(), which writes it over the file, so the old one stays whole until the work is done.
-bool Output::write_in_place_because(const std::string& why) {
-  std::fprintf(stderr, "note: %s is written in place (%s): a run stopped while writing leaves it half written\n",
-               quoted().c_str(), why.c_str());
-  mode_ = Mode::in_place;
-  attach_memory();
-  return true;
-}
-void Output::attach_memory() {
-  if (!(file_ = ::open_memstream(&memory_, &memory_size_))) fail(errno);
-}
-void Output::write_in_place() {
-  const int err = write_over(target_, memory_, memory_size_);
-  std::free(memory_);
-  memory_ = nullptr;
-  if (err) fail(err);
 }
 
 void Output::attach(int fd) {

@@ -16,57 +16,44 @@ inline std::string fmt(double v, int digits = 17) {
   return buf;
 }
 
-// A CSV destination that never harms what it replaces:
+// Where a write to path lands: symbolic links followed to their final target (its real path when
+// it exists; a relative link read from the link's directory; at most 40 hops), else path itself.
+// When a link cannot be read (or loops), path as far as it was followed, and why says so.
+std::string final_target(std::string path, std::string* why = nullptr);
+
+// A CSV destination that never harms what it replaces (docs/programs.md says it for users):
 //
 //   ex::Output out(path, "-o");   // path as the user gave it; the flag only names it in messages
 //   out.line("x,u"); out.row({x, u});
 //   const std::string written = out.commit();
 //
-// What the path names, symbolic links followed to their final target, decides how it is written:
-//   * a regular file, or nothing yet: into a temporary "<target>.tmp.<pid>.<k>" in the target's
-//     own directory (k counts the process's Outputs: each has its own name), which commit()
-//     flushes, syncs and renames onto the target. Until then the old file is untouched, and no
-//     reader ever sees half a file; a symbolic link stays a link, and the new file keeps the
-//     permission bits of the file it replaces (not its set-user-ID or set-group-ID bits).
-//   * "-", or the file standard output already writes (/dev/stdout with stdout redirected to a
-//     file or a pipe): standard output, directly; report() is then standard error, so the
-//     summary stays out of the CSV. Refused when standard error is the same file (2>&1), and a
-//     path that is standard error's file (2> it) is refused too: the warnings and the summary
-//     would mix into the CSV.
-//   * anything else that exists (a device such as /dev/null or a terminal, a fifo, a socket):
-//     written through, never replaced; commit() flushes and checks for errors.
-//   * a directory, or a path ending in '/': refused ("-o 'x/' is a directory; give a file name").
-// The constructor opens the output, so a path that cannot be written fails before any
-// computing: construct the Output before the work. Refused then: a fifo that no process reads; an
-// immutable or append-only file; one this user may not write (as a shell's > refuses it); a
-// directory that is append-only or immutable (a temporary could not be moved out of it). A name
-// too long for a temporary beside it gets a short one in the same directory. Written over in place
-// at commit(), as a shell's > would, and said so: a writable file in a directory that takes no
-// new file (read-only), another user's writable file in a sticky directory (it may be written
-// over, not replaced), a file with hard links (a replacement would leave them on the old data).
-// Under ex::run every output of a program is finished first and moved into place together at the
-// end (defer, finish), after the summary: a run that fails at any point replaces nothing.
-// It creates missing parent directories, and removes them again (deepest first, only while
-// empty) if the Output is destroyed without commit() or the process dies of a signal; after
-// commit() they stay. A failed run leaves the file system as it found it.
+// A regular file, or nothing yet, symbolic links followed to their final target: written into a
+// temporary "<target>.tmp.<pid>.<k>" beside it (k counts the process's Outputs), which commit()
+// flushes, syncs and renames onto the target; until then the old file is untouched, and no reader
+// sees half a file. A link stays a link; the new file keeps the permission bits of the one it
+// replaces (not set-user-ID or set-group-ID). Missing parent directories are created, and removed
+// again (deepest first, while empty) unless commit() is reached. Construct the Output before the
+// work: the constructor opens it, so a path that cannot be written fails before any computing.
+// Refused before the work: a directory; an immutable, append-only or write-protected file, or a
+// directory that is immutable or append-only. The other targets (output_special.cpp): "-" or
+// standard output's own file (report() is then standard error; refused with 2>&1, and a path that
+// is standard error's file is refused); a device, fifo or socket, written through (a fifo that no
+// process reads refused); a file with hard links, another user's file in a sticky directory, or
+// one in a read-only directory, written over in place at commit() as a shell's > would, and said so.
+// Under ex::run every output is finished first and all are moved into place together at the end,
+// after the summary (defer, finish): a run that fails at any point replaces nothing.
 //
-// One file, one Output: a second live Output of the same file (the same device and inode, or for
-// a new file the same directory, by identity, and name) is refused with a std::runtime_error
-// naming both spellings ("--field './out/a.csv' and -o 'out/a.csv' are the same file"), and so is
-// a second one on standard output ("--field - and -o - both write standard output"): two CSVs in
-// one stream could not be read apart. Character devices (/dev/null, a terminal) may be shared.
-//
-// Every write is checked: a failed write or commit throws std::runtime_error ("cannot write
-// standard output: No space left on device", "cannot write the output file 'x.csv': ..."), which
-// run() turns into exit status 2.
+// One file, one Output: a second live Output of the same file (same device and inode, or for a
+// new file the same directory and name) is refused naming both spellings ("--field './out/a.csv'
+// and -o 'out/a.csv' are the same file"), and so is a second one on standard output. Every write
+// is checked: a failure throws std::runtime_error ("cannot write the output file 'x.csv': No space
+// left on device"), which run() turns into exit status 2.
 //
 // Signals: the first Output installs a handler for SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE,
-// SIGXFSZ, SIGXCPU, SIGALRM, SIGUSR1, SIGUSR2, SIGSEGV, SIGABRT, SIGFPE, SIGBUS, SIGILL and SIGSYS.
-// It removes the temporary and the created directories of every live Output (async-signal-safe:
-// static buffers, unlink(), rmdir()), puts back the action that was there before and raises the
-// signal again, so the process still dies of it (or the handler installed before runs: a test
-// framework's crash report). A signal the parent ignores (nohup's SIGHUP) stays ignored. SIGKILL
-// cannot be caught: after kill -9 a "*.tmp.<pid>.<k>" file may remain.
+// SIGXFSZ, SIGXCPU, SIGALRM, SIGUSR1, SIGUSR2, SIGSEGV, SIGABRT, SIGFPE, SIGBUS, SIGILL and SIGSYS
+// that removes every live temporary and created directory (async-signal-safe), puts back the
+// action that was there before and raises the signal again, so the process still dies of it. A
+// signal the parent ignores (nohup) stays ignored. After SIGKILL a "*.tmp.<pid>.<k>" may remain.
 class Output {
  public:
   explicit Output(const std::string& path, const std::string& flag = "-o");
@@ -122,17 +109,21 @@ class Output {
 
   // How (output.cpp): open() decides by what the path names; every failure throws.
   void open();
-  void use_standard(Mode m);
-  void open_direct(const std::string& p, bool fifo);
-  std::string follow(std::string p) const;
+  std::string follow(const std::string& p) const;  // final_target, its failure thrown
   void enlist();
   bool make_directories(const std::string& dir);  // false: a parent vanished meanwhile (try again)
-  void check_replaceable(const std::string& p, const struct stat& st, const std::string& dir);
   bool create_temporary(const struct stat* replaced, const std::string& name);
   void attach(int fd);
-  void attach_memory();
+  void check_replaceable(const std::string& p, const struct stat& st, const std::string& dir);
+  void check_directory(const std::string& dir) const;
+  // The special targets (output_special.cpp): standard output; a device or fifo written through;
+  // a file written in place.
+  void use_standard(Mode m);
+  void open_direct(const std::string& p, bool fifo);
   bool write_in_place_because(const std::string& why);
+  void attach_memory();
   void write_in_place();
+  static int write_over(const std::string& target, const char* data, std::size_t size);  // 0 or errno
   void abandon();  // everything undone that commit() did not keep; safe to call twice
   std::string quoted() const { return (flag_.empty() ? "" : flag_ + " ") + "'" + path_ + "'"; }
   [[noreturn]] void fail(int err) const;
