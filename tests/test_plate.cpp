@@ -151,3 +151,17 @@ TEST_CASE("the least-norm Laplacian: exact for quadratics, and no growing mode w
   for (double l : L) worst = std::max(worst, std::abs(l - (2 * 1.1 + 2 * 0.9)));
   CHECK(worst < 2e-11);  // 3e-12 measured: exactness lost would be O(1)
 }
+
+TEST_CASE("plate::blowup_cause names the Laplacian that grew, and offers only the remedies it has not taken") {
+  plate::Config cfg;  // below the step limit: the cause is the operator's own eigenvalues
+  cfg.dt_factor = 0.5;
+  CHECK(plate::blowup_cause(cfg).find("the corrected Laplacian is not symmetrisable") != std::string::npos);
+  CHECK(plate::blowup_cause(cfg).find("--method least_norm grows far more rarely") != std::string::npos);
+  cfg.method = "least_norm";
+  CHECK(plate::blowup_cause(cfg).find("the least_norm Laplacian") != std::string::npos);
+  CHECK(plate::blowup_cause(cfg).find("--method least_norm") == std::string::npos);
+  cfg.method = "pair";  // symmetric in the volumes: it cannot grow below its limit
+  CHECK(plate::blowup_cause(cfg).find("not expected") != std::string::npos);
+  cfg.dt_factor = 1.5;
+  CHECK(plate::blowup_cause(cfg).find("above the stability limit") != std::string::npos);
+}

@@ -160,9 +160,12 @@ std::string blowup_cause(const Config& cfg) {
   if (cfg.dt_factor > 1) return "dt above the stability limit 2/rho(kappa*Laplacian); lower --dt-factor below 1";
   if (cfg.dt_factor > 0.99)
     return "dt at the stability limit, which power iteration over-estimates slightly; lower --dt-factor to 0.99 or less";
-  return "growth below the limit: the operator has eigenvalues with a positive real part (off the lattice the corrected "
-         "Laplacian is not symmetrisable; plate_heat --growth-rate finds them); --method least_norm grows far more rarely "
-         "(finding 10), --method pair is stable on any layout (not consistent off the lattice)";
+  if (cfg.method == "pair")  // symmetric negative semi-definite in the particles' volumes: no growth below the limit
+    return "growth of the pair Laplacian below its limit: not expected (it is stable on any layout)";
+  return "growth below the limit: the operator has eigenvalues with a positive real part (off the lattice the " +
+         cfg.method + " Laplacian is not symmetrisable; plate_heat --growth-rate finds them); " +
+         (cfg.method == "least_norm" ? "" : "--method least_norm grows far more rarely (finding 10), ") +
+         "--method pair is stable on any layout (not consistent off the lattice)";
 }
 
 }  // namespace plate
