@@ -202,9 +202,11 @@ TEST_CASE("bar::System: the speed layer is a drop-in (the same march to round-of
       double d = 0;
       for (std::size_t k = 0; k < a.sigma.size(); ++k) d = std::max(d, std::abs(a.sigma[k] - b.sigma[k]));
       // measured: 2e-14 |p0| for cspm, 3.4e-12 for sbp on the lattice (fast::Operator takes rows that
-      // agree to 1e-12 as one stencil), 0 for sbp off it (its rows kept as they are)
-      CHECK(d < 1e-10 * std::abs(cfg.p0));
-      CHECK(std::abs(a.dissipated - b.dissipated) < 1e-12 * a.work);
+      // agree to 1e-12 as one stencil), 0 for sbp off it (its rows kept as they are); the ledger's
+      // dissipated energy to 7e-15 of the work
+      const bool shared_stencil = std::string(method) == "sbp" && jitter == 0;
+      CHECK(d < (shared_stencil ? 2e-11 : 2e-13) * std::abs(cfg.p0));
+      CHECK(std::abs(a.dissipated - b.dissipated) < 1e-13 * a.work);
       CHECK(a.max_bar == doctest::Approx(b.max_bar).epsilon(1e-12));
     }
   bar::Config paper;  // the paper's 501 particles march through the core's operator
