@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -138,12 +139,12 @@ TEST_CASE("CSPM: Eq. 5 exact on constants, Eq. 10 in 2D on linears, the correcte
       const plane::Gradient G = plane::cspm_grad(C);
       CHECK(check(P, G.x, sample(P, lin), Vec(P.size(), 3), 64).exact);
       CHECK(check(P, G.y, sample(P, lin), Vec(P.size(), -5), 64).exact);
-      const Check c = check(P, plane::corrected_lap(C), sample(P, quad), Vec(P.size(), 20), 512);
+      const Check c = check(P, plane::corrected_lap(C), sample(P, quad), Vec(P.size(), 20), 8);
       CHECK(c.exact);
-      CHECK(c.corner < 1e-9);  // the issue's 1e-10 on a plate of side 1 and Δx = 1/14 is
-      CHECK(c.edge < 1e-9);    // ε·Σ|c u| ≈ 1e-16 · 1e3·10: round-off, well below
-      CHECK(c.inside < 1e-9);
-      CHECK(check(P, plane::least_norm_lap(C), sample(P, quad), Vec(P.size(), 20), 512).exact);
+      CHECK(c.corner < 1e-10);  // the issue's 1e-10 (the round-off ε·Σ|c u| ≈ 1e-16 · 1e3·10
+      CHECK(c.edge < 1e-10);    // is 1e-12 here)
+      CHECK(c.inside < 1e-10);
+      CHECK(check(P, plane::least_norm_lap(C), sample(P, quad), Vec(P.size(), 20), 8).exact);
     }
 }
 
@@ -151,11 +152,10 @@ TEST_CASE("the corrected Laplacian at larger sizes and smaller h: a nearly singu
   // Off the lattice at h = 1.2 dx some rows' MSPH 5 × 5 systems are nearly singular: their terms
   // reached 1e10 and the error on a quadratic 7.4e-6 (jitter 0.45, n = 65, seed 1234). Such a row
   // takes the least-norm coefficients over the same neighbours (plane_estimates.cpp), and every
-  // solve is refined against its own residual: no row's sum |c_J| h² is then above 200 here (the
-  // lattice's 12; MSPH's reached 4.4e6, 1.5e3 at a graded corner), and the error stays at the
-  // round-off of the
-  // sum, a few ε Σ|c_J||u_J| (under 1e-9 here; the issue's 1e-10 would need a smaller sum
-  // of terms than a pointwise second derivative at n = 65 has).
+  // row left off its quadratics by more than round-off is corrected to them: no row's sum
+  // |c_J| h² is then above 200 here (the lattice's 12; MSPH's reached 4.4e6, 1.5e3 at a graded
+  // corner), and the error is the round-off of the sum, a few ε Σ|c_J||u_J| (5e-10 at n = 65:
+  // with Σ|c_J| about 100/h², ε Σ|c_J u_J| itself is that large).
   const auto quad = [](double x, double y) { return 0.3 + 0.5 * x - 0.2 * y + 1.1 * x * x - 0.6 * x * y + 0.9 * y * y; };
   std::vector<plane::Layout> layouts(4);
   layouts[0].kind = plane::Kind::graded;
@@ -171,7 +171,7 @@ TEST_CASE("the corrected Laplacian at larger sizes and smaller h: a nearly singu
       const plane::Cloud C(P, h_ratio * P.dx, sph::cubic);
       INFO(lay.describe() << ", h = " << h_ratio << " dx");
       const plane::Sparse D = plane::corrected_lap(C);
-      const Check c = check(P, D, sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 512);
+      const Check c = check(P, D, sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 8);
       CHECK(c.exact);
       CHECK(std::max({c.corner, c.edge, c.inside}) < 1e-9);
       double gain = 0;
@@ -184,16 +184,53 @@ TEST_CASE("the corrected Laplacian at larger sizes and smaller h: a nearly singu
     }
   // A corner with five neighbours: the system is square, the coefficients unique and large (sum
   // |c_J| h² = 2232). A rebuild that took any smaller sum swapped in a least-norm row smaller only
-  // by round-off and left 4.5e-6 on the quadratic; the row now stays MSPH, at round-off.
+  // by round-off and left 4.5e-6 on the quadratic; the row now stays MSPH. One solve in double
+  // left it 7.4e-9 off (z's terms cancel); corrected to the quadratics it is at round-off,
+  // and so is its least-norm row (5.8e-6 before).
   plane::Layout corner;
   corner.kind = plane::Kind::jittered;
   corner.jitter = 0.49;
   corner.seed = 600003;
   const plane::Plate P = plane::make_plate(1, 17, corner);
   const plane::Cloud C(P, 1.2 * P.dx, sph::wendland_c2);
-  const Check c = check(P, plane::corrected_lap(C), sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 512);
+  const Check c = check(P, plane::corrected_lap(C), sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 8);
   CHECK(c.exact);
-  CHECK(c.corner < 2e-8);
+  CHECK(c.corner < 1e-10);
+  CHECK(check(P, plane::least_norm_lap(C), sample(P, quad), Vec(P.size(), 2 * 1.1 + 2 * 0.9), 8).corner < 1e-10);
+}
+
+TEST_CASE("the corrected and least-norm Laplacians exact for quadratics to the round-off of their sums on 112 layouts at the extreme (J = 0.49, h = 1.2 dx, n = 17)") {
+  // Rows whose first solve in double is far off its quadratics (up to 6e6 times the round-off on
+  // these seeds before they were corrected: 1.6e-4 on the quadratic) are corrected to them; every
+  // row is then within 8 ε Σ_J |c_J u_J| (4.1 measured), and under 1e-10 wherever that round-off
+  // is below 1e-11.
+  const auto quad = [](double x, double y) { return 1 - 2 * x + 3 * y + 4 * x * x - 5 * x * y + 6 * y * y; };
+  std::size_t layouts = 0;
+  for (unsigned seed = 700001; seed <= 700040; ++seed)
+    for (const sph::Kernel* K : sph::kernels()) {
+      plane::Layout lay;
+      lay.kind = plane::Kind::jittered;
+      lay.jitter = 0.49;
+      lay.seed = seed;
+      const plane::Plate P = plane::make_plate(1, 17, lay);
+      const plane::Cloud C(P, 1.2 * P.dx, *K);
+      INFO(lay.describe() << ", kernel " << std::string(K->name));
+      const Vec u = sample(P, quad);
+      std::vector<plane::Sparse> Ds;
+      try {
+        Ds = {plane::corrected_lap(C), plane::least_norm_lap(C)};
+      } catch (const std::invalid_argument&) {  // a corner with fewer than five neighbours
+        continue;
+      }
+      for (const plane::Sparse& D : Ds) {
+        CHECK(check(P, D, u, Vec(P.size(), 20), 8).exact);
+        const Vec out = D.apply(u);
+        for (std::size_t I = 0; I < P.size(); ++I)
+          if (eps * row_scale(D, I, u) < 1e-11) CHECK(std::abs(out[I] - 20) < 1e-10);
+      }
+      ++layouts;
+    }
+  CHECK(layouts == 112);  // eight have a corner with too few neighbours for any such row
 }
 
 TEST_CASE("SPH loses the truncated kernel: Eq. 3 gives 1/4 of a constant at a corner, 1/2 on an edge; Eq. 6 1/4 of the slope at a corner") {

@@ -66,11 +66,12 @@ void close_row(Sparse& D, std::size_t I) {
   *self = -sum;  // I is always among its own neighbours
 }
 
-// Solves the m × m system A z = e by Gaussian elimination with partial pivoting (A by rows);
-// false when a pivot falls below tol·max|A| (the system is singular to working precision).
-bool solve(std::vector<double> A, std::vector<double>& z, std::size_t m, double tol) {
-  double big = 0;
-  for (double v : A) big = std::max(big, std::abs(v));
+// Solves the m × m system A z = e by Gaussian elimination with partial pivoting (A by rows), in
+// the precision T of A; false when a pivot falls below tol·max|A| (singular to that precision).
+template <class T>
+bool solve(std::vector<T> A, std::vector<T>& z, std::size_t m, double tol) {
+  T big = 0;
+  for (T v : A) big = std::max(big, std::abs(v));
   for (std::size_t c = 0; c < m; ++c) {
     std::size_t p = c;
     for (std::size_t i = c + 1; i < m; ++i)
@@ -79,7 +80,7 @@ bool solve(std::vector<double> A, std::vector<double>& z, std::size_t m, double 
     for (std::size_t j = 0; j < m; ++j) std::swap(A[c * m + j], A[p * m + j]);
     std::swap(z[c], z[p]);
     for (std::size_t i = c + 1; i < m; ++i) {
-      const double f = A[i * m + c] / A[c * m + c];
+      const T f = A[i * m + c] / A[c * m + c];
       for (std::size_t j = c; j < m; ++j) A[i * m + j] -= f * A[c * m + j];
       z[i] -= f * z[c];
     }
@@ -164,22 +165,29 @@ Sparse sph_lap(const Cloud& C) {
 
 // q(r) = (X, Y, X²/2, XY, Y²/2), X = x/h, Y = y/h: the quadratics a corrected Laplacian must
 // be exact for, Σ_J c_J q_m(r_IJ) = ∇²q_m = (0, 0, 1/h², 0, 1/h²).
-void quadratics(const Pair& p, double h, double q[5]) {
-  const double X = p.rx / h, Y = p.ry / h;
+template <class T>  // double, or long double for a residual (exact_row)
+void quadratics(const Pair& p, double h, T q[5]) {
+  const T X = T(p.rx) / h, Y = T(p.ry) / h;
   q[0] = X; q[1] = Y; q[2] = X * X / 2; q[3] = X * Y; q[4] = Y * Y / 2;
 }
 // Row I of a Laplacian whose coefficients are c_J = s_J Σ_a z_a b_a(r_IJ) for five functions b
 // and a weight s (basis(p, b) returns s): the z that make it exact for the quadratics solve
-// M z = ∇²q, M_ma = Σ_J s_J b_a q_m. A nearly singular M leaves the computed c_J a residual
-// ∇²q − Σ_J c_J q far above its round-off (1e-8 of the terms at a corner with five
-// neighbours), so while it is above 16 ε Σ_J |c_J q_m| the correction M δ = residual is added
-// (at most three times; a row already exact is left as the first solve made it). False if M is
-// singular.
+// M z = ∇²q, M_ma = Σ_J s_J b_a q_m. On a well-conditioned row the residual ∇²q − Σ_J c_J q is
+// then within 16 ε of its terms Σ_J |c_J q_m|, and the row is kept as the solve made it. A nearly
+// singular M (a corner with five or six neighbours at h = 1.2 dx, J = 0.49) leaves it far above,
+// and solving with M again cannot bring it down, for z's terms cancel in Σ_a z_a b_a (refined so,
+// rows stayed up to 1.6e-4 off a quadratic on layouts no test had tried: findings-record.md, 10).
+// So the c_J themselves are corrected, while needed (at most five times), by the least change
+// Σ δc_J² that removes the residual: δc_J = Σ_m λ_m q_m(r_IJ) with G λ = residual, G = Σ_J q qᵀ,
+// in long double (a 64-bit mantissa on x86; where it is double, as under valgrind, fewer rows
+// reach round-off). The row's error on a quadratic is then the round-off of the sum Σ_J c_J u_J
+// itself, a few ε Σ_J |c_J u_J|. False if M is singular.
 constexpr double eps = std::numeric_limits<double>::epsilon();
+using Wide = long double;
 template <class Basis>
 bool exact_row(const Cloud& C, std::size_t I, Sparse& D, Basis basis, double tol) {
   const double h = C.h, target[5] = {0, 0, 1 / (h * h), 0, 1 / (h * h)};
-  std::vector<double> M(25, 0.0), z(5, 0.0), r(target, target + 5);
+  std::vector<double> M(25, 0.0), z(target, target + 5);
   each_pair(C, I, [&](const Pair& p) {
     if (p.r == 0) return;
     double b[5], q[5];
@@ -188,26 +196,45 @@ bool exact_row(const Cloud& C, std::size_t I, Sparse& D, Basis basis, double tol
     for (int a = 0; a < 5; ++a)
       for (int m = 0; m < 5; ++m) M[std::size_t(m * 5 + a)] += b[a] * q[m] * s_J;
   });
-  for (int pass = 0; pass < 4; ++pass) {
-    if (!solve(M, r, 5, tol)) return false;
-    for (int a = 0; a < 5; ++a) z[std::size_t(a)] += r[std::size_t(a)];
-    double scale[5] = {0, 0, 0, 0, 0};
-    r.assign(target, target + 5);
+  if (!solve(M, z, 5, tol)) return false;
+  std::vector<Wide> G, lambda;  // the correction's Gram matrix and multipliers (when needed)
+  for (int pass = 0;; ++pass) {
+    std::vector<Wide> r(target, target + 5);
+    double r0[5] = {target[0], target[1], target[2], target[3], target[4]}, scale[5] = {0, 0, 0, 0, 0};
     each_pair(C, I, [&](const Pair& p) {
       if (p.r == 0) return;
-      double b[5], q[5], c = 0;
-      const double s_J = basis(p, b);
-      for (int a = 0; a < 5; ++a) c += z[std::size_t(a)] * b[a];
-      D.c[p.k] = c * s_J;
+      double b[5], q[5];
       quadratics(p, h, q);
-      for (int m = 0; m < 5; ++m) {
-        r[std::size_t(m)] -= D.c[p.k] * q[m];
-        scale[m] += std::abs(D.c[p.k] * q[m]);
+      if (pass == 0) {  // the solve's row, and its residual in double (enough to tell it exact)
+        double c = 0;
+        const double s_J = basis(p, b);
+        for (int a = 0; a < 5; ++a) c += z[std::size_t(a)] * b[a];
+        D.c[p.k] = c * s_J;
+        for (int m = 0; m < 5; ++m) r0[m] -= D.c[p.k] * q[m];
+      } else {  // corrected by δc_J = Σ_m λ_m q_m, the residual in long double
+        Wide qw[5], c = D.c[p.k];
+        quadratics(p, h, qw);
+        for (int m = 0; m < 5; ++m) c += lambda[std::size_t(m)] * qw[m];
+        D.c[p.k] = double(c);
+        for (int m = 0; m < 5; ++m) r[std::size_t(m)] -= D.c[p.k] * qw[m];
       }
+      for (int m = 0; m < 5; ++m) scale[m] += std::abs(D.c[p.k] * q[m]);
     });
+    if (pass == 0) r.assign(r0, r0 + 5);
     bool exact = true;
     for (int m = 0; m < 5; ++m) exact = exact && std::abs(r[std::size_t(m)]) <= 16 * eps * (scale[m] + std::abs(target[m]));
-    if (exact) break;
+    if (exact || pass == 5) break;
+    if (G.empty()) {
+      G.assign(25, 0);
+      each_pair(C, I, [&](const Pair& p) {
+        Wide q[5];
+        quadratics(p, h, q);
+        for (int a = 0; a < 5; ++a)
+          for (int m = 0; m < 5; ++m) G[std::size_t(m * 5 + a)] += q[a] * q[m];
+      });
+    }
+    lambda = r;
+    if (!solve(G, lambda, 5, 0)) break;  // (G is regular wherever M is)
   }
   return true;
 }
