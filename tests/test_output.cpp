@@ -395,10 +395,18 @@ TEST_CASE("Cli file names: a value that starts with - is a forgotten value, exce
   CHECK(file == "./-x");
 }
 
-TEST_CASE("Cli --help lists a choice's words") {
-  std::string method = "cspm";
+TEST_CASE("Cli --help lists a choice's words and a number's range, in the words of its refusal") {
+  std::string method = "cspm", file = "out.csv";
+  long n = 501;
+  double cfl = 0.3, jitter = 0;
+  std::vector<double> hs = {1.2, 1.5};
   ex::Cli cli("t", "usage");
   cli.choice("--method", method, {"cspm", "fd", "sbp"}, "how");
+  cli.integer("--n", n, 3, 1000, "particles");
+  cli.real("--cfl", cfl, 0, 10, "c dt / dx", true);
+  cli.real("--jitter", jitter, 0, 0.5, "J", false, true);
+  cli.reals("--h-ratios", hs, 0.5, 3, "h / dx", true);
+  cli.text("--field", file, "FILE", "also this file");
   char a0[] = "t", a1[] = "--help";
   char* argv[] = {a0, a1};
   std::stringstream out;
@@ -413,6 +421,11 @@ TEST_CASE("Cli --help lists a choice's words") {
   CHECK(status == 0);
   CHECK(contains(out.str(), "--method WORD"));
   CHECK(contains(out.str(), "how (one of cspm|fd|sbp; default cspm)"));
+  CHECK(contains(out.str(), "particles (an integer from 3 to 1000; default 501)\n"));
+  CHECK(contains(out.str(), "c dt / dx (a number in (0, 10]; default 0.3)\n"));
+  CHECK(contains(out.str(), "J (a number in [0, 0.5); default 0)\n"));
+  CHECK(contains(out.str(), "h / dx (a comma-separated list of numbers in (0.5, 3]; default 1.2,1.5)\n"));
+  CHECK(contains(out.str(), "also this file (default out.csv)\n"));  // a file's rule is for its refusal
 }
 
 TEST_CASE("run() names the flag that sets h only if the program has it") {

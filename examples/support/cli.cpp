@@ -189,9 +189,10 @@ void Cli::help() const {
     if (left.size() < 28) left.resize(28, ' ');
     else left += "\n" + std::string(28, ' ');
     std::cout << left << o.help;
-    if (o.accepts.rfind("one of ", 0) == 0)  // a choice: its words
-      std::cout << " (" << o.accepts << (o.def.empty() ? "" : "; default " + o.def) << ")";
-    else if (!o.def.empty()) std::cout << " (default " << o.def << ")";
+    // What it accepts (a choice's words, a number's range; not a file's rule), then the default.
+    const std::string accepts = o.accepts.rfind("a non-empty", 0) == 0 ? "" : o.accepts;
+    if (!accepts.empty() || !o.def.empty())
+      std::cout << " (" << accepts << (accepts.empty() || o.def.empty() ? "" : "; ") << (o.def.empty() ? "" : "default " + o.def) << ")";
     std::cout << "\n";
   }
   std::cout << "  -h, --help                show this help and exit\n";
