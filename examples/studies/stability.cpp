@@ -23,7 +23,8 @@
 //
 // 2. The map (--map): the bar's largest growth rate max Re λ, in units c/L (growth per transit),
 //    against the disorder of the layout (--jitter, --seeds) and h/Δx, for every derivative method
-//    of methods::dx_names() and both ends (paper, ghost), plus the graded layout: with mirrors on
+//    of methods::dx_names() and both ends (paper, ghost; sbp and sbp2 once, own: they close their
+//    ends themselves), plus the graded layout: with mirrors on
 //    a uniform layout every λ is imaginary (summation by parts, bar.hpp), and a positive max Re λ
 //    elsewhere is a growth no Δt removes.
 //    Measured (docs/stability.md, "The stability map"): from every eigenvalue of the 2n × 2n
@@ -50,7 +51,7 @@
 //                  kappa*dt/dx^2 for the rod; max_re_per_transit = max Re λ · L/c, nan for the rod)
 //                  map (out/stability_map.csv): scene,method,boundary,layout,jitter,seed,h_ratio,n,
 //                  max_growth_rate,failed (max Re λ · L/c; layout uniform|jittered|graded; one row per
-//                  method, boundary, h/dx and layout: uniform once, jittered once per seed, graded
+//                  method, boundary (paper|ghost|own), h/dx and layout: uniform once, jittered once per seed, graded
 //                  once, those two with seed empty)
 //                  failed, in both: empty, or why the row's eigenvalues are nan (the QR iteration
 //                  did not converge on its operator: the row is nan, the summary names it, and the
@@ -526,6 +527,19 @@ struct MapRow {
   std::string failed{};  // why rate is nan when the eigenvalue solver failed on the row ("" otherwise)
   const char* layout_name() const { return layout.graded ? "graded" : layout.jitter > 0 ? "jittered" : "uniform"; }
   bool floor_row() const { return method == "cspm" && boundary == bar::Boundary::ghost && layout.uniform(); }
+  const char* ends() const { return end_name(method, boundary); }
+  // The end treatments a method is measured with: sbp and sbp2 close their ends themselves (the
+  // same operator under either --boundary), so once, named "own".
+  static std::vector<bar::Boundary> ends_of(const std::string& method) {
+    if (own(method)) return {bar::Boundary::ghost};
+    return {bar::Boundary::paper, bar::Boundary::ghost};
+  }
+  static const char* end_name(const std::string& method, bar::Boundary b) { return own(method) ? "own" : name(b); }
+  static bool own(const std::string& method) {
+    bar::Config cfg;
+    cfg.method = method;
+    return bar::own_ends(cfg);
+  }
 };
 
 // 1. The rows: every method, both ends, every h/Δx; the uniform layout once (jitter 0 does not
@@ -534,7 +548,7 @@ struct MapRow {
 std::vector<MapRow> map_rows(const Options& o, bool uniform_written) {
   std::vector<MapRow> rows;
   for (const std::string& method : methods::dx_names())
-    for (bar::Boundary boundary : {bar::Boundary::paper, bar::Boundary::ghost})
+    for (bar::Boundary boundary : MapRow::ends_of(method))
       for (double h_ratio : o.h_ratios) {
         MapRow r{method, boundary, h_ratio, methods::Layout{}, uniform_written};
         if (uniform_written || r.floor_row()) rows.push_back(r);
@@ -609,7 +623,7 @@ double growth(const Options& o, MapRow& r, double transits) {
         std::string(e.what()).find("three neighbours") != std::string::npos)
       return double(NAN);
     // which row: the message keeps its remedy (run() adds the flag)
-    throw std::runtime_error(std::string(e.what()) + " [method " + r.method + ", boundary " + name(r.boundary) +
+    throw std::runtime_error(std::string(e.what()) + " [method " + r.method + ", boundary " + r.ends() +
                              ", " + r.layout.describe() + ", h/dx = " + ex::fmt(r.h_ratio, 6) + "]");
   }
 }
@@ -639,7 +653,7 @@ std::string write_map(const Options& o, const std::vector<MapRow>& rows, ex::Out
   out.line("scene,method,boundary,layout,jitter,seed,h_ratio,n,max_growth_rate,failed");
   for (const MapRow& r : rows) {
     if (!r.written) continue;
-    out.line(std::string("bar,") + r.method + "," + name(r.boundary) + "," + r.layout_name() + "," +
+    out.line(std::string("bar,") + r.method + "," + r.ends() + "," + r.layout_name() + "," +
              ex::fmt(r.layout.jitter) + "," + (r.layout.jitter > 0 ? std::to_string(r.layout.seed) : "") + "," +
              ex::fmt(r.h_ratio) + "," + std::to_string(o.n) + "," + ex::fmt(r.rate) + "," +
              (r.failed.empty() && std::isnan(r.rate) ? "n/a: sbp2 needs three neighbours on each side (a larger h/dx)" : r.failed));
@@ -679,6 +693,7 @@ void print_map_legend(const Options& o, double floor, double threshold, bool uni
 // graded layout, with its mark (n/a: sbp2 refused the layout; failed: the QR iteration did not
 // converge on some row of the cell), the count of each mark, and each failed row with its reason.
 void print_map_table(const Options& o, const std::vector<MapRow>& rows, double threshold, std::FILE* f) {
+  std::fprintf(f, "  (boundary own: sbp and sbp2 close their ends themselves, the same operator under either)\n");
   std::string head = "  method boundary  h/dx";
   std::vector<double> columns;  // the jitters in the order given, each once
   char cell[64];
@@ -695,9 +710,9 @@ void print_map_table(const Options& o, const std::vector<MapRow>& rows, double t
     if (r.written)
       ++counts[!r.failed.empty() ? 4 : std::isnan(r.rate) ? 3 : verdict(o, r, threshold) == '+' ? 1 : verdict(o, r, threshold) == '?' ? 2 : 0];
   for (const std::string& method : methods::dx_names())
-    for (bar::Boundary boundary : {bar::Boundary::paper, bar::Boundary::ghost})
+    for (bar::Boundary boundary : MapRow::ends_of(method))
       for (double h_ratio : o.h_ratios) {
-        std::snprintf(cell, sizeof cell, "  %-6s %-8s %5.2f", method.c_str(), name(boundary), h_ratio);
+        std::snprintf(cell, sizeof cell, "  %-6s %-8s %5.2f", method.c_str(), MapRow::end_name(method, boundary), h_ratio);
         std::string line = cell;
         auto largest = [&](double jitter, bool graded) {
           const MapRow* best = nullptr;
@@ -727,7 +742,7 @@ void print_map_table(const Options& o, const std::vector<MapRow>& rows, double t
   for (const MapRow& r : rows)
     if (r.written && !r.failed.empty())
       std::fprintf(f, "  failed: %s, boundary %s, %s, h/dx = %s: %s (--rates power measures it by running)\n",
-                   r.method.c_str(), name(r.boundary), r.layout.describe().c_str(), ex::fmt(r.h_ratio, 6).c_str(),
+                   r.method.c_str(), r.ends(), r.layout.describe().c_str(), ex::fmt(r.h_ratio, 6).c_str(),
                    r.failed.c_str());
 }
 

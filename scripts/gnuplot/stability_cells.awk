@@ -10,8 +10,12 @@
 # Columns: uniform, the jitters in increasing order, then graded, 0.4 apart from the rest.
 # Rows: the methods in the CSV's order, each its h/dx in the CSV's order, 0.35 between methods.
 NR == 1 { next }
-{
-  m = $2; b = $3; lay = $4; h = $7; r = $9
+# A method that closes its ends itself (boundary "own": sbp, sbp2) is the same under either end
+# treatment: drawn in both panels.
+$3 == "own" { cell("paper"); cell("ghost"); next }
+{ cell($3) }
+function cell(b) {
+  m = $2; lay = $4; h = $7; r = $9
   if (!(m in mi)) { mi[m] = ++nm; mname[nm] = m }
   if (!(h in hix)) { hix[h] = ++nh; hname[nh] = h }
   if (!(b in bix)) { bix[b] = ++nb; bname[nb] = b }
