@@ -233,6 +233,28 @@ TEST_CASE("the corrected and least-norm Laplacians exact for quadratics to the r
   CHECK(layouts == 112);  // eight have a corner with too few neighbours for any such row
 }
 
+TEST_CASE("every row meets its five moment conditions to 2 eps of their terms: quadratics small where the row's terms are large stay at round-off") {
+  // A row accepted after one solve whose moments were within 16 ε of their terms (the first rule)
+  // left such quadratics up to 51 times ε Σ|c_J u_J| off (the first below, on this layout at
+  // particle 7; 66 times for 1e3 xy with least-norm on another); within 2 ε, at most 5.4 and 5.6
+  // on 2.5 million rows of fresh layouts (docs/findings-record.md, 10).
+  const std::vector<std::function<double(double, double)>> quads = {
+      [](double x, double y) { return 1e3 * (x - 0.5) * (x - 0.5) - 1e3 * (y - 0.37) * (y - 0.37); },  // ∇² = 0
+      [](double x, double y) { return 1e3 * x * y; }};                                                   // ∇² = 0
+  plane::Layout lay;
+  lay.kind = plane::Kind::jittered;
+  lay.jitter = 0.499;
+  lay.seed = 123456789;
+  const plane::Plate P = plane::make_plate(1, 11, lay);
+  for (const double h_ratio : {1.15, 1.25})
+    for (const sph::Kernel* K : sph::kernels()) {
+      const plane::Cloud C(P, h_ratio * P.dx, *K);
+      INFO("h = " << h_ratio << " dx, kernel " << std::string(K->name));
+      for (const plane::Sparse& D : {plane::corrected_lap(C), plane::least_norm_lap(C)})
+        for (const auto& q : quads) CHECK(check(P, D, sample(P, q), Vec(P.size(), 0), 16).exact);
+    }
+}
+
 TEST_CASE("SPH loses the truncated kernel: Eq. 3 gives 1/4 of a constant at a corner, 1/2 on an edge; Eq. 6 1/4 of the slope at a corner") {
   // Σ_J w_IJ ΔV_J → ∫ w dA over the part of the support inside the square: a quarter disc at a
   // corner, half a disc on an edge. Eq. 6 for u = x at the corner (0, 0): −Σ x_J ∂_x w ΔV_J →

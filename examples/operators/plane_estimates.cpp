@@ -173,7 +173,9 @@ void quadratics(const Pair& p, double h, T q[5]) {
 // Row I of a Laplacian whose coefficients are c_J = s_J Σ_a z_a b_a(r_IJ) for five functions b
 // and a weight s (basis(p, b) returns s): the z that make it exact for the quadratics solve
 // M z = ∇²q, M_ma = Σ_J s_J b_a q_m. On a well-conditioned row the residual ∇²q − Σ_J c_J q is
-// then within 16 ε of its terms Σ_J |c_J q_m|, and the row is kept as the solve made it. A nearly
+// then within 2 ε of its terms Σ_J |c_J q_m|, and the row is kept as the solve made it (within
+// 16 ε, the first rule, left quadratics small where the terms are large, 1e3 xy near an edge, 50
+// times their round-off off; 2 ε costs no measurable time). A nearly
 // singular M (a corner with five or six neighbours at h = 1.2 dx, J = 0.49) leaves it far above,
 // and solving with M again cannot bring it down, for z's terms cancel in Σ_a z_a b_a (refined so,
 // rows stayed up to 1.6e-4 off a quadratic on layouts no test had tried: findings-record.md, 10).
@@ -222,7 +224,7 @@ bool exact_row(const Cloud& C, std::size_t I, Sparse& D, Basis basis, double tol
     });
     if (pass == 0) r.assign(r0, r0 + 5);
     bool exact = true;
-    for (int m = 0; m < 5; ++m) exact = exact && std::abs(r[std::size_t(m)]) <= 16 * eps * (scale[m] + std::abs(target[m]));
+    for (int m = 0; m < 5; ++m) exact = exact && std::abs(r[std::size_t(m)]) <= 2 * eps * (scale[m] + std::abs(target[m]));
     if (exact || pass == 5) break;
     if (G.empty()) {
       G.assign(25, 0);
