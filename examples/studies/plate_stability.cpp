@@ -66,7 +66,7 @@ ex::Cli command_line(Options& o) {
               "Usage: plate_stability [options]");
   cli.integer("--n", o.n, 5, 63, "particles a side (N = n^2 at most 3969: the dense solver)");
   cli.reals("--h-ratios", o.h_ratios, 0.5, 5, "smoothing lengths h / dx");
-  cli.reals("--jitter", o.jitters, 0, 0.5, "jitters J below 0.5, each site moved by up to +-J dx; 0: the lattice, once");
+  cli.reals("--jitter", o.jitters, 0, 0.5, "jitters J, each site moved by up to +-J dx; 0: the lattice, once", false, true);
   cli.reals("--seeds", o.seeds, 1, 2147483647, "seeds of each jitter > 0 (whole numbers)");
   cli.text("--output", o.output, "FILE", "CSV file to write, - for standard output", "-o");
   return cli;
@@ -75,8 +75,6 @@ ex::Cli command_line(Options& o) {
 // Refusals the Cli's ranges do not say, then the work: a dense eigenproblem of about N² unknowns'
 // entries per layout, 10 N³ flops (about 1 ns each), for each method.
 void check(const Options& o) {
-  for (double j : o.jitters)
-    if (!(j < 0.5)) throw std::runtime_error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
   for (double s : o.seeds)
     if (s != std::floor(s)) throw std::runtime_error("--seeds expects whole numbers, got '" + ex::fmt(s, 6) + "'");
   const double N = double(o.n * o.n), J = double(o.jitters.size()), S = double(o.seeds.size());

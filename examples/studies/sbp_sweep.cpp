@@ -154,8 +154,6 @@ void refuse(const ex::Cli& cli, const Options& o, const std::vector<std::string>
       cli.error(flag + " is not used with --time-build (it builds at its own N particles, seed 1, one jitter)");
   }
   if (o.h_ratio > 10) cli.error("--h-ratio expects 0 (each method's own) or a number in [0.5, 10], got '" + ex::fmt(o.h_ratio, 6) + "'");
-  for (double j : o.jitters)
-    if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
   if (o.h_ratio != 0 && o.h_ratio < 0.5)
     cli.error("--h-ratio expects 0 (each method's own) or a number in [0.5, 10], got '" + ex::fmt(o.h_ratio, 6) + "'");
 }
@@ -173,7 +171,7 @@ Options parse(int argc, char** argv) {
   cli.choice("--kernel", o.kernel, kernels, "smoothing kernel, or every kernel of sph::kernels()");
   cli.integer("--n", o.n, 11, 100001, "particles on [0, L], both ends included");
   cli.reals("--jitter", o.jitters, 0, 0.5,
-            "jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, once");
+            "jitters, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, once", false, true);
   cli.integer("--seeds", o.seeds, 1, 10000, "seeds 1..N of each jitter > 0");
   cli.flag("--no-graded", o.no_graded, "leave out the graded layout (finer near both ends; once per method and kernel)");
   cli.real("--h-ratio", o.h_ratio, 0, 1e9, "h/dx in [0.5, 10], or 0: each method's own, sbp 1.2 (the paper's), sbp2 methods::sbp2_h_ratio (2.5; quintic 2)");

@@ -126,8 +126,8 @@ ex::Cli command_line(Options& o) {
   cli.real("--tol", o.tol, 1e-12, 0.1, "limits: relative tolerance of the bisection (from 1e-12: about log2(0.2/tol) runs)");
   cli.choice("--case", o.ends, {"both-hot", "insulated"}, "limits: rod with T = 1 at both ends, or T(0) = 1, T_x(L) = 0");
   cli.reals("--jitter", o.jitters, 0, 0.5,
-            "--map: jitters below 0.5, each interior particle moved by up to +-X mean spacings; 0: the uniform "
-            "layout, computed once (default 0,0.1,0.2,0.3,0.45)");
+            "--map: jitters, each interior particle moved by up to +-X mean spacings; 0: the uniform layout, "
+            "computed once (default 0,0.1,0.2,0.3,0.45)", false, true);
   cli.reals("--seeds", o.seed_flags, 0, 2147483647, "--map: seeds of each jitter > 0 (default 1,2,3)");
   cli.flag("--progress", o.progress, "show progress on standard error (shown anyway on a terminal for long runs)");
   cli.text("--output", o.output, "FILE",
@@ -149,8 +149,6 @@ void check_flags(Options& o, const ex::Cli& cli, int argc, char** argv) {
       if (ex::given(argc, argv, flag))
         cli.error(std::string(flag) + " is the " + (o.scene == "bar" ? "rod" : "bar") + "'s, not the " + o.scene +
                   "'s (drop it, or --scene " + (o.scene == "bar" ? "rod" : "bar") + " or both)");
-  for (double j : o.jitters)
-    if (!(j < 0.5)) cli.error("--jitter expects jitters in [0, 0.5), got '" + ex::fmt(j, 6) + "'");
   for (double s : o.seed_flags) {
     if (s != std::floor(s)) cli.error("--seeds expects integers from 0 to 2147483647, got '" + ex::fmt(s, 6) + "'");
     if (std::find(o.seeds.begin(), o.seeds.end(), unsigned(s)) == o.seeds.end()) o.seeds.push_back(unsigned(s));

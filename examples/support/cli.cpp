@@ -36,7 +36,7 @@ bool in_range(double x, double lo, double hi, bool lo_open, bool hi_open) {
 }
 
 std::string interval(double lo, double hi, bool lo_open, bool hi_open) {  // "[0, 0.5)"
-  return (lo_open ? "(" : "[") + fmt(lo, 6) + ", " + fmt(hi, 6) + (hi_open ? ")" : "]");
+  return (lo_open ? "(" : "[") + fmt(lo, 10) + ", " + fmt(hi, 10) + (hi_open ? ")" : "]");
 }
 
 // A flag's setter: read(s, x) parses and checks the value; v takes it only if it passes.
@@ -69,7 +69,7 @@ void Cli::real(const std::string& name, double& v, double lo, double hi, const s
 }
 
 void Cli::reals(const std::string& name, std::vector<double>& v, double lo, double hi,
-                const std::string& help, bool lo_open) {
+                const std::string& help, bool lo_open, bool hi_open) {
   std::string def;
   for (double x : v) def += (def.empty() ? "" : ",") + fmt(x, 6);
   const auto read = [=](const std::string& s, std::vector<double>& out) {
@@ -77,12 +77,12 @@ void Cli::reals(const std::string& name, std::vector<double>& v, double lo, doub
     if (!list_items(s, items)) return false;
     for (const std::string& item : items) {
       double x;
-      if (!to_real(item, x) || !in_range(x, lo, hi, lo_open, false)) return false;
+      if (!to_real(item, x) || !in_range(x, lo, hi, lo_open, hi_open)) return false;
       if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);  // 1 and 1.0: once
     }
     return true;
   };
-  add({name, "", "LIST", help, def, "a comma-separated list of numbers in " + interval(lo, hi, lo_open, false),
+  add({name, "", "LIST", help, def, "a comma-separated list of numbers in " + interval(lo, hi, lo_open, hi_open),
        setter(v, read), true});
 }
 

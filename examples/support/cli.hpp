@@ -33,11 +33,11 @@ class Cli {
   // ("1e6", "2.0e3"); "3.7" and values out of range are refused.
   void integer(const std::string& name, long& v, long lo, long hi, const std::string& help);
   // A real number in [lo, hi]; lo_open / hi_open exclude that end. reals: a list of them
-  // (list_items), each value once.
+  // (list_items), each value once, each in the same range.
   void real(const std::string& name, double& v, double lo, double hi, const std::string& help,
             bool lo_open = false, bool hi_open = false);
   void reals(const std::string& name, std::vector<double>& v, double lo, double hi,
-             const std::string& help, bool lo_open = false);
+             const std::string& help, bool lo_open = false, bool hi_open = false);
   void choice(const std::string& name, std::string& v, const std::vector<std::string>& allowed,
               const std::string& help);
   void text(const std::string& name, std::string& v, const std::string& meta, const std::string& help,
