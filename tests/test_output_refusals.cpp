@@ -245,6 +245,13 @@ TEST_CASE("a file that cannot be replaced is found before the work") {
   SUBCASE("a file with hard links: written over in place, so that every name sees the new contents") {
     put(d / "a.csv", "old\n");
     REQUIRE(::link((d / "a.csv").c_str(), (d / "b.csv").c_str()) == 0);
+    {  // a second output refused (the same file by its other name): the run ends, and no note said
+      Redirect notes(2, d / "refused.txt");
+      ex::Output out(d / "a.csv");
+      CHECK_THROWS(ex::Output(d / "b.csv", "--field"));
+    }
+    CHECK_FALSE(contains(slurp(d / "refused.txt"), "written in place"));
+    CHECK(slurp(d / "a.csv") == "old\n");
     {
       Redirect notes(2, d / "notes.txt");
       ex::Output out(d / "a.csv");

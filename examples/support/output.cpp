@@ -141,6 +141,7 @@ std::string Output::commit() {
   const std::string written = is_stdout() ? "-" : path_;
   if (committed_) return written;
   if (!file_) throw std::logic_error("ex::Output: commit() of '" + path_ + "' after a failed commit()");
+  if (mode_ == Mode::in_place) note_in_place();
   errno = 0;
   if (std::fflush(file_) != 0 || std::ferror(file_)) fail(errno ? errno : EIO);
   if (mode_ != Mode::standard_output) {  // a file of its own (a temporary: synced first)

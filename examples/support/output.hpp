@@ -102,6 +102,7 @@ class Output {
   std::FILE* file_ = nullptr;
   Mode mode_ = Mode::temporary;
   bool committed_ = false, chr_ = false;  // chr_: a character device
+  bool noted_ = false;                    // in place: the note said (note_in_place)
   char* memory_ = nullptr;                // in place: the CSV until commit()
   std::size_t memory_size_ = 0;
   std::size_t slot_ = std::size_t(-1);    // its entry in the signal handler's table (output.cpp)
@@ -121,6 +122,7 @@ class Output {
   void use_standard(Mode m);
   void open_direct(const std::string& p, bool fifo);
   bool write_in_place_because(const std::string& why);
+  void note_in_place();  // says (once, at commit()) that it is written in place, and why
   void attach_memory();
   void write_in_place();
   static int write_over(const std::string& target, const char* data, std::size_t size);  // 0 or errno

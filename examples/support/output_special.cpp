@@ -56,13 +56,20 @@ int Output::write_over(const std::string& target, const char* data, std::size_t 
 }
 
 // In place (a read-only or sticky directory, a hard-linked file): the CSV is kept in memory until
-// commit(), which writes it over the file, so the old one stays whole until the work is done.
+// commit(), which writes it over the file, so the old one stays whole until the work is done. The
+// note says so at commit(), not here: an output refused after this one was opened ends the run
+// before anything is written, and a note said first would mislead.
 bool Output::write_in_place_because(const std::string& why) {
-  std::fprintf(stderr, "note: %s is written in place (%s): a run stopped while writing leaves it half written\n",
-               quoted().c_str(), why.c_str());
+  in_place_ = why;
   mode_ = Mode::in_place;
   attach_memory();
   return true;
+}
+void Output::note_in_place() {
+  if (noted_) return;
+  noted_ = true;
+  std::fprintf(stderr, "note: %s is written in place (%s): a run stopped while writing leaves it half written\n",
+               quoted().c_str(), in_place_.c_str());
 }
 void Output::attach_memory() {
   if (!(file_ = ::open_memstream(&memory_, &memory_size_))) fail(errno);
