@@ -233,11 +233,11 @@ TEST_CASE("the corrected and least-norm Laplacians exact for quadratics to the r
   CHECK(layouts == 112);  // eight have a corner with too few neighbours for any such row
 }
 
-TEST_CASE("every row meets its five moment conditions to 2 eps of their terms: quadratics small where the row's terms are large stay at round-off") {
+TEST_CASE("every row meets its five moment conditions to 2 eps of their terms: quadratics small where the row's terms are large stay within 8 eps of their sums") {
   // A row accepted after one solve whose moments were within 16 ε of their terms (the first rule)
   // left such quadratics up to 51 times ε Σ|c_J u_J| off (the first below, on this layout at
-  // particle 7; 66 times for 1e3 xy with least-norm on another); within 2 ε, at most 5.4 and 5.6
-  // on 2.5 million rows of fresh layouts (docs/findings-record.md, 10).
+  // particle 7; 66 times for 1e3 xy with least-norm on another); within 2 ε, 3.1 here and at most
+  // 5.4 and 5.6 on 2.5 million rows of fresh layouts (docs/findings-record.md, 10).
   const std::vector<std::function<double(double, double)>> quads = {
       [](double x, double y) { return 1e3 * (x - 0.5) * (x - 0.5) - 1e3 * (y - 0.37) * (y - 0.37); },  // ∇² = 0
       [](double x, double y) { return 1e3 * x * y; }};                                                   // ∇² = 0
@@ -251,7 +251,7 @@ TEST_CASE("every row meets its five moment conditions to 2 eps of their terms: q
       const plane::Cloud C(P, h_ratio * P.dx, *K);
       INFO("h = " << h_ratio << " dx, kernel " << std::string(K->name));
       for (const plane::Sparse& D : {plane::corrected_lap(C), plane::least_norm_lap(C)})
-        for (const auto& q : quads) CHECK(check(P, D, sample(P, q), Vec(P.size(), 0), 16).exact);
+        for (const auto& q : quads) CHECK(check(P, D, sample(P, q), Vec(P.size(), 0), 8).exact);
     }
 }
 
